@@ -30,6 +30,7 @@
 
 use glam::{DQuat, DVec3};
 use std::f64::consts::TAU;
+use std::sync::OnceLock;
 
 use crate::aero::{element_force, Airfoil};
 use crate::error::{check_positive, check_range, AircraftError};
@@ -48,6 +49,72 @@ pub enum InflowModel {
     Off,
 }
 
+/// Where the blade elements sit along the span, and what each weighs, in the span integral of
+/// eqs 56-59.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Spanwise {
+    /// The paper's eq 48: N equal elements of length l = (R - dis) / N, each evaluated at its
+    /// centre (the midpoint rule; error O(1/N^2)).
+    #[default]
+    Midpoint,
+    /// N Gauss-Legendre points over [dis, R] with their weights as element lengths: the same
+    /// integral, exact for loadings polynomial in r up to degree 2N - 1, so a few points
+    /// match many midpoint elements (see the tests of this module).
+    GaussLegendre,
+}
+
+/// Blade-element stations along the span: radius and span weight (the element length dr of
+/// eq 48; the weights sum to R - dis).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stations {
+    /// Number of stations in use (the first `n` entries of the arrays).
+    pub n: usize,
+    /// Station radii, m from the hub.
+    pub radius_m: [f64; MAX_ELEMENTS],
+    /// Span weights, m.
+    pub weight_m: [f64; MAX_ELEMENTS],
+}
+
+/// Gauss-Legendre nodes (ascending) and weights on [-1, 1] for `n` points, n <= MAX_ELEMENTS;
+/// computed once by Newton's method on the Legendre recurrence.
+pub fn gauss_legendre(n: usize) -> &'static ([f64; MAX_ELEMENTS], [f64; MAX_ELEMENTS]) {
+    type Rule = ([f64; MAX_ELEMENTS], [f64; MAX_ELEMENTS]);
+    static RULES: OnceLock<Vec<Rule>> = OnceLock::new();
+    let rules = RULES.get_or_init(|| {
+        (0..=MAX_ELEMENTS)
+            .map(|n| {
+                let mut x_out = [0.0; MAX_ELEMENTS];
+                let mut w_out = [0.0; MAX_ELEMENTS];
+                // P_n(x) and P_n'(x) by the three-term recurrence.
+                let legendre = |x: f64| {
+                    let (mut p0, mut p1) = (1.0, x);
+                    for k in 2..=n {
+                        let k = k as f64;
+                        (p0, p1) = (p1, ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k);
+                    }
+                    (p1, n as f64 * (x * p1 - p0) / (x * x - 1.0))
+                };
+                for i in 0..n {
+                    let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+                    for _ in 0..100 {
+                        let (pn, dp) = legendre(x);
+                        let dx = pn / dp;
+                        x -= dx;
+                        if dx.abs() < 1e-16 {
+                            break;
+                        }
+                    }
+                    let dp = legendre(x).1;
+                    x_out[n - 1 - i] = x;
+                    w_out[n - 1 - i] = 2.0 / ((1.0 - x * x) * dp * dp);
+                }
+                (x_out, w_out)
+            })
+            .collect()
+    });
+    &rules[n.min(MAX_ELEMENTS)]
+}
+
 /// Main-rotor constants.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RotorParams {
@@ -63,8 +130,12 @@ pub struct RotorParams {
     pub twist_rad: f64,
     /// Blade section polar.
     pub airfoil: Airfoil,
-    /// Blade elements per blade N (eq 48).
+    /// Blade elements per blade N (eq 48): midpoint elements or Gauss points, by `spanwise`.
     pub elements: usize,
+    /// Placement and weights of the elements along the span (absent in a file: eq 48's
+    /// midpoint elements).
+    #[serde(default)]
+    pub spanwise: Spanwise,
     /// Nominal rotor speed, rad/s.
     pub omega_nom_rps: f64,
     /// Blade flap inertia about the hinge I_b, kg m^2.
@@ -106,7 +177,8 @@ impl RotorParams {
                 alpha_stall_rad: 15f64.to_radians(),
                 stall_blend_rad: 10f64.to_radians(),
             },
-            elements: 8,
+            elements: 4,
+            spanwise: Spanwise::GaussLegendre,
             omega_nom_rps: omega,
             blade_flap_inertia_kgm2: ib,
             flap_stiffness_nmprad: 1.5 * e / (1.0 - e) * ib * omega * omega,
@@ -170,6 +242,44 @@ impl RotorParams {
         )?;
         check_positive(&f("polar_inertia_kgm2"), self.polar_inertia_kgm2, 1e7)?;
         check_range(&f("shaft_tilt_rad"), self.shaft_tilt_rad, -0.2, 0.2)
+    }
+
+    /// The blade-element stations: eq 48's midpoints r_i = l i + dis - l/2 with weight
+    /// l = (R - dis) / N, or N Gauss-Legendre points over [dis, R] (see [`Spanwise`]).
+    pub fn stations(&self) -> Stations {
+        let n = self.elements.min(MAX_ELEMENTS);
+        let mut st = Stations {
+            n,
+            radius_m: [0.0; MAX_ELEMENTS],
+            weight_m: [0.0; MAX_ELEMENTS],
+        };
+        self.stations_into(&mut st.radius_m[..n], &mut st.weight_m[..n]);
+        st
+    }
+
+    /// [`RotorParams::stations`] written into `radius_m` and `weight_m`, whose length sets the
+    /// number of stations.
+    #[inline]
+    fn stations_into(&self, radius_m: &mut [f64], weight_m: &mut [f64]) {
+        let n = radius_m.len().min(weight_m.len());
+        let dis = self.root_cutout_m;
+        let span = self.radius_m - dis;
+        match self.spanwise {
+            Spanwise::Midpoint => {
+                let l = span / n as f64;
+                for i in 0..n {
+                    radius_m[i] = l * (i + 1) as f64 + dis - 0.5 * l;
+                    weight_m[i] = l;
+                }
+            }
+            Spanwise::GaussLegendre => {
+                let (x, w) = gauss_legendre(n);
+                for i in 0..n {
+                    radius_m[i] = dis + 0.5 * span * (1.0 + x[i]);
+                    weight_m[i] = 0.5 * span * w[i];
+                }
+            }
+        }
     }
 
     /// Disc area, m^2.
@@ -308,151 +418,322 @@ fn blade_spacing(nb: usize) -> (f64, f64) {
 #[inline]
 fn small_sin_cos(b: f64) -> (f64, f64) {
     if b.abs() < 0.3 {
-        let b2 = b * b;
-        let s = b * (1.0 - b2 / 6.0 * (1.0 - b2 / 20.0 * (1.0 - b2 / 42.0)));
-        let c = 1.0 - b2 / 2.0 * (1.0 - b2 / 12.0 * (1.0 - b2 / 30.0 * (1.0 - b2 / 56.0)));
-        (s, c)
+        small_sin_cos_series(b)
     } else {
         b.sin_cos()
     }
 }
 
+/// The series of [`small_sin_cos`] (for |b| < 0.3).
+#[inline(always)]
+fn small_sin_cos_series(b: f64) -> (f64, f64) {
+    let b2 = b * b;
+    let s = b * (1.0 - b2 * (1.0 / 6.0) * (1.0 - b2 * (1.0 / 20.0) * (1.0 - b2 * (1.0 / 42.0))));
+    let c = 1.0
+        - b2 * 0.5
+            * (1.0 - b2 * (1.0 / 12.0) * (1.0 - b2 * (1.0 / 30.0) * (1.0 - b2 * (1.0 / 56.0))));
+    (s, c)
+}
+
+/// [`small_sin_cos`] of every lane: the series for all (vector code), libm for the rare
+/// lane past 0.3 rad.
+#[inline(always)]
+fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
+    let (mut s, mut c) = ([0.0; L], [0.0; L]);
+    let mut big = false;
+    for j in 0..L {
+        (s[j], c[j]) = small_sin_cos_series(b[j]);
+        big |= b[j].abs() >= 0.3;
+    }
+    if big {
+        for j in 0..L {
+            (s[j], c[j]) = small_sin_cos(b[j]);
+        }
+    }
+    (s, c)
+}
+
+/// (sin, cos) of an angle of moderate size (|x| < 1e5; libm beyond) to a few ulp without a
+/// libm call (the rotor kernel needs one per call): Cody-Waite reduction by pi/2 with fdlibm's
+/// two-part constant, then the Taylor series on [-pi/4, pi/4] through x^17 (sine) and x^18
+/// (cosine), truncation below 1e-19.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= 1e5 {
+        return x.sin_cos();
+    }
+    // pi/2 = PIO2_1 + PIO2_1T, PIO2_1 with 33 significant bits so q PIO2_1 is exact.
+    const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+    const PIO2_1T: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
+    // 1 / ((2k)(2k+1)) and 1 / ((2k-1)(2k)) for the nested Horner forms.
+    const S: [f64; 8] = [
+        1.0 / 6.0,
+        1.0 / 20.0,
+        1.0 / 42.0,
+        1.0 / 72.0,
+        1.0 / 110.0,
+        1.0 / 156.0,
+        1.0 / 210.0,
+        1.0 / 272.0,
+    ];
+    const C: [f64; 9] = [
+        1.0 / 2.0,
+        1.0 / 12.0,
+        1.0 / 30.0,
+        1.0 / 56.0,
+        1.0 / 90.0,
+        1.0 / 132.0,
+        1.0 / 182.0,
+        1.0 / 240.0,
+        1.0 / 306.0,
+    ];
+    // Round to the nearest quadrant by truncation (no libm call on baseline x86-64).
+    let q = (x * std::f64::consts::FRAC_2_PI + 0.5f64.copysign(x)) as i64;
+    let qf = q as f64;
+    let r = (x - qf * PIO2_1) - qf * PIO2_1T;
+    let r2 = r * r;
+    let mut s = 1.0;
+    for k in S.iter().rev() {
+        s = 1.0 - r2 * k * s;
+    }
+    let mut c = 1.0;
+    for k in C.iter().rev() {
+        c = 1.0 - r2 * k * c;
+    }
+    let s = r * s;
+    match q & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
 /// Eqs 48-59: blade-element loads, flap accelerations and inflow rate.
+///
+/// The span integral of eqs 56-59 is taken at [`RotorParams::stations`] (the midpoint
+/// elements of eq 48 or Gauss-Legendre points, [`Spanwise`]). Per blade the element velocity
+/// is linear in r along the rigid blade, U_T = A_T + r B_T and U_P = A_P + r B_P (eqs 49-51),
+/// with the coefficients reduced by the triple products of the orthonormal blade frame
+/// (e_s, e_t, e_n): B_T = w . e_n and B_P = dbeta/dt - w . e_t, w the blade frame's angular
+/// velocity. Elements with attached flow and |phi| < 26.6 deg are done by a branch-free pass;
+/// the rest (reverse flow, stall) by the general [`element_force`].
 pub fn rotor_loads(
     p: &RotorParams,
     s: &RotorState,
     sw: &SwashInputs,
     env: &RotorEnv,
 ) -> RotorOutput {
-    let nb = p.blades;
-    let n = p.elements;
+    // Element counts up to 8 get a kernel with the count known at compile time (loops
+    // unrolled, scratch in registers); larger counts share one with a run-time count. Blades
+    // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES.
+    macro_rules! dispatch {
+        ($l:expr) => {
+            match p.elements {
+                2 => blade_element_loads::<2, $l>(p, s, sw, env),
+                3 => blade_element_loads::<3, $l>(p, s, sw, env),
+                4 => blade_element_loads::<4, $l>(p, s, sw, env),
+                5 => blade_element_loads::<5, $l>(p, s, sw, env),
+                6 => blade_element_loads::<6, $l>(p, s, sw, env),
+                7 => blade_element_loads::<7, $l>(p, s, sw, env),
+                8 => blade_element_loads::<8, $l>(p, s, sw, env),
+                _ => blade_element_loads::<MAX_ELEMENTS, $l>(p, s, sw, env),
+            }
+        };
+    }
+    if p.blades <= 4 {
+        dispatch!(4)
+    } else {
+        dispatch!(MAX_BLADES)
+    }
+}
+
+/// The body of [`rotor_loads`] for `N` stations (N = MAX_ELEMENTS: up to N, `p.elements` of
+/// them) and `L` >= `p.blades` lanes, one per blade: every per-blade quantity is an `[f64; L]`
+/// and every loop over blades is a loop over lanes, which the compiler turns into vector code.
+#[inline]
+fn blade_element_loads<const N: usize, const L: usize>(
+    p: &RotorParams,
+    s: &RotorState,
+    sw: &SwashInputs,
+    env: &RotorEnv,
+) -> RotorOutput {
+    let n = if N == MAX_ELEMENTS {
+        p.elements.min(N)
+    } else {
+        N
+    };
+    let nb = p.blades.min(L);
     let r_tip = p.radius_m;
-    let dis = p.root_cutout_m;
-    let l = (r_tip - dis) / n as f64;
     let omega = s.omega_rps;
-    let q_prime = 0.5 * env.rho * p.chord_m * l;
-    let z = DVec3::Z;
     // Air-relative velocity of the hub centre including the induced flow (air moving down the
     // shaft at v_i, so the blade sees -v_i z relative to it).
     let v_i = match p.inflow {
         InflowModel::MomentumLag => s.inflow_mps,
         InflowModel::Off => 0.0,
     };
-    let a_vec = env.vel_hub_air_mps - z * v_i;
+    let a_vec = env.vel_hub_air_mps - DVec3::Z * v_i;
     // Total angular velocity of the blade frame (body rotation + spin), eqs 49-50.
-    let w_tot = env.omega_hub_rps - z * omega;
+    let w = env.omega_hub_rps - DVec3::Z * omega;
+    let wh = env.omega_hub_rps;
     let theta1c = -sw.lat_cyclic_rad;
     let theta1s = -sw.lon_cyclic_rad;
     let ib = p.blade_flap_inertia_kgm2;
     let kb = p.flap_stiffness_nmprad;
-    let mut out = RotorOutput::default();
-    // Element radii (eq 48) and built-in pitch (collective at 0.75 R plus linear twist).
-    let mut radii = [0.0; MAX_ELEMENTS];
-    let mut twist = [0.0; MAX_ELEMENTS];
+    let foil = &p.airfoil;
+    let (cl0, a_l, cd0, cd2, k_i, a_s) = (
+        foil.cl0,
+        foil.lift_slope_prad,
+        foil.cd0,
+        foil.cd2,
+        foil.k_induced,
+        foil.alpha_stall_rad,
+    );
+    // Per-station constants: radius, q' = rho c dr / 2 of eq 52 with the station's weight as
+    // dr, and the built-in pitch (collective at 0.75 R plus linear twist).
+    let mut radii = [0.0; N];
+    let mut qw = [0.0; N];
+    p.stations_into(&mut radii[..n], &mut qw[..n]);
+    let half_rho_c = 0.5 * env.rho * p.chord_m;
+    let mut pitch = [0.0; N];
     for i in 0..n {
-        let r = l * (i + 1) as f64 + dis - 0.5 * l;
-        radii[i] = r;
-        twist[i] = sw.collective_rad + p.twist_rad * (r / r_tip - 0.75);
+        qw[i] *= half_rho_c;
+        pitch[i] = sw.collective_rad + p.twist_rad * (radii[i] / r_tip - 0.75);
     }
-    // Per-element scratch, reused by every blade (each pass overwrites elements 0..n).
-    let mut dfn = [0.0; MAX_ELEMENTS];
-    let mut dft = [0.0; MAX_ELEMENTS];
-    let mut ok = [0.0; MAX_ELEMENTS];
-    // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing.
-    let (sp0, cp0) = s.azimuth_rad.sin_cos();
-    let (sd, cd) = blade_spacing(nb);
-    let (mut sp, mut cp) = (sp0, cp0);
-    for b in 0..nb {
-        if b > 0 {
-            (sp, cp) = (sp * cd + cp * sd, cp * cd - sp * sd);
-        }
-        let e_r = DVec3::new(-cp, sp, 0.0);
-        let e_t = DVec3::new(sp, cp, 0.0);
-        let beta = s.flap_rad[b];
-        let beta_dot = s.flap_rate_rps[b];
-        let (sb, cb) = small_sin_cos(beta);
-        let e_s = e_r * cb - z * sb;
-        let e_n = -e_r * sb - z * cb;
-        // U_T(r) = A_T + r B_T, U_P(r) = A_P + r B_P (velocity is linear along a rigid blade).
-        let c = w_tot.cross(e_s);
-        let (a_t, b_t) = (a_vec.dot(e_t), c.dot(e_t));
-        let (a_p, b_p) = (a_vec.dot(e_n), c.dot(e_n) + beta_dot);
-        let cyc = theta1c * cp + theta1s * sp;
-        // Fast pass over all elements with attached flow and |phi| < 26 deg, written without
-        // branches; elements outside that range are redone by the general kernel after.
-        let foil = &p.airfoil;
-        let (cl0, a_l, cd0, cd2, k_i, a_s) = (
-            foil.cl0,
-            foil.lift_slope_prad,
-            foil.cd0,
-            foil.cd2,
-            foil.k_induced,
-            foil.alpha_stall_rad,
-        );
-        for ((((r, tw), fo), to), gd) in radii[..n]
-            .iter()
-            .zip(&twist[..n])
-            .zip(&mut dfn[..n])
-            .zip(&mut dft[..n])
-            .zip(&mut ok[..n])
-        {
-            let ut = a_t + r * b_t;
-            let up = a_p + r * b_p;
+    // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing; lanes
+    // past the last blade carry no load (weight 0).
+    let (sd, cd) = blade_spacing(p.blades);
+    let (mut sp, mut cp) = ([0.0; L], [0.0; L]);
+    let mut live = [0.0; L];
+    (sp[0], cp[0]) = sin_cos(s.azimuth_rad);
+    live[0] = 1.0;
+    for j in 1..nb {
+        sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
+        cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
+        live[j] = 1.0;
+    }
+    let mut beta = [0.0; L];
+    let mut beta_dot = [0.0; L];
+    beta[..nb].copy_from_slice(&s.flap_rad[..nb]);
+    beta_dot[..nb].copy_from_slice(&s.flap_rate_rps[..nb]);
+    let (sb, cb) = small_sin_cos_lanes(&beta);
+    // Blade frame per lane: e_r = (-cos psi, sin psi, 0) outward, e_t = (sin psi, cos psi, 0)
+    // along the motion, e_s = e_r cos(beta) - z sin(beta) along the flapped blade,
+    // e_n = -e_r sin(beta) - z cos(beta) its normal; e_s x e_t = e_n. Element velocity is
+    // linear along the rigid blade: U_T = A_T + r B_T, U_P = A_P + r B_P (eqs 49-51) with
+    // A = a . e_t | a . e_n, B_T = (w x e_s) . e_t = w . e_n and
+    // B_P = (w x e_s) . e_n + dbeta/dt = dbeta/dt - w . e_t.
+    let (mut a_t, mut b_t, mut a_p, mut b_p, mut cyc) =
+        ([0.0; L], [0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+    for j in 0..L {
+        let (en_x, en_y, en_z) = (cp[j] * sb[j], -sp[j] * sb[j], -cb[j]);
+        a_t[j] = a_vec.x * sp[j] + a_vec.y * cp[j];
+        a_p[j] = a_vec.x * en_x + a_vec.y * en_y + a_vec.z * en_z;
+        b_t[j] = w.x * en_x + w.y * en_y + w.z * en_z;
+        b_p[j] = beta_dot[j] - (w.x * sp[j] + w.y * cp[j]);
+        cyc[j] = theta1c * cp[j] + theta1s * sp[j];
+    }
+    // Branch-free pass over every station of every blade for attached flow with
+    // |U_P| < U_T / 2; the sums of eqs 56-59 per blade: normal and tangential force, and
+    // their moments about the hub (flap and lag).
+    let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+    let mut ok = [[0.0; L]; N];
+    let mut n_bad = [0.0; L];
+    for i in 0..n {
+        let r = radii[i];
+        for j in 0..L {
+            let ut = a_t[j] + r * b_t[j];
+            let up = a_p[j] + r * b_p[j];
             let u = (ut * ut + up * up).sqrt();
             // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the
             // half angle is below 0.237 and five series terms give phi to 2.3e-8 rad. (The
             // denominator floor only keeps masked-out reverse-flow elements finite.)
             let h = up / (u + ut).max(1e-9);
             let h2 = h * h;
-            let phi = 2.0
-                * h
-                * (1.0 + h2 * (-1.0 / 3.0 + h2 * (0.2 + h2 * (-1.0 / 7.0 + h2 * (1.0 / 9.0)))));
-            let alpha = tw + cyc - phi;
+            let h4 = h2 * h2;
+            let series =
+                (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
+            let phi = 2.0 * h * series;
+            let alpha = pitch[i] + cyc[j] - phi;
             let cl = cl0 + a_l * alpha;
-            let cd = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
-            let k = q_prime * u;
+            let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
             let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
-            let m = f64::from(u8::from(good));
-            *gd = m;
-            *fo = m * (k * (cl * ut - cd * up));
-            *to = -m * (k * (cl * up + cd * ut));
+            let m = if good { live[j] } else { 0.0 };
+            let k = m * qw[i] * u;
+            let dfn = k * (cl * ut - cdr * up);
+            let dft = -k * (cl * up + cdr * ut);
+            f_n[j] += dfn;
+            f_t[j] += dft;
+            m_flap[j] += r * dfn;
+            m_lag[j] += r * dft;
+            ok[i][j] = if good { 1.0 } else { 0.0 };
+            n_bad[j] += live[j] - m;
         }
-        let (mut f_n, mut f_t, mut m_flap, mut m_lag) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..n {
-            let r = radii[i];
-            let (fi, ti) = if ok[i] != 0.0 {
-                (dfn[i], dft[i])
-            } else {
-                element_force(
-                    foil,
-                    a_t + r * b_t,
-                    a_p + r * b_p,
-                    twist[i] + cyc,
-                    q_prime,
-                    0.0,
-                    0.0,
-                )
-            };
-            f_n += fi;
-            f_t += ti;
-            m_flap += r * fi;
-            m_lag += r * ti;
-        }
-        // Blade force on the hub (eq 56) and its moments about the hub (eq 57): the flap part
-        // is carried by the spring, the shaft part drives the rotor speed, the rest is passed on.
-        let f_b = e_n * f_n + e_t * f_t;
-        out.force_hub_n += f_b;
-        out.moment_hub_nm += -e_t * (kb * beta) - e_r * (m_lag * sb);
-        out.aero_torque_nm += m_lag * cb;
-        // Flap equation (CSER): centrifugal stiffening, spring, gyroscopic coupling.
-        let gyro = -2.0 * omega * env.omega_hub_rps.cross(e_t).dot(e_n);
-        out.flap_acc[b] = (m_flap - kb * beta) / ib - omega * omega * sb * cb + gyro;
     }
+    // The rest (reverse flow, stall) by the general element kernel.
+    for j in 0..nb {
+        if n_bad[j] == 0.0 {
+            continue;
+        }
+        for i in (0..n).filter(|&i| ok[i][j] == 0.0) {
+            let r = radii[i];
+            let (fi, ti) = element_force(
+                foil,
+                a_t[j] + r * b_t[j],
+                a_p[j] + r * b_p[j],
+                pitch[i] + cyc[j],
+                qw[i],
+                0.0,
+                0.0,
+            );
+            f_n[j] += fi;
+            f_t[j] += ti;
+            m_flap[j] += r * fi;
+            m_lag[j] += r * ti;
+        }
+    }
+    // Blade force on the hub (eq 56) and its moments about the hub (eq 57): the flap part is
+    // carried by the spring, the shaft part drives the rotor speed, the rest is passed on.
+    // Flap equation (CSER): centrifugal stiffening, spring, gyroscopic coupling
+    // -2 Omega (omega_h x e_t) . e_n = -2 Omega omega_h . e_s.
+    let mut out = RotorOutput::default();
+    let (mut fx, mut fy, mut fz, mut mx, mut my, mut q) =
+        ([0.0; L], [0.0; L], [0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+    let mut acc = [0.0; L];
+    for j in 0..L {
+        // force e_n f_n + e_t f_t; moment -e_t K beta - e_r m_lag sin(beta).
+        fx[j] = cp[j] * sb[j] * f_n[j] + sp[j] * f_t[j];
+        fy[j] = -sp[j] * sb[j] * f_n[j] + cp[j] * f_t[j];
+        fz[j] = -cb[j] * f_n[j];
+        let spring = kb * beta[j];
+        let lag = m_lag[j] * sb[j];
+        mx[j] = -sp[j] * spring + cp[j] * lag;
+        my[j] = -cp[j] * spring - sp[j] * lag;
+        q[j] = m_lag[j] * cb[j];
+        let es_dot_wh = -cp[j] * cb[j] * wh.x + sp[j] * cb[j] * wh.y - sb[j] * wh.z;
+        acc[j] =
+            (m_flap[j] - spring) / ib - omega * omega * sb[j] * cb[j] - 2.0 * omega * es_dot_wh;
+    }
+    for j in 0..nb {
+        out.force_hub_n += DVec3::new(fx[j], fy[j], fz[j]);
+        out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
+        out.aero_torque_nm += q[j];
+    }
+    out.flap_acc[..nb].copy_from_slice(&acc[..nb]);
     out.thrust_n = -out.force_hub_n.z;
     out.power_w = -out.aero_torque_nm * omega;
-    out.inflow_rate = match p.inflow {
+    out.inflow_rate = inflow_rate(p, s, env, out.thrust_n);
+    out
+}
+
+/// Uniform momentum inflow with the apparent-mass lag (DESIGN.md 4.3): d(v_i)/dt for thrust
+/// `thrust_n`, with Glauert's mass-flow velocity and Cheeseman-Bennett ground effect.
+#[inline]
+fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -> f64 {
+    match p.inflow {
         InflowModel::Off => 0.0,
         InflowModel::MomentumLag => {
+            let r_tip = p.radius_m;
             let area = p.disc_area_m2();
             let v = env.vel_hub_air_mps;
             let vh2 = v.x * v.x + v.y * v.y;
@@ -460,16 +741,15 @@ pub fn rotor_loads(
             let vi = s.inflow_mps;
             // Glauert mass-flow velocity; floored near the vortex-ring state, which uniform
             // momentum theory cannot represent.
-            let vhover = (out.thrust_n.abs() / (2.0 * env.rho * area)).sqrt();
+            let vhover = (thrust_n.abs() / (2.0 * env.rho * area)).sqrt();
             let vt = (vh2 + (vc + vi).powi(2)).sqrt().max(0.3 * vhover);
             let zr = (env.hub_agl_m / r_tip).max(0.5);
             let fade = vi * vi / (vi * vi + vh2 + 1e-9);
             let ge = 1.0 - fade / (16.0 * zr * zr);
             let m_a = 8.0 / 3.0 * env.rho * r_tip.powi(3);
-            (out.thrust_n * ge - 2.0 * env.rho * area * vt * vi) / m_a
+            (thrust_n * ge - 2.0 * env.rho * area * vt * vi) / m_a
         }
-    };
-    out
+    }
 }
 
 /// Time derivative of the rotor state given the kernel output and the net shaft torque
@@ -566,6 +846,162 @@ pub fn hover_performance(p: &RotorParams, sw: &SwashInputs, rho: f64) -> HoverPo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The kernel as it stood before the speed-up of issue 4 (midpoint elements of eq 48 only,
+    /// whatever `spanwise` says): the reference the rewritten kernel must reproduce.
+    fn reference_rotor_loads(
+        p: &RotorParams,
+        s: &RotorState,
+        sw: &SwashInputs,
+        env: &RotorEnv,
+    ) -> RotorOutput {
+        let nb = p.blades;
+        let n = p.elements;
+        let r_tip = p.radius_m;
+        let dis = p.root_cutout_m;
+        let l = (r_tip - dis) / n as f64;
+        let omega = s.omega_rps;
+        let q_prime = 0.5 * env.rho * p.chord_m * l;
+        let z = DVec3::Z;
+        // Air-relative velocity of the hub centre including the induced flow (air moving down the
+        // shaft at v_i, so the blade sees -v_i z relative to it).
+        let v_i = match p.inflow {
+            InflowModel::MomentumLag => s.inflow_mps,
+            InflowModel::Off => 0.0,
+        };
+        let a_vec = env.vel_hub_air_mps - z * v_i;
+        // Total angular velocity of the blade frame (body rotation + spin), eqs 49-50.
+        let w_tot = env.omega_hub_rps - z * omega;
+        let theta1c = -sw.lat_cyclic_rad;
+        let theta1s = -sw.lon_cyclic_rad;
+        let ib = p.blade_flap_inertia_kgm2;
+        let kb = p.flap_stiffness_nmprad;
+        let mut out = RotorOutput::default();
+        // Element radii (eq 48) and built-in pitch (collective at 0.75 R plus linear twist).
+        let mut radii = [0.0; MAX_ELEMENTS];
+        let mut twist = [0.0; MAX_ELEMENTS];
+        for i in 0..n {
+            let r = l * (i + 1) as f64 + dis - 0.5 * l;
+            radii[i] = r;
+            twist[i] = sw.collective_rad + p.twist_rad * (r / r_tip - 0.75);
+        }
+        // Per-element scratch, reused by every blade (each pass overwrites elements 0..n).
+        let mut dfn = [0.0; MAX_ELEMENTS];
+        let mut dft = [0.0; MAX_ELEMENTS];
+        let mut ok = [0.0; MAX_ELEMENTS];
+        // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing.
+        let (sp0, cp0) = s.azimuth_rad.sin_cos();
+        let (sd, cd) = blade_spacing(nb);
+        let (mut sp, mut cp) = (sp0, cp0);
+        for b in 0..nb {
+            if b > 0 {
+                (sp, cp) = (sp * cd + cp * sd, cp * cd - sp * sd);
+            }
+            let e_r = DVec3::new(-cp, sp, 0.0);
+            let e_t = DVec3::new(sp, cp, 0.0);
+            let beta = s.flap_rad[b];
+            let beta_dot = s.flap_rate_rps[b];
+            let (sb, cb) = small_sin_cos(beta);
+            let e_s = e_r * cb - z * sb;
+            let e_n = -e_r * sb - z * cb;
+            // U_T(r) = A_T + r B_T, U_P(r) = A_P + r B_P (velocity is linear along a rigid blade).
+            let c = w_tot.cross(e_s);
+            let (a_t, b_t) = (a_vec.dot(e_t), c.dot(e_t));
+            let (a_p, b_p) = (a_vec.dot(e_n), c.dot(e_n) + beta_dot);
+            let cyc = theta1c * cp + theta1s * sp;
+            // Fast pass over all elements with attached flow and |phi| < 26 deg, written without
+            // branches; elements outside that range are redone by the general kernel after.
+            let foil = &p.airfoil;
+            let (cl0, a_l, cd0, cd2, k_i, a_s) = (
+                foil.cl0,
+                foil.lift_slope_prad,
+                foil.cd0,
+                foil.cd2,
+                foil.k_induced,
+                foil.alpha_stall_rad,
+            );
+            for ((((r, tw), fo), to), gd) in radii[..n]
+                .iter()
+                .zip(&twist[..n])
+                .zip(&mut dfn[..n])
+                .zip(&mut dft[..n])
+                .zip(&mut ok[..n])
+            {
+                let ut = a_t + r * b_t;
+                let up = a_p + r * b_p;
+                let u = (ut * ut + up * up).sqrt();
+                // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the
+                // half angle is below 0.237 and five series terms give phi to 2.3e-8 rad. (The
+                // denominator floor only keeps masked-out reverse-flow elements finite.)
+                let h = up / (u + ut).max(1e-9);
+                let h2 = h * h;
+                let phi = 2.0
+                    * h
+                    * (1.0 + h2 * (-1.0 / 3.0 + h2 * (0.2 + h2 * (-1.0 / 7.0 + h2 * (1.0 / 9.0)))));
+                let alpha = tw + cyc - phi;
+                let cl = cl0 + a_l * alpha;
+                let cd = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
+                let k = q_prime * u;
+                let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
+                let m = f64::from(u8::from(good));
+                *gd = m;
+                *fo = m * (k * (cl * ut - cd * up));
+                *to = -m * (k * (cl * up + cd * ut));
+            }
+            let (mut f_n, mut f_t, mut m_flap, mut m_lag) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..n {
+                let r = radii[i];
+                let (fi, ti) = if ok[i] != 0.0 {
+                    (dfn[i], dft[i])
+                } else {
+                    element_force(
+                        foil,
+                        a_t + r * b_t,
+                        a_p + r * b_p,
+                        twist[i] + cyc,
+                        q_prime,
+                        0.0,
+                        0.0,
+                    )
+                };
+                f_n += fi;
+                f_t += ti;
+                m_flap += r * fi;
+                m_lag += r * ti;
+            }
+            // Blade force on the hub (eq 56) and its moments about the hub (eq 57): the flap part
+            // is carried by the spring, the shaft part drives the rotor speed, the rest is passed on.
+            let f_b = e_n * f_n + e_t * f_t;
+            out.force_hub_n += f_b;
+            out.moment_hub_nm += -e_t * (kb * beta) - e_r * (m_lag * sb);
+            out.aero_torque_nm += m_lag * cb;
+            // Flap equation (CSER): centrifugal stiffening, spring, gyroscopic coupling.
+            let gyro = -2.0 * omega * env.omega_hub_rps.cross(e_t).dot(e_n);
+            out.flap_acc[b] = (m_flap - kb * beta) / ib - omega * omega * sb * cb + gyro;
+        }
+        out.thrust_n = -out.force_hub_n.z;
+        out.power_w = -out.aero_torque_nm * omega;
+        out.inflow_rate = match p.inflow {
+            InflowModel::Off => 0.0,
+            InflowModel::MomentumLag => {
+                let area = p.disc_area_m2();
+                let v = env.vel_hub_air_mps;
+                let vh2 = v.x * v.x + v.y * v.y;
+                let vc = -v.z;
+                let vi = s.inflow_mps;
+                // Glauert mass-flow velocity; floored near the vortex-ring state, which uniform
+                // momentum theory cannot represent.
+                let vhover = (out.thrust_n.abs() / (2.0 * env.rho * area)).sqrt();
+                let vt = (vh2 + (vc + vi).powi(2)).sqrt().max(0.3 * vhover);
+                let zr = (env.hub_agl_m / r_tip).max(0.5);
+                let fade = vi * vi / (vi * vi + vh2 + 1e-9);
+                let ge = 1.0 - fade / (16.0 * zr * zr);
+                let m_a = 8.0 / 3.0 * env.rho * r_tip.powi(3);
+                (out.thrust_n * ge - 2.0 * env.rho * area * vt * vi) / m_a
+            }
+        };
+        out
+    }
 
     /// Revolution-averaged force and moment on a fixed hub in hover after settling.
     fn settled_loads(p: &RotorParams, sw: &SwashInputs) -> RotorOutput {
@@ -678,5 +1114,328 @@ mod tests {
             off.thrust_n,
             on.thrust_n
         );
+    }
+
+    /// A rotor of `elements` stations placed by `spanwise`, otherwise the UH-60A's.
+    fn rotor_with(spanwise: Spanwise, elements: usize) -> RotorParams {
+        RotorParams {
+            spanwise,
+            elements,
+            ..RotorParams::uh60a()
+        }
+    }
+
+    /// Flight conditions for the quadrature checks: (name, hub air velocity (hub axes), body
+    /// rates (hub axes), swashplate).
+    fn conditions() -> Vec<(&'static str, DVec3, DVec3, SwashInputs)> {
+        let sw = |c: f64, lat: f64, lon: f64| SwashInputs {
+            collective_rad: c.to_radians(),
+            lat_cyclic_rad: lat.to_radians(),
+            lon_cyclic_rad: lon.to_radians(),
+        };
+        // The 10-t helicopter trimmed in level flight (hub velocity and swashplate).
+        let trimmed = |v: f64, climb: f64| {
+            let p = crate::model::Params::helicopter();
+            let t = crate::trim::TrimTarget {
+                pos_enu_m: DVec3::new(0.0, 0.0, 300.0),
+                heading_rad: 0.0,
+                airspeed_mps: v,
+                climb_mps: climb,
+                side_mps: 0.0,
+                water_kg: 3400.0,
+            };
+            let s = crate::trim::trim_helicopter(&p, &t, &crate::wind::Wind::Calm).expect("trim");
+            let crate::model::Controls::Helicopter(c) = s.controls else {
+                unreachable!()
+            };
+            let rot = RotorParams::uh60a().hub_rotation().inverse();
+            (rot * s.dy.body.vel_body_mps, c.swash())
+        };
+        let mut out = Vec::new();
+        for (name, v, climb) in [
+            ("trim hover", 0.0, 0.0),
+            ("trim 30 m/s", 30.0, 0.0),
+            ("trim 50 m/s", 50.0, 0.0),
+            ("trim 60 m/s", 60.0, 0.0),
+            ("trim 40 m/s, climb 5 m/s", 40.0, 5.0),
+        ] {
+            let (vel, sw) = trimmed(v, climb);
+            out.push((name, vel, DVec3::ZERO, sw));
+        }
+        out.extend([
+            ("hover", DVec3::ZERO, DVec3::ZERO, sw(9.0, 0.0, 0.0)),
+            (
+                "hover, high collective",
+                DVec3::ZERO,
+                DVec3::ZERO,
+                sw(13.0, 0.0, 0.0),
+            ),
+            ("hover, cyclic", DVec3::ZERO, DVec3::ZERO, sw(9.0, 2.0, 3.0)),
+            (
+                "climb 5 m/s",
+                DVec3::new(0.0, 0.0, -5.0),
+                DVec3::ZERO,
+                sw(11.0, 0.0, 0.0),
+            ),
+            (
+                "roll and pitch rates",
+                DVec3::ZERO,
+                DVec3::new(0.3, -0.2, 0.1),
+                sw(9.0, 1.0, -1.0),
+            ),
+            (
+                "30 m/s",
+                DVec3::new(30.0, 0.0, 1.5),
+                DVec3::ZERO,
+                sw(9.0, -1.0, 2.0),
+            ),
+            (
+                "60 m/s, sideslip",
+                DVec3::new(60.0, 8.0, 3.0),
+                DVec3::ZERO,
+                sw(10.0, -2.0, 4.0),
+            ),
+            (
+                "80 m/s, high thrust",
+                DVec3::new(80.0, 0.0, 4.0),
+                DVec3::ZERO,
+                sw(14.0, -2.0, 7.0),
+            ),
+        ]);
+        out
+    }
+
+    /// Periodic state of an isolated rotor on a fixed hub after settling, and its
+    /// revolution-averaged loads (36 samples).
+    fn settle(
+        p: &RotorParams,
+        vel: DVec3,
+        rates: DVec3,
+        sw: &SwashInputs,
+    ) -> (Vec<RotorState>, RotorOutput) {
+        let env = RotorEnv {
+            vel_hub_air_mps: vel,
+            omega_hub_rps: rates,
+            rho: 1.225,
+            hub_agl_m: 1e4,
+        };
+        let mut s = RotorState::spinning(p.omega_nom_rps, 0.05, 8.0);
+        let steps_rev = 36;
+        let dt = TAU / p.omega_nom_rps / steps_rev as f64;
+        let f = |x: &RotorState| {
+            let o = rotor_loads(p, x, sw, &env);
+            let mut d = rotor_derivative(p, x, &o, 0.0);
+            d.omega_rps = 0.0;
+            d
+        };
+        let mut acc = RotorOutput::default();
+        let mut states = Vec::new();
+        for k in 0..30 * steps_rev {
+            s = crate::body::rk4(&s, dt, f);
+            if k >= 29 * steps_rev {
+                let o = rotor_loads(p, &s, sw, &env);
+                let w = 1.0 / steps_rev as f64;
+                acc.force_hub_n += o.force_hub_n * w;
+                acc.moment_hub_nm += o.moment_hub_nm * w;
+                acc.thrust_n += o.thrust_n * w;
+                acc.aero_torque_nm += o.aero_torque_nm * w;
+                states.push(s);
+            }
+        }
+        (states, acc)
+    }
+
+    /// Relative differences of (thrust, torque, in-plane force, hub moment, flap acceleration)
+    /// of `p` against `reference`, largest over `conditions`: of the revolution averages with
+    /// each rotor settling on its own, and instantaneous at the reference's settled states.
+    /// In-plane force is scaled by the thrust, hub moments by thrust x R / 10 or their own
+    /// size, flap accelerations by Omega^2 x 0.1 rad or their own size.
+    fn quadrature_errors(
+        p: &RotorParams,
+        reference: &RotorParams,
+        conditions: &[(&str, DVec3, DVec3, SwashInputs)],
+    ) -> ([f64; 5], [f64; 5]) {
+        let cmp = |a: &RotorOutput, b: &RotorOutput, tr: f64| {
+            let w2 = reference.omega_nom_rps.powi(2);
+            [
+                (a.thrust_n - b.thrust_n).abs() / b.thrust_n.abs(),
+                (a.aero_torque_nm - b.aero_torque_nm).abs() / b.aero_torque_nm.abs(),
+                (a.force_hub_n - b.force_hub_n).truncate().length()
+                    / b.force_hub_n.z.abs().max(b.force_hub_n.truncate().length()),
+                (a.moment_hub_nm - b.moment_hub_nm).length()
+                    / (0.1 * tr).max(b.moment_hub_nm.length()),
+                (0..reference.blades)
+                    .map(|k| {
+                        (a.flap_acc[k] - b.flap_acc[k]).abs() / (0.1 * w2).max(b.flap_acc[k].abs())
+                    })
+                    .fold(0.0, f64::max),
+            ]
+        };
+        let max = |w: &mut [f64; 5], e: [f64; 5]| {
+            for (w, x) in w.iter_mut().zip(e) {
+                *w = w.max(x);
+            }
+        };
+        let (mut w_avg, mut w_inst) = ([0.0f64; 5], [0.0f64; 5]);
+        for &(name, vel, rates, sw) in conditions {
+            let (states, avg_ref) = settle(reference, vel, rates, &sw);
+            let (_, avg) = settle(p, vel, rates, &sw);
+            let env = RotorEnv {
+                vel_hub_air_mps: vel,
+                omega_hub_rps: rates,
+                rho: 1.225,
+                hub_agl_m: 1e4,
+            };
+            let tr = avg_ref.thrust_n.abs() * reference.radius_m;
+            // (The averages carry no flap accelerations: the last entry is 0.)
+            let e_avg = cmp(&avg, &avg_ref, tr);
+            let mut e_inst = [0.0f64; 5];
+            for s in &states {
+                let e = cmp(
+                    &rotor_loads(p, s, &sw, &env),
+                    &rotor_loads(reference, s, &sw, &env),
+                    tr,
+                );
+                max(&mut e_inst, e);
+            }
+            eprintln!(
+                "{:>2} {:?} {name:24} average {:?} instantaneous {:?}",
+                p.elements,
+                p.spanwise,
+                e_avg.map(|x| (x * 1e4).round() / 1e4),
+                e_inst.map(|x| (x * 1e4).round() / 1e4)
+            );
+            max(&mut w_avg, e_avg);
+            max(&mut w_inst, e_inst);
+        }
+        (w_avg, w_inst)
+    }
+
+    #[test]
+    fn four_gauss_points_match_the_32_element_midpoint_sum() {
+        // Trimmed flight from hover to 60 m/s, climb, cyclic and body rates: within 0.5 %
+        // (revolution averages and every instant of the settled revolution).
+        let reference = rotor_with(Spanwise::Midpoint, 32);
+        let gauss = RotorParams::uh60a();
+        assert_eq!(
+            (gauss.spanwise, gauss.elements),
+            (Spanwise::GaussLegendre, 4)
+        );
+        let all = conditions();
+        let (smooth, stall) = all.split_at(all.len() - 2);
+        let (avg, inst) = quadrature_errors(&gauss, &reference, smooth);
+        assert!(
+            avg.iter().chain(&inst).all(|&e| e < 0.005),
+            "{avg:?} {inst:?}"
+        );
+        // The old production rule (8 midpoint elements) is worse there: its thrust is 0.3-0.4 %
+        // off in trimmed flight.
+        let (_, old) = quadrature_errors(&rotor_with(Spanwise::Midpoint, 8), &reference, smooth);
+        assert!(old[0] > 2.0 * inst[0], "{old:?} vs {inst:?}");
+        // Off-trim corners with retreating-blade stall and reverse flow (kinks in the span
+        // loading, where no rule of few points converges fast): revolution averages of thrust,
+        // in-plane force and moments within 0.5 %, torque within 1.5 % (8 midpoints: 0.8 %).
+        let (avg, _) = quadrature_errors(&gauss, &reference, stall);
+        assert!(
+            avg[0] < 0.005 && avg[1] < 0.015 && avg[2] < 0.005 && avg[3] < 0.005,
+            "{avg:?}"
+        );
+    }
+
+    #[test]
+    fn gauss_legendre_rules_are_exact_to_degree_2n_minus_1() {
+        let (x, w) = gauss_legendre(4);
+        assert!((x[2] - 0.339_981_043_584_856_3).abs() < 1e-15);
+        assert!((x[3] - 0.861_136_311_594_052_6).abs() < 1e-15);
+        assert!((w[3] - 0.347_854_845_137_453_9).abs() < 1e-15);
+        for n in 1..=MAX_ELEMENTS {
+            let (x, w) = gauss_legendre(n);
+            assert!(x[..n].windows(2).all(|p| p[0] < p[1]), "n = {n}");
+            for k in 0..2 * n {
+                let got: f64 = (0..n).map(|i| w[i] * x[i].powi(k as i32)).sum();
+                let exact = if k % 2 == 1 {
+                    0.0
+                } else {
+                    2.0 / (k as f64 + 1.0)
+                };
+                assert!(
+                    (got - exact).abs() < 1e-13,
+                    "n = {n}, x^{k}: {got} vs {exact}"
+                );
+            }
+        }
+        // Stations cover [dis, R] with weights summing to the span.
+        for sp in [Spanwise::Midpoint, Spanwise::GaussLegendre] {
+            let p = rotor_with(sp, 5);
+            let st = p.stations();
+            let span = p.radius_m - p.root_cutout_m;
+            assert!((st.weight_m[..5].iter().sum::<f64>() - span).abs() < 1e-12);
+            assert!(st.radius_m[..5]
+                .iter()
+                .all(|&r| r > p.root_cutout_m && r < p.radius_m));
+        }
+    }
+
+    #[test]
+    fn fast_sin_cos_matches_libm() {
+        let mut worst: f64 = 0.0;
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 1.37e-3 + 1e-7 * (i % 7) as f64;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst < 1e-15, "{worst}");
+        for x in [
+            0.0,
+            std::f64::consts::FRAC_PI_4,
+            TAU,
+            1e4,
+            -3e4,
+            2e5,
+            f64::NAN,
+        ] {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!(
+                (s - s0).abs() < 1e-14 && (c - c0).abs() < 1e-14 || (x.is_nan() && s.is_nan()),
+                "{x}"
+            );
+        }
+    }
+
+    #[test]
+    fn rewritten_kernel_reproduces_the_old_one_with_midpoint_elements() {
+        for n in [3, 8, 32] {
+            let p = rotor_with(Spanwise::Midpoint, n);
+            for (name, vel, rates, sw) in conditions() {
+                let env = RotorEnv {
+                    vel_hub_air_mps: vel,
+                    omega_hub_rps: rates,
+                    rho: 1.1,
+                    hub_agl_m: 12.0,
+                };
+                for k in 0..40 {
+                    let mut s = RotorState::spinning(26.0 + 0.05 * k as f64, 0.04, 9.0);
+                    s.azimuth_rad = 0.37 * k as f64 - 2.0;
+                    for b in 0..MAX_BLADES {
+                        s.flap_rad[b] = 0.06 * ((k + 3 * b) as f64 * 0.9).sin();
+                        s.flap_rate_rps[b] = 0.8 * ((k + 5 * b) as f64 * 0.7).cos();
+                    }
+                    let a = rotor_loads(&p, &s, &sw, &env);
+                    let b = reference_rotor_loads(&p, &s, &sw, &env);
+                    let scale = b.thrust_n.abs().max(1e3);
+                    let close = |x: f64, y: f64, sc: f64| (x - y).abs() <= 1e-9 * sc;
+                    assert!(
+                        (a.force_hub_n - b.force_hub_n).length() <= 1e-9 * scale
+                            && (a.moment_hub_nm - b.moment_hub_nm).length() <= 1e-9 * scale * 10.0
+                            && close(a.aero_torque_nm, b.aero_torque_nm, scale * 10.0)
+                            && close(a.inflow_rate, b.inflow_rate, 1.0)
+                            && (0..p.blades).all(|i| close(a.flap_acc[i], b.flap_acc[i], 1e3)),
+                        "{name}, n = {n}, k = {k}: {a:?} vs {b:?}"
+                    );
+                }
+            }
+        }
     }
 }

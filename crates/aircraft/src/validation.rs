@@ -336,7 +336,7 @@ fn uh60_hover() -> CaseOutcome {
             Check::abs("collective at 0.75 R (deg)", 10.5, col.to_degrees(), 2.5),
             Check::report("rotor shaft power (kW)", 837.0 / 0.725, hp.power_w / 1000.0),
         ],
-        note: "Isolated UH-60A-class rotor (8 elements per blade, midpoint rule of eq 48, flapping CSER, lagged \
+        note: "Isolated UH-60A-class rotor (4 Gauss-Legendre stations per blade for the span integral of eqs 48-59, flapping CSER, lagged \
                uniform momentum inflow) on a fixed hub at 27 rad/s, collective found so that thrust = 7257 kg g. \
                With uniform inflow and no tip loss the figure of merit sits high in the 0.65-0.80 band."
             .into(),
