@@ -109,7 +109,7 @@ pub fn diffuse(
     for t in tmp.iter_mut() {
         t.resize(d.len(), 0.0);
     }
-    let (a, b) = tmp.split_at_mut(nf);
+    let (a, b) = tmp[..2 * nf].split_at_mut(nf);
     let rhs: Vec<&[f32]> = fields.iter().map(|f| f.as_slice()).collect();
     // First half-sweep reads the fields themselves.
     half_sweep(
@@ -444,5 +444,286 @@ mod conservative_tests {
         assert!((total(&f) - t0).abs() < 1e-3, "{} {}", total(&f), t0);
         assert_eq!(f[d.idx(4, 4, 1)], 0.0, "solid cells are untouched");
         assert!(f[d.idx(5, 4, 1)] < 400.0 && f[d.idx(6, 4, 1)] > 1.0);
+    }
+}
+
+/// Face diffusion numbers of [`diffuse_conservative_fields`]: `face[0][c]`, `face[1][c]`,
+/// `face[2][c]` on the west, south and bottom face of padded cell `c`, alpha_f = scale
+/// (nu_c + nu_nb) / 2 on open faces and 0 on closed ones (the domain's edges, terrain, and the
+/// y-faces in the 2-D case); `face[3][c]` = 1 / (1 + sum of the cell's six alpha_f). Computed
+/// once per step and shared by every field and every iteration.
+pub fn face_coefficients(
+    d: Dims3,
+    scale: f32,
+    nu: &[f32],
+    fluid: Option<&[u8]>,
+    use_y: bool,
+    face: &mut [Vec<f32>; 4],
+) {
+    let (sy, sz) = (d.sy(), d.sz());
+    let half = 0.5 * scale;
+    for f in face.iter_mut() {
+        f.resize(d.len(), 0.0);
+    }
+    let fl = |c: usize| fluid.is_none_or(|f| f[c] == 1);
+    {
+        let [fw, fs, fb, _] = face;
+        let layers = layers_mut(vec![&mut fw[..], &mut fs[..], &mut fb[..]], sz);
+        layers.into_par_iter().enumerate().for_each(|(pk, mut l)| {
+            for o in l.iter_mut() {
+                o.fill(0.0);
+            }
+            if pk < 1 || pk > d.nz {
+                return;
+            }
+            let base = pk * sz;
+            for pj in 1..=d.ny {
+                for pi in 1..=d.nx {
+                    let c = base + pj * sy + pi;
+                    if !fl(c) {
+                        continue;
+                    }
+                    let i = c - base;
+                    if pi > 1 && fl(c - 1) {
+                        l[0][i] = half * (nu[c] + nu[c - 1]);
+                    }
+                    if use_y && pj > 1 && fl(c - sy) {
+                        l[1][i] = half * (nu[c] + nu[c - sy]);
+                    }
+                    if pk > 1 && fl(c - sz) {
+                        l[2][i] = half * (nu[c] + nu[c - sz]);
+                    }
+                }
+            }
+        });
+    }
+    let [fw, fs, fb, rd] = face;
+    let (fw, fs, fb) = (&*fw, &*fs, &*fb);
+    rd.par_chunks_mut(sz).enumerate().for_each(|(pk, o)| {
+        o.fill(1.0);
+        if pk < 1 || pk > d.nz {
+            return;
+        }
+        let base = pk * sz;
+        for pj in 1..=d.ny {
+            let r = base + pj * sy;
+            for pi in 1..=d.nx {
+                let c = r + pi;
+                let n = fw[c] + fw[c + 1] + fs[c] + fs[c + sy] + fb[c] + fb[c + sz];
+                o[c - base] = 1.0 / (1.0 + n);
+            }
+        }
+    });
+}
+
+/// The field's layers split by parity for an in-place red-black half-sweep: the layers of
+/// parity `parity` mutable, `(pk, [field])`, and every other layer readable, `[pk][field]`.
+type ParitySplit<'a> = (Vec<(usize, Vec<&'a mut [f32]>)>, Vec<Vec<&'a [f32]>>);
+
+fn split_parity<'a>(fields: &'a mut [Vec<f32>], sz: usize, parity: usize) -> ParitySplit<'a> {
+    let nl = fields.first().map_or(0, |f| f.len() / sz);
+    let mut mine: Vec<(usize, Vec<&'a mut [f32]>)> = (0..nl)
+        .filter(|pk| pk % 2 == parity)
+        .map(|pk| (pk, Vec::with_capacity(fields.len())))
+        .collect();
+    let mut other: Vec<Vec<&'a [f32]>> = (0..nl).map(|_| Vec::new()).collect();
+    for f in fields.iter_mut() {
+        for (pk, ch) in f.chunks_mut(sz).enumerate() {
+            if pk % 2 == parity {
+                mine[pk / 2].1.push(ch);
+            } else {
+                other[pk].push(ch);
+            }
+        }
+    }
+    (mine, other)
+}
+
+/// [`diffuse_conservative`] for several fields at once with the face coefficients of
+/// [`face_coefficients`] (`face`): the red-black iterations run in place on one copy of each
+/// field (a half-sweep updates the layers of one parity in parallel while the others are only
+/// read; a cell of the sweep's colour reads only cells of the other colour, so the result is
+/// that of a sequential sweep whatever the thread count), and the flux-form result is written
+/// into the fields. `bg[f]` is field f's ambient profile; `active` as in
+/// [`diffuse_conservative`]. `tmp` holds one scratch array per field.
+#[allow(clippy::too_many_arguments)] // reason: see `half_sweep`.
+pub fn diffuse_conservative_fields(
+    d: Dims3,
+    face: &[Vec<f32>; 4],
+    active: Option<&[bool]>,
+    iters: usize,
+    bg: &[&[f32]],
+    fields: &mut [&mut Vec<f32>],
+    tmp: &mut Vec<Vec<f32>>,
+) {
+    if iters == 0 || fields.is_empty() {
+        return;
+    }
+    let nf = fields.len();
+    while tmp.len() < nf {
+        tmp.push(d.zeros());
+    }
+    let xs = &mut tmp[..nf];
+    for (t, f) in xs.iter_mut().zip(fields.iter()) {
+        t.resize(d.len(), 0.0);
+        t.par_chunks_mut(1 << 16)
+            .zip(f.par_chunks(1 << 16))
+            .for_each(|(a, b)| a.copy_from_slice(b));
+    }
+    let (sy, sz) = (d.sy(), d.sz());
+    let [fw, fs, fb, rd] = face;
+    let on = |pk: usize| pk >= 1 && pk <= d.nz && active.is_none_or(|a| a[pk]);
+    let x0: Vec<&[f32]> = fields.iter().map(|f| f.as_slice()).collect();
+    let nx = d.nx;
+    for _ in 0..iters {
+        for colour in 0..2 {
+            for parity in 0..2 {
+                let (mine, other) = split_parity(xs, sz, parity);
+                mine.into_par_iter().for_each(|(pk, mut l)| {
+                    if !on(pk) {
+                        return;
+                    }
+                    let base = pk * sz;
+                    let mut t = vec![0.0f32; nx];
+                    for pj in 1..=d.ny {
+                        // The first cell of the row with this colour, as an offset from pi = 1.
+                        let first = (1 + pj + pk + colour) % 2;
+                        let r = pj * sy + 1;
+                        let c0 = base + r;
+                        let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+                        let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+                        let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+                        let rdr = &rd[c0..c0 + nx];
+                        for (f, x) in l.iter_mut().enumerate() {
+                            let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+                            {
+                                // The whole row from the old values (a cell of this colour
+                                // reads only the other colour), then this colour written back.
+                                let xr: &[f32] = x;
+                                let (xw, xe) = (&xr[r - 1..r - 1 + nx], &xr[r + 1..r + 1 + nx]);
+                                let (xs_, xn) =
+                                    (&xr[r - sy..r - sy + nx], &xr[r + sy..r + sy + nx]);
+                                let (xb, xa) =
+                                    (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
+                                let x0r = &x0[f][c0..c0 + nx];
+                                for q in 0..nx {
+                                    let s = aw[q] * (xw[q] - gc)
+                                        + ae[q] * (xe[q] - gc)
+                                        + a_s[q] * (xs_[q] - gc)
+                                        + an[q] * (xn[q] - gc)
+                                        + ad[q] * (xb[q] - gd)
+                                        + au[q] * (xa[q] - gu);
+                                    t[q] = gc + (x0r[q] - gc + s) * rdr[q];
+                                }
+                            }
+                            let xr = &mut x[r..r + nx];
+                            for q in (first..nx).step_by(2) {
+                                xr[q] = t[q];
+                            }
+                        }
+                    }
+                });
+            }
+        }
+    }
+    drop(x0);
+    // Flux form: x = x0 + sum_open(alpha_f ((x*_nb - bg_nb) - (x*_c - bg_c))), in place.
+    let xs: Vec<&[f32]> = xs.iter().map(|v| v.as_slice()).collect();
+    let layers = layers_mut(fields.iter_mut().map(|f| f.as_mut_slice()).collect(), sz);
+    layers.into_par_iter().enumerate().for_each(|(pk, mut l)| {
+        if !on(pk) {
+            return;
+        }
+        let base = pk * sz;
+        for pj in 1..=d.ny {
+            let r = pj * sy + 1;
+            let c0 = base + r;
+            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+            for (f, o) in l.iter_mut().enumerate() {
+                let x = xs[f];
+                let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+                let xc = &x[c0..c0 + nx];
+                let (xw, xe) = (&x[c0 - 1..c0 - 1 + nx], &x[c0 + 1..c0 + 1 + nx]);
+                let (xs_, xn) = (&x[c0 - sy..c0 - sy + nx], &x[c0 + sy..c0 + sy + nx]);
+                let (xb, xa) = (&x[c0 - sz..c0 - sz + nx], &x[c0 + sz..c0 + sz + nx]);
+                let orow = &mut o[r..r + nx];
+                for q in 0..nx {
+                    let dc = xc[q] - gc;
+                    let s = aw[q] * (xw[q] - gc - dc)
+                        + ae[q] * (xe[q] - gc - dc)
+                        + a_s[q] * (xs_[q] - gc - dc)
+                        + an[q] * (xn[q] - gc - dc)
+                        + ad[q] * (xb[q] - gd - dc)
+                        + au[q] * (xa[q] - gu - dc);
+                    orow[q] += s;
+                }
+            }
+        }
+    });
+}
+
+#[cfg(test)]
+mod fused_tests {
+    use super::*;
+
+    #[test]
+    fn fused_diffusion_matches_the_single_field_version_and_conserves() {
+        let d = Dims3::new(10, 9, 8);
+        let mut fluid = vec![1u8; d.len()];
+        for f in &mut fluid[..d.sz()] {
+            *f = 0;
+        }
+        for k in 0..3 {
+            fluid[d.idx(4, 4, k)] = 0;
+        }
+        let nuv: Vec<f32> = (0..d.len()).map(|i| 1.0 + (i % 7) as f32).collect();
+        let bg: Vec<f32> = (0..d.nz + 2).map(|k| 300.0 + k as f32).collect();
+        let mut a = d.zeros();
+        for (pk, ch) in a.chunks_mut(d.sz()).enumerate() {
+            ch.fill(bg[pk]);
+        }
+        a[d.idx(5, 4, 1)] += 500.0;
+        a[d.idx(2, 7, 5)] -= 40.0;
+        let mut b = a.clone();
+        b[d.idx(7, 1, 3)] += 9.0;
+        let (mut a1, mut b1) = (a.clone(), b.clone());
+        let it = 4;
+        let mut tmp = Vec::new();
+        for f in [&mut a1, &mut b1] {
+            diffuse_conservative(d, 0.3, &nuv, None, true, it, Some(&fluid), &bg, f, &mut tmp);
+        }
+        let mut face: [Vec<f32>; 4] = Default::default();
+        face_coefficients(d, 0.3, &nuv, Some(&fluid), true, &mut face);
+        let (mut a2, mut b2) = (a.clone(), b.clone());
+        diffuse_conservative_fields(
+            d,
+            &face,
+            None,
+            it,
+            &[&bg, &bg],
+            &mut [&mut a2, &mut b2],
+            &mut tmp,
+        );
+        let total = |f: &[f32]| -> f64 {
+            (0..d.nz)
+                .flat_map(|k| (0..d.ny).flat_map(move |j| (0..d.nx).map(move |i| (i, j, k))))
+                .filter(|&(i, j, k)| fluid[d.idx(i, j, k)] == 1)
+                .map(|(i, j, k)| f[d.idx(i, j, k)] as f64)
+                .sum()
+        };
+        for (x0, x1, x2) in [(&a, &a1, &a2), (&b, &b1, &b2)] {
+            assert!(
+                (total(x2) - total(x0)).abs() < 2e-2,
+                "{} {}",
+                total(x2),
+                total(x0)
+            );
+            for c in 0..d.len() {
+                assert!((x1[c] - x2[c]).abs() < 1e-3, "{c}: {} {}", x1[c], x2[c]);
+            }
+        }
+        assert!(a2[d.idx(6, 4, 1)] > bg[2] + 1.0, "it spread");
     }
 }

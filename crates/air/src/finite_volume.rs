@@ -68,12 +68,222 @@ pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
     ((c / COURANT_MAX).ceil() as usize).clamp(1, 10_000)
 }
 
+/// The limited flux of [`face_flux`] with the stencil given by value and no edge flags: at an
+/// edge pass the upwind cell itself as the missing far value (`m2 = m1` or `p1 = p0`), which
+/// zeroes the limiter exactly as the flags do. Branch-free, so lines of faces vectorise.
+#[inline(always)]
+fn flux_v(u: f32, s: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
+    let c = (u * s).abs();
+    let pos = u >= 0.0;
+    let up = if pos { m1 } else { p0 };
+    let far = if pos { m2 } else { p1 };
+    let dn = if pos { p0 } else { m1 };
+    let (a, b) = (up - far, dn - up);
+    let p = a * b;
+    let q = 2.0 * p / (a + b);
+    let lim = if p > 0.0 { q } else { 0.0 };
+    u * (up + 0.5 * (1.0 - c) * lim)
+}
+
+/// Fluxes of a line of faces: `out[n] = flux_v(u[n] k, ...)`; every slice as long as `out`.
+#[inline(always)]
+fn flux_line(out: &mut [f32], u: &[f32], k: f32, s: f32, st: [&[f32]; 4]) {
+    let n = out.len();
+    let (u, m2, m1, p0, p1) = (&u[..n], &st[0][..n], &st[1][..n], &st[2][..n], &st[3][..n]);
+    for q in 0..n {
+        out[q] = flux_v(u[q] * k, s, m2[q], m1[q], p0[q], p1[q]);
+    }
+}
+
+/// One substep of `s` = dt_sub / a for several cell-centred fields, each moved at `factor[f]`
+/// times the velocity: `dst = src - s * (net outward flux)`. Values outside the interior are
+/// copied. Returns, per field, the net amount that entered through the domain's boundary
+/// faces, and whether every value written is finite.
+///
+/// Each z-layer is one rayon task; within it the fluxes of a row's x-, y- and z-faces are
+/// computed as lines into small buffers (each x- and y-face once, z-faces once per side) and
+/// the row is then updated, so the inner loops are straight and vectorise. The update is the
+/// same expression, face for face, as the per-cell form, so results do not depend on the
+/// thread count.
+pub fn substep(
+    d: Dims3,
+    vel: Vel,
+    s: f32,
+    factor: &[f32],
+    src: &[&[f32]],
+    dst: Vec<&mut [f32]>,
+) -> (Vec<f64>, bool) {
+    let (sy, sz) = (d.sy(), d.sz());
+    let (nx, ny, nz) = (d.nx, d.ny, d.nz);
+    let nf = src.len();
+    let layers = layers_mut(dst, sz);
+    let parts: Vec<(Vec<f64>, bool)> = layers
+        .into_par_iter()
+        .enumerate()
+        .map(|(pk, mut out)| {
+            let base = pk * sz;
+            let mut inflow = vec![0.0f64; nf];
+            if pk < 1 || pk > nz {
+                for (f, o) in out.iter_mut().enumerate() {
+                    o.copy_from_slice(&src[f][base..base + sz]);
+                }
+                return (inflow, true);
+            }
+            let mut ok = true;
+            let mut fx = vec![0.0f32; nx + 1];
+            let mut fs = vec![0.0f32; nx];
+            let mut fnn = vec![0.0f32; nx];
+            let mut fb = vec![0.0f32; nx];
+            let mut ft = vec![0.0f32; nx];
+            for (f, o) in out.iter_mut().enumerate() {
+                let (x, k) = (src[f], factor[f]);
+                // Ghost rows and columns of the layer are copied.
+                o[..sy].copy_from_slice(&x[base..base + sy]);
+                o[(ny + 1) * sy..].copy_from_slice(&x[base + (ny + 1) * sy..base + sz]);
+                let mut bnd = 0.0f64;
+                // Layers of the z-stencils (an edge takes the upwind cell, see `flux_v`).
+                let lay = |q: isize| -> usize { (q.clamp(0, (nz + 1) as isize)) as usize * sz };
+                let pki = pk as isize;
+                let zb = [
+                    lay(if pk >= 2 { pki - 2 } else { pki - 1 }),
+                    lay(pki - 1),
+                    lay(pki),
+                    lay(pki + 1),
+                ];
+                let zt = [
+                    lay(pki - 1),
+                    lay(pki),
+                    lay(pki + 1),
+                    lay(if pk < nz { pki + 2 } else { pki + 1 }),
+                ];
+                for pj in 1..=ny {
+                    let row = base + pj * sy;
+                    let r0 = pj * sy;
+                    // x-faces p = 1..=nx+1 at fx[p - 1].
+                    {
+                        let c = row + 1;
+                        fx[0] = flux_v(vel.u[c] * k, s, x[c - 1], x[c - 1], x[c], x[c + 1]);
+                        let c = row + nx + 1;
+                        fx[nx] = flux_v(vel.u[c] * k, s, x[c - 2], x[c - 1], x[c], x[c]);
+                        if nx >= 2 {
+                            let a = row + 2;
+                            flux_line(
+                                &mut fx[1..nx],
+                                &vel.u[a..],
+                                k,
+                                s,
+                                [&x[a - 2..], &x[a - 1..], &x[a..], &x[a + 1..]],
+                            );
+                        }
+                    }
+                    // y-faces: south (the previous row's north, or the edge), north.
+                    if vel.has_v {
+                        if pj == 1 {
+                            let a = row + 1;
+                            flux_line(
+                                &mut fs,
+                                &vel.v[a..],
+                                k,
+                                s,
+                                [&x[a - sy..], &x[a - sy..], &x[a..], &x[a + sy..]],
+                            );
+                        } else {
+                            std::mem::swap(&mut fs, &mut fnn);
+                        }
+                        let a = row + sy + 1;
+                        let far = if pj < ny { a + sy } else { a };
+                        flux_line(
+                            &mut fnn,
+                            &vel.v[a..],
+                            k,
+                            s,
+                            [&x[a - 2 * sy..], &x[a - sy..], &x[a..], &x[far..]],
+                        );
+                    }
+                    // z-faces: bottom (q = pk) and top (q = pk + 1).
+                    let j1 = pj * sy + 1;
+                    flux_line(
+                        &mut fb,
+                        &vel.w[row + 1..],
+                        k,
+                        s,
+                        [
+                            &x[zb[0] + j1..],
+                            &x[zb[1] + j1..],
+                            &x[zb[2] + j1..],
+                            &x[zb[3] + j1..],
+                        ],
+                    );
+                    flux_line(
+                        &mut ft,
+                        &vel.w[row + sz + 1..],
+                        k,
+                        s,
+                        [
+                            &x[zt[0] + j1..],
+                            &x[zt[1] + j1..],
+                            &x[zt[2] + j1..],
+                            &x[zt[3] + j1..],
+                        ],
+                    );
+                    // Update the row.
+                    let xr = &x[row + 1..row + 1 + nx];
+                    let orow = &mut o[r0 + 1..r0 + 1 + nx];
+                    let (fw, fe) = (&fx[..nx], &fx[1..nx + 1]);
+                    if vel.has_v {
+                        for q in 0..nx {
+                            let v = xr[q] - s * (fe[q] - fw[q] + fnn[q] - fs[q] + ft[q] - fb[q]);
+                            orow[q] = v;
+                        }
+                    } else {
+                        for q in 0..nx {
+                            let v = xr[q] - s * (fe[q] - fw[q] + 0.0 - 0.0 + ft[q] - fb[q]);
+                            orow[q] = v;
+                        }
+                    }
+                    ok &= orow.iter().all(|v| v.is_finite());
+                    o[r0] = x[row];
+                    o[r0 + nx + 1] = x[row + nx + 1];
+                    // Boundary fluxes (west in, east out; south and north; ground and top).
+                    bnd += fx[0] as f64 - fx[nx] as f64;
+                    if vel.has_v {
+                        if pj == 1 {
+                            bnd += fs.iter().map(|&v| v as f64).sum::<f64>();
+                        }
+                        if pj == ny {
+                            bnd -= fnn.iter().map(|&v| v as f64).sum::<f64>();
+                        }
+                    }
+                    if pk == 1 {
+                        bnd += fb.iter().map(|&v| v as f64).sum::<f64>();
+                    }
+                    if pk == nz {
+                        bnd -= ft.iter().map(|&v| v as f64).sum::<f64>();
+                    }
+                }
+                inflow[f] = bnd * s as f64;
+            }
+            (inflow, ok)
+        })
+        .collect();
+    let mut inflow = vec![0.0f64; nf];
+    let mut ok = true;
+    for (p, o) in parts {
+        for (a, b) in inflow.iter_mut().zip(p) {
+            *a += b;
+        }
+        ok &= o;
+    }
+    (inflow, ok)
+}
+
+#[cfg(test)]
 #[allow(clippy::needless_range_loop)] // reason: pi indexes the padded fields as well as `north`.
 /// One substep of `s` = dt_sub / a for several cell-centred fields, each moved at `factor[f]`
 /// times the velocity: `dst = src - s * (net outward flux)`. Values outside the interior are
 /// copied. Returns, per field, the net amount that entered through the domain's boundary
 /// faces, and whether every value written is finite.
-pub fn substep(
+pub(crate) fn substep_reference(
     d: Dims3,
     vel: Vel,
     s: f32,
@@ -296,5 +506,42 @@ mod tests {
         assert!((gained - inflow[0]).abs() < 1e-4);
         assert_eq!(substeps(0.1, [6.0, 0.0, 2.0]), 1);
         assert_eq!(substeps(1.0, [6.0, 0.0, 2.0]), 10);
+    }
+
+    fn noise(d: Dims3, seed: u32, lo: f32, hi: f32) -> Vec<f32> {
+        let mut s = seed;
+        (0..d.len())
+            .map(|_| {
+                s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                lo + (hi - lo) * ((s >> 8) as f32 / (1u32 << 24) as f32)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn line_form_equals_the_per_cell_form_bit_for_bit() {
+        for (d, has_v) in [(Dims3::new(9, 7, 6), true), (Dims3::new(8, 1, 5), false)] {
+            let (u, v, w) = (
+                noise(d, 1, -3.0, 3.0),
+                noise(d, 2, -3.0, 3.0),
+                noise(d, 3, -3.0, 3.0),
+            );
+            let vel = Vel {
+                u: &u,
+                v: &v,
+                w: &w,
+                has_v,
+            };
+            let (f, g) = (noise(d, 4, 0.0, 10.0), noise(d, 5, 200.0, 400.0));
+            let (mut a, mut b, mut c, mut e) = (d.zeros(), d.zeros(), d.zeros(), d.zeros());
+            let (ia, oka) = substep(d, vel, 0.1, &[1.0, 0.8], &[&f, &g], vec![&mut a, &mut b]);
+            let (ib, okb) =
+                substep_reference(d, vel, 0.1, &[1.0, 0.8], &[&f, &g], vec![&mut c, &mut e]);
+            assert!(oka && okb);
+            assert!(a == c && b == e, "fields differ");
+            for (x, y) in ia.iter().zip(&ib) {
+                assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "{x} {y}");
+            }
+        }
     }
 }

@@ -35,6 +35,11 @@ struct Level {
     r: Vec<f32>,
     /// Coarsening ratio to the next level.
     ratio: [usize; 3],
+    /// Per row (`pk * (ny + 2) + pj`): true when every coupling of the row's cells pi in
+    /// 2..nx-1 is 1 (the open interior of the fine level), so the kernels may skip reading the
+    /// couplings there. Multiplying by a coupling of exactly 1 changes nothing, so the fast
+    /// path gives the same bits as the general one.
+    plain: Vec<bool>,
 }
 
 /// What one projection did.
@@ -101,6 +106,7 @@ impl Projection {
             }
         }
         fine.set_diag();
+        fine.set_plain();
         let mut levels = vec![fine];
         loop {
             let l = levels.last().expect("at least the fine level");
@@ -331,6 +337,31 @@ impl Level {
             b: d.zeros(),
             r: d.zeros(),
             ratio: [1, 1, 1],
+            plain: vec![false; (d.ny + 2) * (d.nz + 2)],
+        }
+    }
+
+    fn set_plain(&mut self) {
+        let d = self.d;
+        let (sy, sz) = (d.sy(), d.sz());
+        for pk in 1..=d.nz {
+            for pj in 1..=d.ny {
+                let ok = (2..d.nx).all(|pi| {
+                    let c = d.pidx(pi, pj, pk);
+                    [
+                        self.cw[c],
+                        self.cw[c + 1],
+                        self.cs[c],
+                        self.cs[c + sy],
+                        self.cb[c],
+                        self.cb[c + sz],
+                    ]
+                    .iter()
+                    .all(|&x| x == 1.0)
+                        && self.diag[c] == 6.0
+                });
+                self.plain[pk * (d.ny + 2) + pj] = ok;
+            }
         }
     }
 
@@ -436,6 +467,7 @@ impl Level {
         let d = self.d;
         let (sy, sz) = (d.sy(), d.sz());
         let (cw, cs, cb, diag, b) = (&self.cw, &self.cs, &self.cb, &self.diag, &self.b);
+        let plain = &self.plain;
         for parity in 0..2 {
             let mut mine: Vec<(usize, &mut [f32])> = Vec::new();
             let mut other: Vec<Option<&[f32]>> = vec![None; d.nz + 2];
@@ -457,8 +489,21 @@ impl Level {
                     let base = pk * sz;
                     for pj in 1..=d.ny {
                         let start = 1 + (1 + pj + pk + colour) % 2;
+                        let fast = plain[pk * (d.ny + 2) + pj];
                         for pi in (start..=d.nx).step_by(2) {
                             let c = base + pj * sy + pi;
+                            if fast && pi > 1 && pi < d.nx {
+                                let i = c - base;
+                                let s = b[c]
+                                    + xl[i - 1]
+                                    + xl[i + 1]
+                                    + xl[i - sy]
+                                    + xl[i + sy]
+                                    + below[i]
+                                    + above[i];
+                                xl[i] = s / 6.0;
+                                continue;
+                            }
                             let dg = diag[c];
                             if dg <= 0.0 {
                                 continue;
@@ -514,8 +559,19 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
             }
             let base = pk * sz;
             for pj in 1..=d.ny {
+                let fast = l.plain[pk * (d.ny + 2) + pj];
                 for pi in 1..=d.nx {
                     let c = base + pj * sy + pi;
+                    if fast && pi > 1 && pi < d.nx {
+                        ol[c - base] = 6.0 * x[c]
+                            - x[c - 1]
+                            - x[c + 1]
+                            - x[c - sy]
+                            - x[c + sy]
+                            - x[c - sz]
+                            - x[c + sz];
+                        continue;
+                    }
                     if diag[c] <= 0.0 {
                         continue;
                     }

@@ -33,6 +33,7 @@ pub struct Scratch {
     nu_face: Vec<Vec<f32>>,
     nu_max: f32,
     nu_layer_max: Vec<f32>,
+    face: [Vec<f32>; 4],
     /// Bytes the last step's passes had to move (each pass's arrays read and written once).
     pub traffic_bytes: u64,
 }
@@ -55,6 +56,7 @@ impl Scratch {
             nu_face: vec![d.zeros(), d.zeros(), d.zeros()],
             nu_max: 0.0,
             nu_layer_max: Vec::new(),
+            face: Default::default(),
             traffic_bytes: 0,
         }
     }
@@ -339,7 +341,6 @@ fn diffuse_scalars(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
         return;
     }
     let fluid = (!p.geometry.solid_cells.is_empty()).then_some(p.geometry.fluid.as_slice());
-    let (a, nu) = (scale as f32, w.nu.as_slice());
     let use_y = !p.is_2d();
     let lm = &w.nu_layer_max;
     let active: Vec<bool> = (0..d.nz + 2)
@@ -348,34 +349,22 @@ fn diffuse_scalars(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
                 .any(|q| lm.get(q).is_none_or(|&m| m > 0.0))
         })
         .collect();
-    let active = Some(active.as_slice());
-    crate::diffusion::diffuse_conservative(
+    crate::diffusion::face_coefficients(d, scale as f32, &w.nu, fluid, use_y, &mut w.face);
+    let mut fields: Vec<&mut Vec<f32>> = vec![&mut s.theta];
+    fields.extend(s.gas.iter_mut());
+    let mut bg: Vec<&[f32]> = vec![&p.ambient.theta_k];
+    bg.extend(p.ambient.gas_mol.iter().map(|g| g.as_slice()));
+    crate::diffusion::diffuse_conservative_fields(
         d,
-        a,
-        nu,
-        active,
-        use_y,
+        &w.face,
+        Some(&active),
         it,
-        fluid,
-        &p.ambient.theta_k,
-        &mut s.theta,
+        &bg,
+        &mut fields,
         &mut w.diff,
     );
-    for (g, amb) in s.gas.iter_mut().zip(&p.ambient.gas_mol) {
-        crate::diffusion::diffuse_conservative(
-            d,
-            a,
-            nu,
-            active,
-            use_y,
-            it,
-            fluid,
-            amb,
-            g,
-            &mut w.diff,
-        );
-    }
-    w.traffic_bytes += bytes(d, (1 + NS) * (4 * 2 * it + 4));
+    let nf = 1 + NS;
+    w.traffic_bytes += bytes(d, 8 + 5 * nf + 3 + it * 2 * (3 * nf + 4));
 }
 
 /// Advect `fields` (all at stagger `off`) by `vel` with factor `s` = dt / a, results swapped
