@@ -80,17 +80,18 @@ impl Airfoil {
     }
 }
 
-/// atan(t) for |t| <= tan(pi/8) by its odd Taylor series through t^15 (error < 1.8e-8).
+/// atan(t) for |t| <= tan(pi/8) by its odd Taylor series through t^15 (error < 1.8e-8),
+/// evaluated by Estrin's scheme in t^2 (a short dependency chain).
 #[inline(always)]
 fn atan_series(t: f64) -> f64 {
     let u = t * t;
-    let p = -1.0 / 15.0;
-    let p = 1.0 / 13.0 + u * p;
-    let p = -1.0 / 11.0 + u * p;
-    let p = 1.0 / 9.0 + u * p;
-    let p = -1.0 / 7.0 + u * p;
-    let p = 1.0 / 5.0 + u * p;
-    let p = -1.0 / 3.0 + u * p;
+    let u2 = u * u;
+    let u4 = u2 * u2;
+    let p01 = -1.0 / 3.0 + u * (1.0 / 5.0);
+    let p23 = -1.0 / 7.0 + u * (1.0 / 9.0);
+    let p45 = -1.0 / 11.0 + u * (1.0 / 13.0);
+    let p6 = -1.0 / 15.0;
+    let p = (p01 + u2 * p23) + u4 * (p45 + u2 * p6);
     t + t * u * p
 }
 

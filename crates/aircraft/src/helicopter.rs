@@ -364,26 +364,30 @@ fn tail_rotor(
 ) -> (f64, f64, f64) {
     let omega = omega_main * p.gear_ratio;
     let tip = (omega * p.radius_m).max(1.0);
+    // (Divisions by the tip speed and the apparent mass as products with reciprocals: they
+    // sit on the kernel's critical path.)
+    let inv_tip = 1.0 / tip;
     let area = std::f64::consts::PI * p.radius_m * p.radius_m;
     let sigma = p.blades as f64 * p.chord_m / (std::f64::consts::PI * p.radius_m);
     // Axial velocity through the disc in the thrust direction (air arriving from the far side).
     let vc = v.dot(p.thrust_axis);
     let vip = (v - p.thrust_axis * vc).length();
-    let mu = vip / tip;
-    let lambda = (vc + vi) / tip;
+    let mu = vip * inv_tip;
+    let lambda = (vc + vi) * inv_tip;
     let ct_max = p.ct_sigma_max * sigma;
     let ct =
         (0.5 * sigma * p.lift_slope_prad * (theta * (1.0 / 3.0 + 0.5 * mu * mu) - 0.5 * lambda))
             .clamp(-ct_max, ct_max);
-    let thrust = ct * rho * area * tip * tip;
+    let rho_a = rho * area;
+    let thrust = ct * rho_a * tip * tip;
     let power =
-        thrust * (vc + vi) + rho * area * tip.powi(3) * sigma * p.cd0 / 8.0 * (1.0 + 4.6 * mu * mu);
+        thrust * (vc + vi) + rho_a * (tip * tip * tip) * sigma * p.cd0 * 0.125 * (1.0 + 4.6 * mu * mu);
     // Lagged momentum inflow, signed so reverse thrust gives reverse inflow.
-    let vt = (vip * vip + (vc + vi).powi(2))
+    let vt = (vip * vip + (vc + vi) * (vc + vi))
         .sqrt()
-        .max(0.3 * (thrust.abs() / (2.0 * rho * area)).sqrt());
-    let m_a = 8.0 / 3.0 * rho * p.radius_m.powi(3);
-    let vi_rate = (thrust - 2.0 * rho * area * vt * vi) / m_a;
+        .max(0.3 * (thrust.abs() * (0.5 / rho_a)).sqrt());
+    let inv_m_a = 3.0 / (8.0 * rho * p.radius_m * p.radius_m * p.radius_m);
+    let vi_rate = (thrust - 2.0 * rho_a * vt * vi) * inv_m_a;
     (thrust, power.max(0.0), vi_rate)
 }
 
@@ -416,7 +420,8 @@ pub fn heli_loads(
     let e = &p.engine;
     let droop = p.rotor.omega_nom_rps - omega;
     let p_avail = e.power_max_w * env.power_lapse.min(1.0);
-    let q_max = p_avail / omega.max(1.0);
+    let inv_omega = 1.0 / omega.max(1.0);
+    let q_max = p_avail * inv_omega;
     let q_unsat = e.gov_kp * droop + e.gov_ki * s.governor_int;
     let q_eng = q_unsat.clamp(0.0, q_max);
     let gov_rate = if (q_unsat > q_max && droop > 0.0) || (q_unsat < 0.0 && droop < 0.0) {
@@ -457,7 +462,7 @@ pub fn heli_loads(
         r_fus,
     );
     // Rotor speed: engine minus the tail rotor's share.
-    let shaft = q_eng - p_tr / omega.max(1.0);
+    let shaft = q_eng - p_tr * inv_omega;
     let d_rotor = rotor_derivative(&p.rotor, &s.rotor, &ro, shaft);
     let d = HeliState {
         rotor: d_rotor,

@@ -456,7 +456,7 @@ fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
 /// (sin, cos) of an angle of moderate size (|x| < 1e5; libm beyond) to a few ulp without a
 /// libm call (the rotor kernel needs one per call): Cody-Waite reduction by pi/2 with fdlibm's
 /// two-part constant, then the Taylor series on [-pi/4, pi/4] through x^17 (sine) and x^18
-/// (cosine), truncation below 1e-19.
+/// (cosine), truncation below 1e-19, evaluated by Estrin's scheme (a short dependency chain).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= 1e5 {
@@ -465,42 +465,43 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     // pi/2 = PIO2_1 + PIO2_1T, PIO2_1 with 33 significant bits so q PIO2_1 is exact.
     const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
     const PIO2_1T: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
-    // 1 / ((2k)(2k+1)) and 1 / ((2k-1)(2k)) for the nested Horner forms.
-    const S: [f64; 8] = [
-        1.0 / 6.0,
-        1.0 / 20.0,
-        1.0 / 42.0,
-        1.0 / 72.0,
-        1.0 / 110.0,
-        1.0 / 156.0,
-        1.0 / 210.0,
-        1.0 / 272.0,
+    // (-1)^k / (2k+1)! and (-1)^k / (2k)! (the factorials are exact in f64 up to 18!).
+    const S: [f64; 9] = [
+        1.0,
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+        -1.0 / 1_307_674_368_000.0,
+        1.0 / 355_687_428_096_000.0,
     ];
-    const C: [f64; 9] = [
-        1.0 / 2.0,
-        1.0 / 12.0,
-        1.0 / 30.0,
-        1.0 / 56.0,
-        1.0 / 90.0,
-        1.0 / 132.0,
-        1.0 / 182.0,
-        1.0 / 240.0,
-        1.0 / 306.0,
+    const C: [f64; 10] = [
+        1.0,
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+        -1.0 / 6_402_373_705_728_000.0,
     ];
     // Round to the nearest quadrant by truncation (no libm call on baseline x86-64).
     let q = (x * std::f64::consts::FRAC_2_PI + 0.5f64.copysign(x)) as i64;
     let qf = q as f64;
     let r = (x - qf * PIO2_1) - qf * PIO2_1T;
-    let r2 = r * r;
-    let mut s = 1.0;
-    for k in S.iter().rev() {
-        s = 1.0 - r2 * k * s;
-    }
-    let mut c = 1.0;
-    for k in C.iter().rev() {
-        c = 1.0 - r2 * k * c;
-    }
-    let s = r * s;
+    let y = r * r;
+    let (y2, y4) = (y * y, y * y * (y * y));
+    let y8 = y4 * y4;
+    let s03 = (S[0] + S[1] * y) + (S[2] + S[3] * y) * y2;
+    let s47 = (S[4] + S[5] * y) + (S[6] + S[7] * y) * y2;
+    let s = r * ((s03 + s47 * y4) + S[8] * y8);
+    let c03 = (C[0] + C[1] * y) + (C[2] + C[3] * y) * y2;
+    let c47 = (C[4] + C[5] * y) + (C[6] + C[7] * y) * y2;
+    let c = (c03 + c47 * y4) + (C[8] + C[9] * y) * y8;
     match q & 3 {
         0 => (s, c),
         1 => (c, -s),
@@ -734,20 +735,20 @@ fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -
         InflowModel::Off => 0.0,
         InflowModel::MomentumLag => {
             let r_tip = p.radius_m;
-            let area = p.disc_area_m2();
+            let rho_a = env.rho * p.disc_area_m2();
             let v = env.vel_hub_air_mps;
             let vh2 = v.x * v.x + v.y * v.y;
             let vc = -v.z;
             let vi = s.inflow_mps;
             // Glauert mass-flow velocity; floored near the vortex-ring state, which uniform
             // momentum theory cannot represent.
-            let vhover = (thrust_n.abs() / (2.0 * env.rho * area)).sqrt();
-            let vt = (vh2 + (vc + vi).powi(2)).sqrt().max(0.3 * vhover);
+            let vhover = (thrust_n.abs() * (0.5 / rho_a)).sqrt();
+            let vt = (vh2 + (vc + vi) * (vc + vi)).sqrt().max(0.3 * vhover);
             let zr = (env.hub_agl_m / r_tip).max(0.5);
             let fade = vi * vi / (vi * vi + vh2 + 1e-9);
             let ge = 1.0 - fade / (16.0 * zr * zr);
-            let m_a = 8.0 / 3.0 * env.rho * r_tip.powi(3);
-            (thrust_n * ge - 2.0 * env.rho * area * vt * vi) / m_a
+            let inv_m_a = 3.0 / (8.0 * env.rho * r_tip * r_tip * r_tip);
+            (thrust_n * ge - 2.0 * rho_a * vt * vi) * inv_m_a
         }
     }
 }
