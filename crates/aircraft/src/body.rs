@@ -143,7 +143,7 @@ pub fn body_derivative(s: &BodyState, mp: &MassProps, loads: &Loads) -> BodyStat
     let w = s.rates_body_rps;
     let v = s.vel_body_mps;
     let g_body = enu_to_body(s.att, DVec3::new(0.0, 0.0, -G0));
-    let dv = loads.force_n / mp.mass_kg + g_body - w.cross(v);
+    let dv = loads.force_n * (1.0 / mp.mass_kg) + g_body - w.cross(v);
     let iw = mp.inertia_kgm2 * w;
     let dw = mp.inertia_inv * (loads.moment_nm - w.cross(iw));
     let dq = s.att * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;

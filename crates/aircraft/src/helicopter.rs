@@ -380,12 +380,13 @@ fn tail_rotor(
             .clamp(-ct_max, ct_max);
     let rho_a = rho * area;
     let thrust = ct * rho_a * tip * tip;
-    let power =
-        thrust * (vc + vi) + rho_a * (tip * tip * tip) * sigma * p.cd0 * 0.125 * (1.0 + 4.6 * mu * mu);
+    let power = thrust * (vc + vi)
+        + rho_a * (tip * tip * tip) * sigma * p.cd0 * 0.125 * (1.0 + 4.6 * mu * mu);
     // Lagged momentum inflow, signed so reverse thrust gives reverse inflow.
+    // (sqrt(max(a, 0.09 b)) = max(sqrt(a), 0.3 sqrt(b)): one square root.)
     let vt = (vip * vip + (vc + vi) * (vc + vi))
-        .sqrt()
-        .max(0.3 * (thrust.abs() * (0.5 / rho_a)).sqrt());
+        .max(0.09 * thrust.abs() * (0.5 / rho_a))
+        .sqrt();
     let inv_m_a = 3.0 / (8.0 * rho * p.radius_m * p.radius_m * p.radius_m);
     let vi_rate = (thrust - 2.0 * rho_a * vt * vi) * inv_m_a;
     (thrust, power.max(0.0), vi_rate)

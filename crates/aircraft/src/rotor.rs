@@ -579,7 +579,7 @@ fn blade_element_loads<const N: usize, const L: usize>(
     let wh = env.omega_hub_rps;
     let theta1c = -sw.lat_cyclic_rad;
     let theta1s = -sw.lon_cyclic_rad;
-    let ib = p.blade_flap_inertia_kgm2;
+    let inv_ib = 1.0 / p.blade_flap_inertia_kgm2;
     let kb = p.flap_stiffness_nmprad;
     let foil = &p.airfoil;
     let (cl0, a_l, cd0, cd2, k_i, a_s) = (
@@ -596,10 +596,11 @@ fn blade_element_loads<const N: usize, const L: usize>(
     let mut qw = [0.0; N];
     p.stations_into(&mut radii[..n], &mut qw[..n]);
     let half_rho_c = 0.5 * env.rho * p.chord_m;
+    let twist_per_m = p.twist_rad / r_tip;
     let mut pitch = [0.0; N];
     for i in 0..n {
         qw[i] *= half_rho_c;
-        pitch[i] = sw.collective_rad + p.twist_rad * (radii[i] / r_tip - 0.75);
+        pitch[i] = sw.collective_rad + (twist_per_m * radii[i] - 0.75 * p.twist_rad);
     }
     // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing; lanes
     // past the last blade carry no load (weight 0).
@@ -713,7 +714,7 @@ fn blade_element_loads<const N: usize, const L: usize>(
         q[j] = m_lag[j] * cb[j];
         let es_dot_wh = -cp[j] * cb[j] * wh.x + sp[j] * cb[j] * wh.y - sb[j] * wh.z;
         acc[j] =
-            (m_flap[j] - spring) / ib - omega * omega * sb[j] * cb[j] - 2.0 * omega * es_dot_wh;
+            (m_flap[j] - spring) * inv_ib - omega * omega * sb[j] * cb[j] - 2.0 * omega * es_dot_wh;
     }
     for j in 0..nb {
         out.force_hub_n += DVec3::new(fx[j], fy[j], fz[j]);
@@ -740,13 +741,14 @@ fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -
             let vh2 = v.x * v.x + v.y * v.y;
             let vc = -v.z;
             let vi = s.inflow_mps;
-            // Glauert mass-flow velocity; floored near the vortex-ring state, which uniform
-            // momentum theory cannot represent.
-            let vhover = (thrust_n.abs() * (0.5 / rho_a)).sqrt();
-            let vt = (vh2 + (vc + vi) * (vc + vi)).sqrt().max(0.3 * vhover);
-            let zr = (env.hub_agl_m / r_tip).max(0.5);
-            let fade = vi * vi / (vi * vi + vh2 + 1e-9);
-            let ge = 1.0 - fade / (16.0 * zr * zr);
+            // Glauert mass-flow velocity; floored at 0.3 x the hover induced velocity near the
+            // vortex-ring state, which uniform momentum theory cannot represent (one square
+            // root: sqrt(max(a, 0.09 b)) = max(sqrt(a), 0.3 sqrt(b))).
+            let vt2 = vh2 + (vc + vi) * (vc + vi);
+            let vt = vt2.max(0.09 * thrust_n.abs() * (0.5 / rho_a)).sqrt();
+            // Ground effect 1 - fade / (16 (z/R)^2), z/R >= 0.5, in one division.
+            let z = env.hub_agl_m.max(0.5 * r_tip);
+            let ge = 1.0 - vi * vi * (r_tip * r_tip) / ((vi * vi + vh2 + 1e-9) * (16.0 * z * z));
             let inv_m_a = 3.0 / (8.0 * env.rho * r_tip * r_tip * r_tip);
             (thrust_n * ge - 2.0 * rho_a * vt * vi) * inv_m_a
         }
