@@ -7,7 +7,18 @@
 //! result to the eight values the forward step interpolated from, so no new extrema appear.
 //! Several fields at the same stagger share one trace.
 
-use crate::grid::{interp, interp_minmax, layers_mut, Range3, Vel};
+use crate::grid::{interp, interp_minmax, layers_mut, Range3, Vel, CENTRE, U_FACE, V_FACE, W_FACE};
+
+/// The staggers, indexed by the kernels' const parameter (so each stagger's velocity-at-sample
+/// code is compiled without run-time comparisons).
+const STAGGERS: [[f32; 3]; 4] = [CENTRE, U_FACE, V_FACE, W_FACE];
+
+fn stagger_index(off: [f32; 3]) -> usize {
+    STAGGERS
+        .iter()
+        .position(|&o| o == off)
+        .expect("one of CENTRE, U_FACE, V_FACE, W_FACE")
+}
 use airattack_core::Dims3;
 use rayon::prelude::*;
 
@@ -27,6 +38,24 @@ pub fn semi_lagrangian(
     dst: Vec<&mut [f32]>,
     bounds: Option<Vec<(&mut [f32], &mut [f32])>>,
 ) -> bool {
+    match stagger_index(off) {
+        0 => sl_impl::<0>(d, range, vel, s, src, dst, bounds),
+        1 => sl_impl::<1>(d, range, vel, s, src, dst, bounds),
+        2 => sl_impl::<2>(d, range, vel, s, src, dst, bounds),
+        _ => sl_impl::<3>(d, range, vel, s, src, dst, bounds),
+    }
+}
+
+fn sl_impl<const S: usize>(
+    d: Dims3,
+    range: Range3,
+    vel: Vel,
+    s: f32,
+    src: &[&[f32]],
+    dst: Vec<&mut [f32]>,
+    bounds: Option<Vec<(&mut [f32], &mut [f32])>>,
+) -> bool {
+    let off = STAGGERS[S];
     let (sy, sz) = (d.sy(), d.sz());
     let nf = src.len();
     let mut all: Vec<&mut [f32]> = dst;
@@ -92,6 +121,26 @@ pub fn maccormack(
     bounds: &[(&[f32], &[f32])],
     dst: Vec<&mut [f32]>,
 ) -> bool {
+    match stagger_index(off) {
+        0 => mc_impl::<0>(d, range, vel, s, src, hat, bounds, dst),
+        1 => mc_impl::<1>(d, range, vel, s, src, hat, bounds, dst),
+        2 => mc_impl::<2>(d, range, vel, s, src, hat, bounds, dst),
+        _ => mc_impl::<3>(d, range, vel, s, src, hat, bounds, dst),
+    }
+}
+
+#[allow(clippy::too_many_arguments)] // reason: a kernel over plain slices.
+fn mc_impl<const S: usize>(
+    d: Dims3,
+    range: Range3,
+    vel: Vel,
+    s: f32,
+    src: &[&[f32]],
+    hat: &[&[f32]],
+    bounds: &[(&[f32], &[f32])],
+    dst: Vec<&mut [f32]>,
+) -> bool {
+    let off = STAGGERS[S];
     let (sy, sz) = (d.sy(), d.sz());
     let layers = layers_mut(dst, sz);
     layers

@@ -54,8 +54,20 @@ impl Range3 {
 #[inline(always)]
 fn axis(x: f32, off: f32, n: usize) -> (usize, f32) {
     let q = (x - off).clamp(0.0, (n + 1) as f32);
-    let i0 = (q as usize).min(n);
+    // q lies in [0, n + 1] (or is NaN, which gives 0), so the 32-bit conversion is exact and
+    // cheaper than the saturating one to usize.
+    let i0 = (q as i32 as usize).min(n);
     (i0, q - i0 as f32)
+}
+
+/// The eight values of the trilinear stencil with lower corner `c`, as four x-pairs.
+#[inline(always)]
+fn corners(f: &[f32], sy: usize, sz: usize, c: usize) -> [f32; 8] {
+    let r0 = &f[c..c + 2];
+    let r1 = &f[c + sy..c + sy + 2];
+    let r2 = &f[c + sz..c + sz + 2];
+    let r3 = &f[c + sz + sy..c + sz + sy + 2];
+    [r0[0], r0[1], r1[0], r1[1], r2[0], r2[1], r3[0], r3[1]]
 }
 
 /// Trilinear interpolation of `f` (offset `off`) at position `x` (cell units); positions
@@ -67,10 +79,13 @@ pub fn interp(f: &[f32], d: Dims3, off: [f32; 3], x: [f32; 3]) -> f32 {
     let (k0, tz) = axis(x[2], off[2], d.nz);
     let (sy, sz) = (d.sy(), d.sz());
     let c = k0 * sz + j0 * sy + i0;
+    let v = corners(f, sy, sz, c);
     let lerp = |a: f32, b: f32, t: f32| a + t * (b - a);
-    let row = |c: usize| lerp(f[c], f[c + 1], tx);
-    let plane = |c: usize| lerp(row(c), row(c + sy), ty);
-    lerp(plane(c), plane(c + sz), tz)
+    lerp(
+        lerp(lerp(v[0], v[1], tx), lerp(v[2], v[3], tx), ty),
+        lerp(lerp(v[4], v[5], tx), lerp(v[6], v[7], tx), ty),
+        tz,
+    )
 }
 
 /// As [`interp`], also returning the least and greatest of the eight values used.
@@ -81,16 +96,7 @@ pub fn interp_minmax(f: &[f32], d: Dims3, off: [f32; 3], x: [f32; 3]) -> (f32, f
     let (k0, tz) = axis(x[2], off[2], d.nz);
     let (sy, sz) = (d.sy(), d.sz());
     let c = k0 * sz + j0 * sy + i0;
-    let v = [
-        f[c],
-        f[c + 1],
-        f[c + sy],
-        f[c + sy + 1],
-        f[c + sz],
-        f[c + sz + 1],
-        f[c + sz + sy],
-        f[c + sz + sy + 1],
-    ];
+    let v = corners(f, sy, sz, c);
     let lerp = |a: f32, b: f32, t: f32| a + t * (b - a);
     let val = lerp(
         lerp(lerp(v[0], v[1], tx), lerp(v[2], v[3], tx), ty),

@@ -487,26 +487,16 @@ impl Level {
                     let below = other[pk - 1].expect("other parity");
                     let above = other[pk + 1].expect("other parity");
                     let base = pk * sz;
+                    let nx = d.nx;
+                    let mut t = vec![0.0f32; nx];
                     for pj in 1..=d.ny {
                         let start = 1 + (1 + pj + pk + colour) % 2;
                         let fast = plain[pk * (d.ny + 2) + pj];
-                        for pi in (start..=d.nx).step_by(2) {
+                        let general = |xl: &mut [f32], pi: usize| {
                             let c = base + pj * sy + pi;
-                            if fast && pi > 1 && pi < d.nx {
-                                let i = c - base;
-                                let s = b[c]
-                                    + xl[i - 1]
-                                    + xl[i + 1]
-                                    + xl[i - sy]
-                                    + xl[i + sy]
-                                    + below[i]
-                                    + above[i];
-                                xl[i] = s / 6.0;
-                                continue;
-                            }
                             let dg = diag[c];
                             if dg <= 0.0 {
-                                continue;
+                                return;
                             }
                             let i = c - base;
                             let s = b[c]
@@ -517,6 +507,39 @@ impl Level {
                                 + cb[c] * below[i]
                                 + cb[c + sz] * above[i];
                             xl[i] = s / dg;
+                        };
+                        if fast && nx >= 3 {
+                            // Cells 2..nx-1: the whole line from the old values (a cell of this
+                            // colour reads only the other colour), then this colour written
+                            // back; the end cells take the general form.
+                            let (r, m) = (pj * sy + 2, nx - 2);
+                            {
+                                let xr: &[f32] = xl;
+                                let bl = &b[base + r..base + r + m];
+                                let (xw, xe) = (&xr[r - 1..r - 1 + m], &xr[r + 1..r + 1 + m]);
+                                let (xs, xn) = (&xr[r - sy..r - sy + m], &xr[r + sy..r + sy + m]);
+                                let (xb, xa) = (&below[r..r + m], &above[r..r + m]);
+                                let t = &mut t[..m];
+                                for q in 0..m {
+                                    let s = bl[q] + xw[q] + xe[q] + xs[q] + xn[q] + xb[q] + xa[q];
+                                    t[q] = s / 6.0;
+                                }
+                            }
+                            if start == 1 {
+                                general(xl, 1);
+                            }
+                            // pi = 2 + q has this colour when q has start's parity.
+                            let first = start % 2;
+                            for q in (first..m).step_by(2) {
+                                xl[r + q] = t[q];
+                            }
+                            if (nx - start) % 2 == 0 {
+                                general(xl, nx);
+                            }
+                        } else {
+                            for pi in (start..=nx).step_by(2) {
+                                general(xl, pi);
+                            }
                         }
                     }
                 });
@@ -558,22 +581,13 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
                 return;
             }
             let base = pk * sz;
+            let nx = d.nx;
             for pj in 1..=d.ny {
-                let fast = l.plain[pk * (d.ny + 2) + pj];
-                for pi in 1..=d.nx {
+                let fast = l.plain[pk * (d.ny + 2) + pj] && nx >= 3;
+                let general = |ol: &mut [f32], pi: usize| {
                     let c = base + pj * sy + pi;
-                    if fast && pi > 1 && pi < d.nx {
-                        ol[c - base] = 6.0 * x[c]
-                            - x[c - 1]
-                            - x[c + 1]
-                            - x[c - sy]
-                            - x[c + sy]
-                            - x[c - sz]
-                            - x[c + sz];
-                        continue;
-                    }
                     if diag[c] <= 0.0 {
-                        continue;
+                        return;
                     }
                     ol[c - base] = diag[c] * x[c]
                         - cw[c] * x[c - 1]
@@ -582,6 +596,23 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
                         - cs[c + sy] * x[c + sy]
                         - cb[c] * x[c - sz]
                         - cb[c + sz] * x[c + sz];
+                };
+                if fast {
+                    general(ol, 1);
+                    let (c0, m) = (base + pj * sy + 2, nx - 2);
+                    let xc = &x[c0..c0 + m];
+                    let (xw, xe) = (&x[c0 - 1..c0 - 1 + m], &x[c0 + 1..c0 + 1 + m]);
+                    let (xs, xn) = (&x[c0 - sy..c0 - sy + m], &x[c0 + sy..c0 + sy + m]);
+                    let (xb, xa) = (&x[c0 - sz..c0 - sz + m], &x[c0 + sz..c0 + sz + m]);
+                    let o = &mut ol[c0 - base..c0 - base + m];
+                    for q in 0..m {
+                        o[q] = 6.0 * xc[q] - xw[q] - xe[q] - xs[q] - xn[q] - xb[q] - xa[q];
+                    }
+                    general(ol, nx);
+                } else {
+                    for pi in 1..=nx {
+                        general(ol, pi);
+                    }
                 }
             }
         });
@@ -725,5 +756,35 @@ mod tests {
         // The ground and the inflow face were left alone.
         assert_eq!(s.w[d.idx(3, 3, 0)], 0.0);
         assert_eq!(s.u[d.idx(0, 3, 3)], 0.0);
+    }
+
+    #[test]
+    fn plain_row_kernels_give_the_same_bits_as_the_general_ones() {
+        let cfg = AirConfig {
+            nx: 20,
+            ny: 14,
+            nz: 10,
+            cell_m: 10.0,
+            inflow_speed_mps: 3.0,
+            ..AirConfig::default()
+        };
+        let p = Params::new(cfg, None).unwrap();
+        let d = p.dims;
+        let mut s = State::ambient(&p);
+        s.u = random_field(d, 4);
+        s.v = random_field(d, 5);
+        s.w = random_field(d, 6);
+        crate::boundary::velocity(&mut s, &p);
+        let mut t = s.clone();
+        let mut fast = Projection::new(&p);
+        assert!(fast.levels[0].plain.iter().any(|&x| x));
+        let mut slow = fast.clone();
+        for l in &mut slow.levels {
+            l.plain.fill(false);
+        }
+        let a = fast.project(&mut s, &p);
+        let b = slow.project(&mut t, &p);
+        assert_eq!(a, b);
+        assert!(s.psi == t.psi && s.u == t.u && s.v == t.v && s.w == t.w);
     }
 }
