@@ -18,6 +18,7 @@
 //! [`DropStrategy`] from the fire state (approach, drop line, exit), and helicopters fly back to
 //! their water source to refill between drops.
 
+use crate::air_window::{self, CellBox, Window, WindowSpec};
 use crate::drop_plan::{plan_drop, DropLine, DropStrategy};
 use crate::error::{check_range, SimError};
 use crate::fire_run::{build_fire, FireWorld};
@@ -48,6 +49,9 @@ pub struct AtmosphereSpec {
     /// inflow speed are set from the scenario's domain, terrain and wind.
     #[serde(default)]
     pub air: air::AirConfig,
+    /// The part of the fire grid the air model covers (`[atmosphere.window]`).
+    #[serde(default)]
+    pub window: WindowSpec,
 }
 
 fn default_air_dt() -> f64 {
@@ -231,7 +235,7 @@ impl Schedule {
     }
 }
 
-/// The air model with its buffers.
+/// The air model with its buffers, over its window of the fire grid ([`air_window`]).
 #[derive(Clone)]
 pub struct AirWorld {
     /// Parameters.
@@ -242,16 +246,34 @@ pub struct AirWorld {
     pub scratch: air::Scratch,
     /// Inputs being gathered for the next step.
     pub inputs: air::Inputs,
-    /// Air floor above sea level, m.
+    /// Air floor above sea level, m (the lowest terrain of the whole fire grid, so the layers
+    /// stay put when the window grows).
     pub base_m: f64,
+    /// The fire-grid columns the air covers.
+    pub window: Window,
+    /// How the window follows the fire.
+    pub window_spec: WindowSpec,
+    /// Times the window grew.
+    pub regrows: usize,
+    /// Impulse of the aircraft forces given to the air, N s (magnitude summed per air step).
+    pub force_applied_ns: f64,
+    /// Impulse of aircraft forces outside the window, not given to the air, N s.
+    pub force_outside_ns: f64,
+    /// The configuration without the grid size.
+    cfg: air::AirConfig,
+    /// Unit vector the inflow blows toward (east, north).
+    wind_to: (f64, f64),
 }
 
 impl AirWorld {
-    /// The air above the fire world `f` per `spec`, with the inflow of the scenario's wind.
+    /// The air above the fire world `f` per `spec`, with the inflow of the scenario's wind
+    /// (`inflow_mps` from `from_deg`), over the window that holds the burning cells `bbox`.
     pub fn new(
         spec: &AtmosphereSpec,
         f: &FireWorld,
         inflow_mps: f64,
+        from_deg: f64,
+        bbox: CellBox,
         file: &str,
     ) -> Result<Self, SimError> {
         let d = f.fuel.dims;
@@ -260,26 +282,40 @@ impl AirWorld {
             .map(|(i, j)| f.fuel.z_m[d.idx(i, j)])
             .fold(f32::MAX, f32::min);
         let base = (zmin as f64).floor();
-        let terrain = fire_terrain(f);
         let cfg = air::AirConfig {
-            nx: d.nx,
-            ny: d.ny,
             nz: spec.nz,
             cell_m: f.fuel.cell_m as f64,
             base_m: base,
             inflow_speed_mps: inflow_mps,
             ..spec.air.clone()
         };
-        let params = air::Params::new(cfg, Some(&terrain))
-            .map_err(|e| SimError::config(file, "atmosphere", "[atmosphere]", e.to_string()))?;
+        let to = (from_deg + 180.0).to_radians();
+        let wind_to = (to.sin(), to.cos());
+        let window = air_window::next(
+            air_window::around(bbox, &spec.window, 1.5, wind_to, cfg.cell_m, d.nx, d.ny),
+            bbox,
+            &spec.window,
+            wind_to,
+            cfg.cell_m,
+            d.nx,
+            d.ny,
+        );
+        let params = window_params(&cfg, f, window, file)?;
         let state = air::State::ambient(&params);
         let scratch = air::Scratch::new(&params);
         Ok(Self {
-            inputs: air::Inputs::calm(d),
+            inputs: air::Inputs::calm(params.dims.horizontal()),
             params,
             state,
             scratch,
             base_m: base,
+            window,
+            window_spec: spec.window.clone(),
+            regrows: 0,
+            force_applied_ns: 0.0,
+            force_outside_ns: 0.0,
+            cfg,
+            wind_to,
         })
     }
 
@@ -287,40 +323,151 @@ impl AirWorld {
     pub fn top_m(&self) -> f64 {
         self.base_m + self.params.dims.nz as f64 * self.params.cell_m()
     }
+
+    /// Grow the window if the burning cells `bbox` came within its margins, carrying the air
+    /// state over into the larger grid.
+    pub fn fit(&mut self, f: &FireWorld, bbox: CellBox, file: &str) -> Result<(), SimError> {
+        let d = f.fuel.dims;
+        let w = air_window::next(
+            self.window,
+            bbox,
+            &self.window_spec,
+            self.wind_to,
+            self.cfg.cell_m,
+            d.nx,
+            d.ny,
+        );
+        if w == self.window {
+            return Ok(());
+        }
+        let params = window_params(&self.cfg, f, w, file)?;
+        let mut state = air::State::ambient(&params);
+        air_window::embed(
+            &self.state,
+            (&self.params, self.window),
+            &mut state,
+            (&params, w),
+        );
+        self.scratch = air::Scratch::new(&params);
+        self.inputs = air::Inputs::calm(params.dims.horizontal());
+        self.params = params;
+        self.state = state;
+        self.window = w;
+        self.regrows += 1;
+        Ok(())
+    }
+
+    /// ENU position (m, z above sea level) in the window's frame (m from its south-west corner
+    /// and above the air floor).
+    fn local(&self, pos: DVec3) -> [f64; 3] {
+        let c = self.params.cell_m();
+        [
+            pos.x - self.window.i0 as f64 * c,
+            pos.y - self.window.j0 as f64 * c,
+            pos.z - self.base_m,
+        ]
+    }
+
+    /// True if the window-frame point lies at least a cell inside the window's edges (where the
+    /// air model's values are its own, not the boundary's); always true on the whole grid.
+    fn inside(&self, rel: [f64; 3], fire_dims: airattack_core::Dims2) -> bool {
+        let (w, c) = (self.window, self.params.cell_m());
+        if w.nx == fire_dims.nx && w.ny == fire_dims.ny {
+            return true;
+        }
+        rel[2] <= self.params.dims.nz as f64 * c
+            && rel[0] >= c
+            && rel[1] >= c
+            && rel[0] <= (w.nx as f64 - 1.0) * c
+            && rel[1] <= (w.ny as f64 - 1.0) * c
+    }
+
+    /// The undisturbed inflow at `z_rel_m` above the air floor, m/s (ENU): the inflow profile
+    /// of the ambient state, interpolated between layer centres.
+    fn ambient_wind(&self, z_rel_m: f64) -> [f64; 3] {
+        let amb = &self.params.ambient.u_mps;
+        let nz = self.params.dims.nz;
+        let fk = (z_rel_m / self.params.cell_m() + 0.5).clamp(1.0, nz as f64);
+        let k = (fk.floor() as usize).min(nz - 1).max(1);
+        let t = (fk - k as f64).clamp(0.0, 1.0);
+        let u = amb[k] as f64 * (1.0 - t) + amb[k + 1] as f64 * t;
+        // The ambient profile is the speed along the inflow direction.
+        let s = u.abs();
+        [s * self.wind_to.0, s * self.wind_to.1, 0.0]
+    }
 }
 
-/// Fire -> air: the temperature of every cell that burnt during the interval and the fuel it
-/// consumed (`consumed_kg_m2`, accumulated over the fire steps since the last air step).
-pub fn fire_to_air(fire: &FireWorld, consumed_kg_m2: &[f32], inputs: &mut air::Inputs) {
-    let d = fire.fuel.dims;
+/// Air parameters over window `w` of the fire grid: the window's terrain as solid cells.
+fn window_params(
+    cfg: &air::AirConfig,
+    f: &FireWorld,
+    w: Window,
+    file: &str,
+) -> Result<air::Params, SimError> {
+    let d = f.fuel.dims;
+    let heights: Vec<f32> = (0..w.ny)
+        .flat_map(|j| (0..w.nx).map(move |i| (i, j)))
+        .map(|(i, j)| f.fuel.z_m[d.idx(w.i0 + i, w.j0 + j)])
+        .collect();
+    let wd = airattack_core::Dims2::new(w.nx, w.ny);
+    let terrain = Terrain::from_rows(wd, f.fuel.cell_m as f64, &heights);
+    let cfg = air::AirConfig {
+        nx: w.nx,
+        ny: w.ny,
+        ..cfg.clone()
+    };
+    air::Params::new(cfg, Some(&terrain))
+        .map_err(|e| SimError::config(file, "atmosphere", "[atmosphere]", e.to_string()))
+}
+
+/// Fire -> air: the temperature of every cell of the air's window that burnt during the
+/// interval and the fuel it consumed (`consumed_kg_m2`, accumulated over the fire steps since
+/// the last air step).
+pub fn fire_to_air(fire: &FireWorld, consumed_kg_m2: &[f32], a: &mut AirWorld) {
+    let fd = fire.fuel.dims;
+    let w = a.window;
+    let inputs = &mut a.inputs;
+    let ad = inputs.dims;
     inputs.fire_temperature_k.fill(0.0);
     inputs.fuel_consumed_kg_m2.fill(0.0);
     inputs.burning.fill(0);
-    for (k, &consumed) in consumed_kg_m2.iter().enumerate().take(d.len()) {
-        let burning = fire.state.state(k) == CellState::Burning;
-        if burning || consumed > 0.0 {
-            inputs.burning[k] = 1;
-            inputs.fire_temperature_k[k] = if burning {
-                fire.state.temp_k[k]
-            } else {
-                fire.params.t_flame_k
-            };
-            inputs.fuel_consumed_kg_m2[k] = consumed;
+    for j in 0..w.ny {
+        for i in 0..w.nx {
+            let k = fd.idx(w.i0 + i, w.j0 + j);
+            let consumed = consumed_kg_m2[k];
+            let burning = fire.state.state(k) == CellState::Burning;
+            if burning || consumed > 0.0 {
+                let ka = ad.idx(i, j);
+                inputs.burning[ka] = 1;
+                inputs.fire_temperature_k[ka] = if burning {
+                    fire.state.temp_k[k]
+                } else {
+                    fire.params.t_flame_k
+                };
+                inputs.fuel_consumed_kg_m2[ka] = consumed;
+            }
         }
     }
 }
 
-/// Air -> fire: the fuel-bed wind of each cell, `adjust` times the horizontal wind at the centre
-/// of the lowest fluid cell above it (10 m above a flat floor for 20-m cells, the 10-m wind the
-/// fire model's wind adjustment refers to).
-pub fn air_to_fire(a: &AirWorld, adjust: f32, wind_u: &mut [f32], wind_v: &mut [f32]) {
+/// Air -> fire: the fuel-bed wind of each cell in the air's window, `adjust` times the
+/// horizontal wind at the centre of the lowest fluid cell above it (10 m above a flat floor
+/// for 20-m cells, the 10-m wind the fire model's wind adjustment refers to). Cells outside the
+/// window keep the prescribed wind: the undisturbed inflow.
+pub fn air_to_fire(
+    a: &AirWorld,
+    fire_dims: airattack_core::Dims2,
+    adjust: f32,
+    wind_u: &mut [f32],
+    wind_v: &mut [f32],
+) {
     let d = a.params.dims;
-    let h = d.horizontal();
+    let w = a.window;
     for j in 0..d.ny {
         for i in 0..d.nx {
             let gk = a.params.geometry.ground_k[j * d.nx + i] as usize;
             let (u, v, _) = air::state::centre_velocity(&a.state, d, d.idx(i, j, gk));
-            let k = h.idx(i, j);
+            let k = fire_dims.idx(w.i0 + i, w.j0 + j);
             wind_u[k] = adjust * u;
             wind_v[k] = adjust * v;
         }
@@ -392,23 +539,32 @@ impl WindField for LocalAir {
 /// position at its height, outside the cells its force went into: the ambient flow, the fire's
 /// plume and its inflow, without its own wake. Density is read at its position (the wake does
 /// not change the temperature).
-pub fn air_to_aircraft(a: &AirWorld, pos: DVec3) -> Arc<LocalAir> {
+pub fn air_to_aircraft(
+    a: &AirWorld,
+    fire_dims: airattack_core::Dims2,
+    pos: DVec3,
+) -> Arc<LocalAir> {
     let c = a.params.cell_m();
-    let rel = [pos.x, pos.y, pos.z - a.base_m];
+    let rel = a.local(pos);
     let r = 2.0 * c;
     let mut wind = [0.0f64; 3];
     for q in 0..8 {
         let th = q as f64 * std::f64::consts::FRAC_PI_4;
-        let s = air::sample(
-            &a.state,
-            &a.params,
-            [rel[0] + r * th.cos(), rel[1] + r * th.sin(), rel[2]],
-        );
-        for (w, v) in wind.iter_mut().zip(s.wind_mps) {
+        let p = [rel[0] + r * th.cos(), rel[1] + r * th.sin(), rel[2]];
+        let v = if a.inside(p, fire_dims) {
+            air::sample(&a.state, &a.params, p).wind_mps
+        } else {
+            a.ambient_wind(p[2])
+        };
+        for (w, v) in wind.iter_mut().zip(v) {
             *w += v / 8.0;
         }
     }
-    let rho = air::sample(&a.state, &a.params, rel).density_kg_m3;
+    let rho = if a.inside(rel, fire_dims) {
+        air::sample(&a.state, &a.params, rel).density_kg_m3
+    } else {
+        a.params.config().atmosphere.density_kg_m3(pos.z)
+    };
     Arc::new(LocalAir {
         origin: pos,
         cell_m: c,
@@ -419,15 +575,27 @@ pub fn air_to_aircraft(a: &AirWorld, pos: DVec3) -> Arc<LocalAir> {
 }
 
 /// Aircraft -> air (eq 29): the reaction to the aircraft's aerodynamic and propulsive force,
-/// `-force_enu_n`, applied for the fraction `weight` of the coming air step at the aircraft's
-/// position, shared trilinearly among the surrounding cells.
-pub fn aircraft_to_air(a: &mut AirWorld, pos: DVec3, force_enu_n: DVec3, weight: f64) {
+/// `-force_enu_n`, applied over the coming air step of `dt_s` at the aircraft's position,
+/// shared trilinearly among the surrounding cells. Outside the air's window the force is not
+/// applied; its impulse is counted in `force_outside_ns`.
+pub fn aircraft_to_air(
+    a: &mut AirWorld,
+    fire_dims: airattack_core::Dims2,
+    pos: DVec3,
+    force_enu_n: DVec3,
+    dt_s: f64,
+) {
+    let rel = a.local(pos);
+    if !a.inside(rel, fire_dims) {
+        a.force_outside_ns += force_enu_n.length() * dt_s;
+        return;
+    }
+    a.force_applied_ns += force_enu_n.length() * dt_s;
     let f = [
-        (-force_enu_n.x * weight) as f32,
-        (-force_enu_n.y * weight) as f32,
-        (-force_enu_n.z * weight) as f32,
+        (-force_enu_n.x) as f32,
+        (-force_enu_n.y) as f32,
+        (-force_enu_n.z) as f32,
     ];
-    let rel = [pos.x, pos.y, pos.z - a.base_m];
     let dims: Dims3 = a.params.dims;
     let c = a.params.cell_m();
     a.inputs.add_point_force(dims, c, rel, f);
@@ -698,7 +866,7 @@ impl Sortie {
     }
 
     /// Mission logic at time `t`: plan the next drop when it is due, go home after a drop, refill.
-    fn manage(&mut self, t: f64, fire: &FireWorld, from: (f64, f64)) {
+    fn manage(&mut self, t: f64, fire: &FireWorld, centroid: Option<(f64, f64)>, from: (f64, f64)) {
         let pos = self.position();
         let next = self.drops.len();
         match self.phase.clone() {
@@ -707,7 +875,7 @@ impl Sortie {
                     self.phase = Phase::Done;
                     return;
                 };
-                let probe = fire_centroid(fire).unwrap_or(self.source());
+                let probe = centroid.unwrap_or(self.source());
                 if t + lead_time(&self.spec, (pos.x, pos.y), probe) < t_drop {
                     return;
                 }
@@ -875,21 +1043,59 @@ fn fire_terrain(fire: &FireWorld) -> Terrain {
     Terrain::from_rows(d, fire.fuel.cell_m as f64, &heights)
 }
 
-/// Centre of the burning cells, m (None if nothing burns).
-fn fire_centroid(fire: &FireWorld) -> Option<(f64, f64)> {
-    let d = fire.fuel.dims;
-    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0usize);
-    for j in 0..d.ny {
-        for i in 0..d.nx {
-            if fire.state.state(d.idx(i, j)) == CellState::Burning {
-                let (x, y) = fire.fuel.centre(i, j);
-                sx += x as f64;
-                sy += y as f64;
-                n += 1;
+/// Where the fire burns: the centre and bounding box of the burning cells.
+#[derive(Clone, Copy, Debug)]
+struct FireExtent {
+    /// Centre of the burning cells, m (None if nothing burns).
+    centroid: Option<(f64, f64)>,
+    /// Bounding box of the burning cells (of the ignition points while nothing burns).
+    bbox: CellBox,
+}
+
+impl FireExtent {
+    fn of(fire: &FireWorld, s: &Scenario) -> Self {
+        let mut e = Self {
+            centroid: None,
+            bbox: (0, 0, 0, 0),
+        };
+        let d = fire.fuel.dims;
+        let a = fire.fuel.cell_m as f64;
+        let cell = |x: f64, n: usize| ((x / a).floor().max(0.0) as usize).min(n - 1);
+        let mut bb: Option<CellBox> = None;
+        for g in &s.ignition {
+            let (i, j) = (cell(g.x_m, d.nx), cell(g.y_m, d.ny));
+            bb = Some(bb.map_or((i, i, j, j), |b| {
+                (b.0.min(i), b.1.max(i), b.2.min(j), b.3.max(j))
+            }));
+        }
+        e.bbox = bb.unwrap_or((d.nx / 2, d.nx / 2, d.ny / 2, d.ny / 2));
+        e.update(fire);
+        e
+    }
+
+    /// Recompute from the fire state (keeps the last box while nothing burns).
+    fn update(&mut self, fire: &FireWorld) {
+        let d = fire.fuel.dims;
+        let (mut sx, mut sy, mut n) = (0.0, 0.0, 0usize);
+        let mut bb = (usize::MAX, 0, usize::MAX, 0);
+        for j in 0..d.ny {
+            for i in 0..d.nx {
+                if fire.state.state(d.idx(i, j)) == CellState::Burning {
+                    let (x, y) = fire.fuel.centre(i, j);
+                    sx += x as f64;
+                    sy += y as f64;
+                    n += 1;
+                    bb = (bb.0.min(i), bb.1.max(i), bb.2.min(j), bb.3.max(j));
+                }
             }
         }
+        if n > 0 {
+            self.centroid = Some((sx / n as f64, sy / n as f64));
+            self.bbox = bb;
+        } else {
+            self.centroid = None;
+        }
     }
-    (n > 0).then(|| (sx / n as f64, sy / n as f64))
 }
 
 /// Wall time spent in each model, s.
@@ -927,6 +1133,8 @@ pub struct World {
     pub fire: FireWorld,
     /// Air (None: the prescribed wind drives the fire and the aircraft).
     pub air: Option<AirWorld>,
+    /// Where the fire burns, updated after each fire step.
+    extent: FireExtent,
     /// Aircraft.
     pub sorties: Vec<Sortie>,
     /// Rates and order.
@@ -964,8 +1172,10 @@ impl World {
             .wind
             .as_ref()
             .map_or((0.0, 270.0), |w| (w.speed_10m_mps, w.from_deg));
+        fire.light_due(0.0, file)?;
+        let extent = FireExtent::of(&fire, s);
         let air = match &s.atmosphere {
-            Some(a) => Some(AirWorld::new(a, &fire, speed, file)?),
+            Some(a) => Some(AirWorld::new(a, &fire, speed, from, extent.bbox, file)?),
             None => None,
         };
         let air_dt = s.atmosphere.as_ref().map_or(r.fire_dt_s, |a| a.air_dt_s);
@@ -975,7 +1185,6 @@ impl World {
             .iter()
             .map(|a| Sortie::new(a, &fire, file))
             .collect::<Result<Vec<_>, _>>()?;
-        fire.light_due(0.0, file)?;
         let d = fire.fuel.dims;
         let to = (from + 180.0).to_radians();
         Ok(Self {
@@ -984,6 +1193,7 @@ impl World {
             consumed_pending: d.zeros(),
             fire,
             air,
+            extent,
             sorties,
             schedule,
             tick: 0,
@@ -1032,7 +1242,7 @@ impl World {
         // Aircraft.
         let w0 = std::time::Instant::now();
         for n in 0..self.sorties.len() {
-            self.sorties[n].manage(t, &self.fire, self.origin);
+            self.sorties[n].manage(t, &self.fire, self.extent.centroid, self.origin);
             let so = &mut self.sorties[n];
             if matches!(so.phase, Phase::Ready | Phase::Done)
                 && so.flight.state.dy.body.pos_enu_m.z
@@ -1100,6 +1310,7 @@ impl World {
                     }
                 }
             }
+            self.extent.update(&self.fire);
             for (c, &x) in self
                 .consumed_pending
                 .iter_mut()
@@ -1114,13 +1325,15 @@ impl World {
             if self.tick % sch.air_every == 0 {
                 let w0 = std::time::Instant::now();
                 let dt = sch.tick_s * sch.air_every as f64;
-                fire_to_air(&self.fire, &self.consumed_pending, &mut a.inputs);
+                let fd = self.fire.fuel.dims;
+                a.fit(&self.fire, self.extent.bbox, &self.file)?;
+                fire_to_air(&self.fire, &self.consumed_pending, a);
                 self.consumed_pending.fill(0.0);
                 a.inputs.forces.clear();
                 for so in &mut self.sorties {
                     let (f, p, n) = so.force_sum;
                     if n > 0 {
-                        aircraft_to_air(a, p / n as f64, f / n as f64, 1.0);
+                        aircraft_to_air(a, fd, p / n as f64, f / n as f64, dt);
                     }
                     so.force_sum = (DVec3::ZERO, DVec3::ZERO, 0);
                 }
@@ -1128,12 +1341,13 @@ impl World {
                     .map_err(|e| SimError::Model(format!("air: {e}")))?;
                 air_to_fire(
                     a,
+                    fd,
                     self.fire.params.wind_adjustment,
                     &mut self.fire.wind_u,
                     &mut self.fire.wind_v,
                 );
                 for so in &mut self.sorties {
-                    so.flight.wind = Wind::Field(air_to_aircraft(a, so.position()));
+                    so.flight.wind = Wind::Field(air_to_aircraft(a, fd, so.position()));
                 }
                 self.wall.air_s += w0.elapsed().as_secs_f64();
             }

@@ -471,6 +471,13 @@ fn write_outputs(
         "twins_part_at_s": t_branch,
         "cells": drop_w.fire.fuel.dims.cells(),
         "air_cells": drop_w.air.as_ref().map(|a| a.params.dims.cells()),
+        "air_window": drop_w.air.as_ref().map(|a| json!({
+            "mode": a.window_spec.mode, "i0": a.window.i0, "j0": a.window.j0,
+            "nx": a.window.nx, "ny": a.window.ny, "regrows": a.regrows,
+            "fraction_of_fire_grid": a.window.cells() as f64 / drop_w.fire.fuel.dims.cells() as f64,
+            "aircraft_impulse_applied_ns": a.force_applied_ns,
+            "aircraft_impulse_outside_window_ns": a.force_outside_ns,
+        })),
         "burnt_area_m2_with_drops": burnt,
         "burnt_area_m2_without_drops": burnt_base,
         "burnt_area_reduction_m2": burnt_base.map(|b| b - burnt),
@@ -673,9 +680,11 @@ fn air_slices(
         }
     }
     let title = format!(
-        "smoke visibility and wind {:.0} m above the air floor (darkest: {:.0} m)",
+        "smoke visibility and wind {:.0} m above the air floor (darkest: {:.0} m); air window from ({:.2}, {:.2}) km",
         (k as f64 + 0.5) * c,
-        min_vis
+        min_vis,
+        a.window.i0 as f64 * c / 1000.0,
+        a.window.j0 as f64 * c / 1000.0
     );
     map_png(
         &out.join("air_smoke_wind.png"),
@@ -692,11 +701,13 @@ fn air_slices(
     )?;
     // Vertical slice through the hottest row.
     let fd = fire.fuel.dims;
-    let (mut best, mut jrow) = (0.0f32, fd.ny / 2);
-    for j in 0..fd.ny {
-        for i in 0..fd.nx {
-            if fire.state.hrr_w_m2[fd.idx(i, j)] > best {
-                best = fire.state.hrr_w_m2[fd.idx(i, j)];
+    let w = a.window;
+    let (mut best, mut jrow) = (0.0f32, d.ny / 2);
+    for j in 0..d.ny {
+        for i in 0..d.nx {
+            let h = fire.state.hrr_w_m2[fd.idx(w.i0 + i, w.j0 + j)];
+            if h > best {
+                best = h;
                 jrow = j;
             }
         }
@@ -720,8 +731,9 @@ fn air_slices(
     map_png(
         &out.join("air_temperature_slice.png"),
         &format!(
-            "air temperature above ambient along x at y = {:.2} km (red: +100 K)",
-            (jrow as f64 + 0.5) * c / 1000.0
+            "air temperature above ambient along x at y = {:.2} km, x from {:.2} km (red: +100 K)",
+            ((w.j0 + jrow) as f64 + 0.5) * c / 1000.0,
+            w.i0 as f64 * c / 1000.0
         ),
         &vimg,
         (d.nx as f64 * c / 1000.0, d.nz as f64 * c / 1000.0),

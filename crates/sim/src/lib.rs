@@ -4,6 +4,7 @@
 //! states and runs it, writing its outputs. Only this crate knows that the models meet.
 
 pub mod air_run;
+pub mod air_window;
 pub mod aircraft_run;
 pub mod coupled;
 pub mod coupled_run;

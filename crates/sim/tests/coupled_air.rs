@@ -1,0 +1,335 @@
+//! The coupled framework with the air model: the air window against the whole domain, the
+//! aircraft's force as the air's momentum, and a helicopter over a plume.
+
+use airattack_aircraft::flight::Flight;
+use airattack_aircraft::ground::Ground;
+use airattack_aircraft::model::{Controls, Params as AcParams};
+use airattack_aircraft::plan::{Plan, Waypoint};
+use airattack_aircraft::trim::{trim_helicopter, TrimTarget};
+use airattack_aircraft::wind::Wind;
+use airattack_sim::coupled::{air_to_aircraft, aircraft_to_air, World};
+use airattack_sim::Scenario;
+use glam::DVec3;
+
+/// A small coupled fire (no aircraft) on flat ground; `window` is the `[atmosphere.window]`
+/// table's body.
+fn fire_with_air(nx: usize, ny: usize, wind_mps: f64, window: &str, duration_s: f64) -> String {
+    format!(
+        r#"
+name = "t"
+[domain]
+nx = {nx}
+ny = {ny}
+cell_m = 20.0
+center_lat_deg = 28.6
+center_lon_deg = 102.0
+[terrain]
+kind = "flat"
+base_m = 1500.0
+[fuel]
+thickness_m = 15.0
+load_kg_m2 = 3.0
+moisture = 0.9
+[wind]
+speed_10m_mps = {wind_mps:.1}
+from_deg = 270.0
+[[ignition]]
+x_m = 300.0
+y_m = {y:.1}
+[atmosphere]
+nz = 6
+air_dt_s = 4.0
+[atmosphere.window]
+{window}
+[run]
+duration_s = {duration_s:.1}
+fire_dt_s = 2.0
+"#,
+        y = ny as f64 * 10.0
+    )
+}
+
+fn world(text: &str) -> World {
+    let s = Scenario::from_toml(text, "t.toml").unwrap();
+    World::new(&s, "t.toml").unwrap()
+}
+
+fn run(w: &mut World, until: f64) {
+    while w.t_s() < until - 1e-9 {
+        w.tick().unwrap();
+    }
+}
+
+/// The window's cost in accuracy: the same coupled fire with a tight window (a third of the
+/// default margins) and on the whole domain.
+#[test]
+fn air_window_matches_the_whole_domain() {
+    let tight = "mode = \"fire\"\nupwind_m = 140.0\ncrosswind_m = 200.0\ndownwind_m = 500.0";
+    let mut a = world(&fire_with_air(128, 56, 4.0, tight, 1200.0));
+    let mut b = world(&fire_with_air(128, 56, 4.0, "mode = \"full\"", 1200.0));
+    run(&mut a, 1200.0);
+    run(&mut b, 1200.0);
+    let (wa, wb) = (a.air.as_ref().unwrap(), b.air.as_ref().unwrap());
+    assert!(
+        wa.window.cells() * 5 < wb.window.cells() * 3,
+        "the window is a real saving: {:?} against {:?}",
+        wa.window,
+        wb.window
+    );
+    assert!(wa.regrows >= 1, "the window grew with the fire");
+    let (ba, bb) = (
+        a.fire.state.burnt_area_m2(20.0),
+        b.fire.state.burnt_area_m2(20.0),
+    );
+    println!("burnt area: window {ba} m^2, whole domain {bb} m^2");
+    assert!(bb > 20.0 * 400.0, "the fire spread: {bb} m^2");
+    assert!(
+        (ba - bb).abs() <= 0.05 * bb,
+        "burnt area within 5 %: {ba} against {bb}"
+    );
+    // The fuel-bed wind within the window agrees with the whole domain's: RMS over the
+    // window's cells, and the largest difference.
+    let d = a.fire.fuel.dims;
+    let (mut worst, mut at, mut sum2, mut n) = (0.0f32, (0, 0), 0.0f64, 0usize);
+    for j in 0..d.ny {
+        for i in 0..d.nx {
+            if wa.window.has(i, j) {
+                let k = d.idx(i, j);
+                let du = a.fire.wind_u[k] - b.fire.wind_u[k];
+                let dv = a.fire.wind_v[k] - b.fire.wind_v[k];
+                let e = (du * du + dv * dv).sqrt();
+                sum2 += (e * e) as f64;
+                n += 1;
+                if e > worst {
+                    worst = e;
+                    at = (i, j);
+                }
+            }
+        }
+    }
+    let rms = (sum2 / n as f64).sqrt();
+    println!(
+        "fuel-bed wind difference over the window {:?}: rms {rms:.3} m/s, largest {worst:.3} m/s at {at:?}",
+        wa.window
+    );
+    assert!(rms < 1.0, "fuel-bed wind rms difference {rms} m/s");
+}
+
+/// Momentum of the air's departure from rest: sum of rho_amb u a^3 over the interior faces.
+fn air_momentum(w: &World) -> DVec3 {
+    let a = w.air.as_ref().unwrap();
+    let (d, p) = (a.params.dims, &a.params);
+    let vol = p.cell_m().powi(3);
+    let mut m = DVec3::ZERO;
+    for pk in 1..=d.nz {
+        let rho = p.ambient.rho_kg_m3[pk] as f64;
+        for pj in 1..=d.ny {
+            for pi in 1..=d.nx {
+                let c = d.pidx(pi, pj, pk);
+                // Faces between interior cells only (the west, south and bottom faces of the
+                // first interior cells are boundary faces).
+                if pi > 1 {
+                    m.x += rho * a.state.u[c] as f64 * vol;
+                }
+                if pj > 1 {
+                    m.y += rho * a.state.v[c] as f64 * vol;
+                }
+                if pk > 1 {
+                    // A bottom face lies between two layers: their mean density.
+                    let rho_f = 0.5 * (rho + p.ambient.rho_kg_m3[pk - 1] as f64);
+                    m.z += rho_f * a.state.w[c] as f64 * vol;
+                }
+            }
+        }
+    }
+    m
+}
+
+/// Impulse the projection's pressure puts on the open boundaries across `axis` (0 x, 2 z) in
+/// one step, N s: with psi = p dt / (rho a), the faces next to the boundaries, where the
+/// correction u -= psi_c - psi_nb meets the boundary's psi (0 on open boundaries, the cell's own
+/// on closed ones).
+fn boundary_pressure_impulse(w: &World, axis: usize) -> f64 {
+    let a = w.air.as_ref().unwrap();
+    let (d, p) = (a.params.dims, &a.params);
+    let vol = p.cell_m().powi(3);
+    let psi = &a.state.psi;
+    let mut s = 0.0;
+    if axis == 0 {
+        for pk in 1..=d.nz {
+            let rho = p.ambient.rho_kg_m3[pk] as f64;
+            for pj in 1..=d.ny {
+                s += rho * vol * (psi[d.pidx(d.nx, pj, pk)] as f64 - psi[d.pidx(1, pj, pk)] as f64);
+            }
+        }
+    } else {
+        for pj in 1..=d.ny {
+            for pi in 1..=d.nx {
+                let (top, bot) = (d.pidx(pi, pj, d.nz), d.pidx(pi, pj, 1));
+                s += vol
+                    * (p.ambient.rho_kg_m3[d.nz] as f64 * psi[top] as f64
+                        - p.ambient.rho_kg_m3[1] as f64 * psi[bot] as f64);
+            }
+        }
+    }
+    s
+}
+
+/// eq 29 through the coupler: the reaction to an aircraft's force enters the air as momentum
+/// F dt (to 1e-4), and the projection keeps it: an incompressible fluid passes part of it at
+/// once to its boundaries as pressure, and the air's gain plus that boundary impulse (from the
+/// projection's psi next to the boundaries) is F dt, to 1e-3 horizontally (the open boundaries
+/// take under 1 %) and 1e-2 vertically (the ground takes almost all of a downward push at once,
+/// as it carries a hovering helicopter's weight). Over a whole air step the
+/// semi-Lagrangian (MacCormack) advection of the velocity, which is not in conservation form,
+/// loses part of a one-cell jet's momentum (its leading faces trace back into still air); that
+/// fraction is measured and bounded (it shrinks as the jet spreads over more cells).
+#[test]
+fn aircraft_force_appears_as_the_airs_momentum() {
+    let calm = fire_with_air(40, 40, 0.0, "mode = \"full\"", 60.0)
+        .replace("x_m = 300.0\ny_m = 400.0", "x_m = 10.0\ny_m = 10.0");
+    let pos = DVec3::new(410.0, 390.0, 1500.0 + 70.0);
+    let dt = 4.0;
+    // 20 kN of drag toward -x (the air is pushed +x) and 100 kN of rotor lift (the air is
+    // pushed down).
+    for (label, force, axis) in [
+        ("drag", DVec3::new(-2.0e4, 0.0, 0.0), 0),
+        ("lift", DVec3::new(0.0, 0.0, 1.0e5), 2),
+    ] {
+        let mut w = world(&calm);
+        let fd = w.fire.fuel.dims;
+        let want = -force[axis] * dt;
+        let m0 = air_momentum(&w);
+        let a = w.air.as_mut().unwrap();
+        a.inputs.forces.clear();
+        aircraft_to_air(a, fd, pos, force, dt);
+        let mut forced = w.clone();
+        let fa = forced.air.as_mut().unwrap();
+        airattack_air::forces::add_cell_forces(
+            &mut fa.state,
+            &fa.params,
+            &fa.inputs.forces,
+            dt as f32,
+        );
+        let gain = (air_momentum(&forced) - m0)[axis];
+        println!("{label}: force applied: gain {:.5} of F dt", gain / want);
+        assert!(
+            (gain - want).abs() <= 1e-4 * want.abs(),
+            "{label}: {gain} against {want}"
+        );
+        let fa = forced.air.as_mut().unwrap();
+        let mut pr = airattack_air::projection::Projection::new(&fa.params);
+        let rep = pr.project(&mut fa.state, &fa.params);
+        let gain = (air_momentum(&forced) - m0)[axis];
+        let push = boundary_pressure_impulse(&forced, axis);
+        println!(
+            "{label}: after the projection: air {:.4} + boundaries {:.4} of F dt ({rep:?})",
+            gain / want,
+            push / want
+        );
+        // Vertically the bottom boundary's psi sits half a cell above the ground: 1 %.
+        let tol = if axis == 0 { 1e-3 } else { 1e-2 };
+        assert!(
+            (gain + push - want).abs() <= tol * want.abs(),
+            "{label}: air {gain} + boundary pressure impulse {push} against F dt {want}"
+        );
+        if axis == 2 {
+            // The ground carries a vertical force at once, as it carries a hovering
+            // helicopter's weight: the pressure under the downwash.
+            assert!(
+                push / want > 0.9,
+                "{label}: the ground takes {}",
+                push / want
+            );
+            continue;
+        }
+        let a = w.air.as_mut().unwrap();
+        airattack_air::step(&mut a.state, &a.params, &a.inputs, &mut a.scratch, dt).unwrap();
+        let gain = (air_momentum(&w) - m0)[axis];
+        println!(
+            "{label}: after a whole air step the air keeps {:.3} of F dt",
+            gain / want
+        );
+        assert!(
+            (0.6..=1.0).contains(&(gain / want)),
+            "{label}: the air keeps {} of F dt",
+            gain / want
+        );
+    }
+}
+
+/// The coupled air reaches the aircraft: a helicopter holding a hover over a fire's plume is
+/// pushed up, and its autopilot brings it back down.
+#[test]
+fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
+    // A calm day: the plume stands straight up over the fire.
+    let text = fire_with_air(40, 40, 0.0, "mode = \"full\"", 900.0)
+        .replace("x_m = 300.0", "x_m = 400.0")
+        .replace("nz = 6", "nz = 10");
+    let mut w = world(&text);
+    run(&mut w, 900.0);
+    assert!(w.fire.state.burning > 10, "the fire burns");
+    let fd = w.fire.fuel.dims;
+    let a = w.air.as_ref().unwrap();
+    let hold = DVec3::new(400.0, 400.0, 1500.0 + 120.0);
+    let over_fire = air_to_aircraft(a, fd, hold);
+    let beside = air_to_aircraft(a, fd, DVec3::new(100.0, 100.0, hold.z));
+    use airattack_aircraft::wind::WindField;
+    let up = over_fire.wind_enu_mps(hold, 0.0).z;
+    println!(
+        "updraft over the fire {up:.2} m/s, beside it {:.3} m/s",
+        beside.wind_enu_mps(hold, 0.0).z
+    );
+    assert!(up > 1.0, "the plume rises over the fire: {up} m/s");
+
+    // Height above the hold (peak, at the end) and collective at the end.
+    let fly = |wind: Wind| -> (f64, f64, f64) {
+        let p = AcParams::helicopter();
+        let ground = Ground::Flat { height_m: 1500.0 };
+        let t = TrimTarget::hover(hold, 0.0, DVec3::ZERO, 0.0);
+        let s = trim_helicopter(&p, &t, &Wind::Calm).unwrap();
+        let plan = Plan {
+            waypoints: vec![Waypoint {
+                pos_enu_m: hold.to_array(),
+                speed_mps: 0.0,
+                drop: false,
+            }],
+        };
+        let mut f = Flight::new(p, s, plan, wind, ground, 0.02).unwrap();
+        let (mut peak, mut last) = (0.0f64, 0.0);
+        for _ in 0..(90.0 / 0.02) as usize {
+            f.step().unwrap();
+            let dz = f.state.dy.body.pos_enu_m.z - hold.z;
+            peak = peak.max(dz);
+            last = dz;
+        }
+        let Controls::Helicopter(c) = f.telemetry().controls else {
+            panic!("a helicopter")
+        };
+        (peak, last, c.collective_rad)
+    };
+    let (peak_calm, _, coll_calm) = fly(Wind::Calm);
+    let (peak, last, coll) = fly(Wind::Field(over_fire));
+    println!(
+        "height above the hold: calm peak {peak_calm:.3} m; plume peak {peak:.3} m, after 90 s \
+         {last:.3} m; collective {:.2} deg in calm air, {:.2} deg in the plume",
+        coll_calm.to_degrees(),
+        coll.to_degrees()
+    );
+    assert!(
+        peak > 0.05 && peak > 20.0 * peak_calm.max(1e-4),
+        "the plume lifts it: {peak} m against {peak_calm} m in calm air"
+    );
+    assert!(
+        last.abs() < 0.5 * peak,
+        "the autopilot brings it back: {last} m after a {peak} m rise"
+    );
+    // The updraft raises every blade's angle of attack: the autopilot answers with less
+    // collective pitch.
+    assert!(
+        coll < coll_calm - 0.2f64.to_radians(),
+        "collective lowered in the updraft: {} against {} deg",
+        coll.to_degrees(),
+        coll_calm.to_degrees()
+    );
+}
