@@ -100,6 +100,11 @@ pub struct AircraftSpec {
     /// Time to refill at the source, s.
     #[serde(default = "default_refill")]
     pub refill_s: f64,
+    /// Height of the water source's surface above sea level, m (optional: by default the
+    /// terrain height there). A lake's surface lies on the terrain of the grid, so it must be
+    /// within 5 m of it; the helicopter dips 15 m above it.
+    #[serde(default)]
+    pub water_source_z_m: Option<f64>,
 }
 
 fn default_drop_agl() -> f64 {
@@ -135,6 +140,16 @@ pub fn check(s: &Scenario, file: &str) -> Result<(), SimError> {
         )
     })?;
     let (w, h) = (d.nx as f64 * d.cell_m, d.ny as f64 * d.cell_m);
+    if r.twin == crate::scenario::TwinKind::ConstantWind
+        && (s.atmosphere.is_none() || s.aircraft.is_empty())
+    {
+        return Err(SimError::config(
+            file,
+            "run.twin",
+            "constant_wind",
+            "a scenario with [atmosphere] and [[aircraft]] (it compares the aircraft in the air model's wind with the constant boundary wind)",
+        ));
+    }
     if let Some(a) = &s.atmosphere {
         if !(4..=128).contains(&a.nz) {
             return Err(SimError::config(
@@ -384,7 +399,7 @@ impl AirWorld {
 
     /// The undisturbed inflow at `z_rel_m` above the air floor, m/s (ENU): the inflow profile
     /// of the ambient state, interpolated between layer centres.
-    fn ambient_wind(&self, z_rel_m: f64) -> [f64; 3] {
+    pub fn ambient_wind(&self, z_rel_m: f64) -> [f64; 3] {
         let amb = &self.params.ambient.u_mps;
         let nz = self.params.dims.nz;
         let fk = (z_rel_m / self.params.cell_m() + 0.5).clamp(1.0, nz as f64);
@@ -701,6 +716,24 @@ impl Sortie {
             AirframeKind::Airtanker => AcParams::airtanker(),
         };
         let ground = ground_of(fire);
+        if let Some(z) = spec.water_source_z_m {
+            let g = ground.height_at(spec.water_source_x_m, spec.water_source_y_m);
+            if !z.is_finite() || (z - g).abs() > 5.0 {
+                return Err(SimError::config(
+                    file,
+                    &format!("aircraft `{}`.water_source_z_m", spec.name),
+                    z,
+                    format!(
+                        "the terrain's height there, {g:.1} m, within 5 m ({})",
+                        if z < g {
+                            "the source lies under the terrain"
+                        } else {
+                            "the source floats above the ground"
+                        }
+                    ),
+                ));
+            }
+        }
         let cap = params.tank.capacity_kg;
         let err = |e: airattack_aircraft::AircraftError| {
             SimError::config(
@@ -850,7 +883,10 @@ impl Sortie {
     /// speed is that of the leg ending there; 0 at the last point holds a hover).
     fn home_waypoints(&self) -> Vec<Waypoint> {
         let (x, y) = self.source();
-        let g = self.flight.ground.height_at(x, y);
+        let g = self
+            .spec
+            .water_source_z_m
+            .unwrap_or_else(|| self.flight.ground.height_at(x, y));
         vec![
             Waypoint {
                 pos_enu_m: [x, y, g + self.spec.cruise_agl_m],
@@ -1098,6 +1134,18 @@ impl FireExtent {
     }
 }
 
+/// Which wind the aircraft fly in when the air model runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AircraftWind {
+    /// The air model's wind around them, refreshed at every air step (the coupling).
+    #[default]
+    Coupled,
+    /// The constant boundary wind: the inflow profile at their height (paper 5.3's
+    /// comparison flight).
+    Boundary,
+}
+
 /// Wall time spent in each model, s.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct ModelWall {
@@ -1137,6 +1185,8 @@ pub struct World {
     extent: FireExtent,
     /// Aircraft.
     pub sorties: Vec<Sortie>,
+    /// The wind the aircraft fly in.
+    pub aircraft_wind: AircraftWind,
     /// Rates and order.
     pub schedule: Schedule,
     /// Ticks elapsed.
@@ -1195,6 +1245,7 @@ impl World {
             air,
             extent,
             sorties,
+            aircraft_wind: AircraftWind::Coupled,
             schedule,
             tick: 0,
             samples: Vec::new(),
@@ -1347,7 +1398,13 @@ impl World {
                     &mut self.fire.wind_v,
                 );
                 for so in &mut self.sorties {
-                    so.flight.wind = Wind::Field(air_to_aircraft(a, fd, so.position()));
+                    so.flight.wind = match self.aircraft_wind {
+                        AircraftWind::Coupled => Wind::Field(air_to_aircraft(a, fd, so.position())),
+                        AircraftWind::Boundary => {
+                            let v = a.ambient_wind(so.position().z - a.base_m);
+                            Wind::Constant(DVec3::from_array(v))
+                        }
+                    };
                 }
                 self.wall.air_s += w0.elapsed().as_secs_f64();
             }

@@ -135,6 +135,9 @@ pub fn run_coupled(
         .run
         .clone()
         .ok_or_else(|| SimError::config(file, "run", "(missing)", "required"))?;
+    if r.twin == crate::scenario::TwinKind::ConstantWind {
+        return crate::wind_compare::run_wind_comparison(s, file, out, progress);
+    }
     let world = World::new(s, file)?;
     let first_drop = s
         .aircraft
@@ -337,64 +340,8 @@ fn write_outputs(
     let mut features = Vec::new();
     for so in &drop_w.sorties {
         let name = &so.spec.name;
-        let track_rows: Vec<Vec<f64>> = so
-            .track
-            .iter()
-            .map(|t| {
-                let (lat, lon) = lat_lon(&drop_w.fire, t.pos_enu_m.x, t.pos_enu_m.y);
-                vec![
-                    t.t_s,
-                    t.pos_enu_m.x,
-                    t.pos_enu_m.y,
-                    t.pos_enu_m.z,
-                    lat,
-                    lon,
-                    t.agl_m,
-                    t.euler.roll_rad.to_degrees(),
-                    t.euler.pitch_rad.to_degrees(),
-                    t.euler.heading_rad.to_degrees(),
-                    t.rates_body_rps.x.to_degrees(),
-                    t.rates_body_rps.y.to_degrees(),
-                    t.rates_body_rps.z.to_degrees(),
-                    t.airspeed_mps,
-                    t.wind_enu_mps.x,
-                    t.wind_enu_mps.y,
-                    t.wind_enu_mps.z,
-                    t.rho_kgpm3,
-                    t.mass_kg,
-                    t.water_kg,
-                    t.released_kg,
-                ]
-            })
-            .collect();
         let f = format!("track_{name}.csv");
-        write_csv(
-            &out.join(&f),
-            &[
-                "t_s",
-                "x_m",
-                "y_m",
-                "z_msl_m",
-                "lat_deg",
-                "lon_deg",
-                "agl_m",
-                "roll_deg",
-                "pitch_deg",
-                "heading_deg",
-                "p_deg_s",
-                "q_deg_s",
-                "r_deg_s",
-                "airspeed_mps",
-                "wind_e_mps",
-                "wind_n_mps",
-                "wind_up_mps",
-                "air_density_kg_m3",
-                "mass_kg",
-                "water_kg",
-                "released_kg",
-            ],
-            &track_rows,
-        )?;
+        write_track_csv(&out.join(&f), &drop_w.fire, so)?;
         files.push((
             f,
             format!(
@@ -583,6 +530,69 @@ fn write_outputs(
         &files,
     )?;
     Ok(summary)
+}
+
+/// An aircraft's track as CSV: time, ENU position and lat/lon, height above ground, attitude,
+/// body rates, airspeed, wind felt, density, mass and water, every second.
+pub(crate) fn write_track_csv(path: &Path, fire: &FireWorld, so: &Sortie) -> Result<(), SimError> {
+    let track_rows: Vec<Vec<f64>> = so
+        .track
+        .iter()
+        .map(|t| {
+            let (lat, lon) = lat_lon(fire, t.pos_enu_m.x, t.pos_enu_m.y);
+            vec![
+                t.t_s,
+                t.pos_enu_m.x,
+                t.pos_enu_m.y,
+                t.pos_enu_m.z,
+                lat,
+                lon,
+                t.agl_m,
+                t.euler.roll_rad.to_degrees(),
+                t.euler.pitch_rad.to_degrees(),
+                t.euler.heading_rad.to_degrees(),
+                t.rates_body_rps.x.to_degrees(),
+                t.rates_body_rps.y.to_degrees(),
+                t.rates_body_rps.z.to_degrees(),
+                t.airspeed_mps,
+                t.wind_enu_mps.x,
+                t.wind_enu_mps.y,
+                t.wind_enu_mps.z,
+                t.rho_kgpm3,
+                t.mass_kg,
+                t.water_kg,
+                t.released_kg,
+            ]
+        })
+        .collect();
+    write_csv(
+        path,
+        &[
+            "t_s",
+            "x_m",
+            "y_m",
+            "z_msl_m",
+            "lat_deg",
+            "lon_deg",
+            "agl_m",
+            "roll_deg",
+            "pitch_deg",
+            "heading_deg",
+            "p_deg_s",
+            "q_deg_s",
+            "r_deg_s",
+            "airspeed_mps",
+            "wind_e_mps",
+            "wind_n_mps",
+            "wind_up_mps",
+            "air_density_kg_m3",
+            "mass_kg",
+            "water_kg",
+            "released_kg",
+        ],
+        &track_rows,
+    )?;
+    Ok(())
 }
 
 fn lat_lon(f: &FireWorld, x: f64, y: f64) -> (f64, f64) {

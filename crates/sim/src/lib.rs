@@ -15,6 +15,7 @@ pub mod fuel_models;
 pub mod landscape;
 pub mod scenario;
 pub mod weather;
+pub mod wind_compare;
 
 pub use error::SimError;
 pub use scenario::Scenario;

@@ -253,6 +253,21 @@ pub struct RunSpec {
     /// Interval of the time series, s.
     #[serde(default = "default_series_dt")]
     pub series_dt_s: f64,
+    /// What the second run of a coupled scenario with aircraft changes.
+    #[serde(default)]
+    pub twin: TwinKind,
+}
+
+/// The twin a coupled run with aircraft is compared with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TwinKind {
+    /// The same run without water (the paper's Figs. 25-27).
+    #[default]
+    NoDrops,
+    /// The same flights in the constant boundary wind instead of the air model's (paper 5.3,
+    /// Figs. 17-24); needs `[atmosphere]`.
+    ConstantWind,
 }
 
 fn default_fire_dt() -> f64 {

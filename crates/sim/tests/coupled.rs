@@ -165,6 +165,12 @@ fn bad_coupled_scenarios_are_refused_with_the_field_named() {
             "aircraft[0].drop_speed_mps",
         ),
         ("[run]", "[atmosphere]\nnz = 8\n[run]", ""),
+        ("[run]\n", "[run]\ntwin = \"constant_wind\"\n", "run.twin"),
+        (
+            "[run]\n",
+            "[run]\ntwin = \"sideways\"\n",
+            "unknown variant `sideways`",
+        ),
     ];
     for (from, to, want) in cases {
         let text = BASE.replacen(from, to, 1);
@@ -188,4 +194,18 @@ fn bad_coupled_scenarios_are_refused_with_the_field_named() {
         .unwrap()
         .to_string();
     assert!(e.contains("wind.from_deg"), "{e}");
+    // A water source under the terrain (the flat ground lies at 1500 m).
+    for (z, why) in [(1480.0, "under the terrain"), (1520.0, "above the ground")] {
+        let text = BASE.replacen(
+            "water_source_y_m = 200.0",
+            &format!("water_source_y_m = 200.0\nwater_source_z_m = {z:.1}"),
+            1,
+        );
+        let s = Scenario::from_toml(&text, "t.toml").unwrap();
+        let e = World::new(&s, "t.toml").err().expect("refused").to_string();
+        assert!(
+            e.contains("t.toml") && e.contains("water_source_z_m") && e.contains(why),
+            "{e}"
+        );
+    }
 }

@@ -1,0 +1,396 @@
+//! Paper 5.3's coupled case: aircraft dropping on a fire on a slope, flown twice, once in the
+//! time-varying wind of the air model and once in the constant boundary wind (the inflow
+//! profile at the aircraft's height), with everything else coupled the same way (paper Figs.
+//! 17-24: paths, attitudes, controls and control statistics in both winds).
+//!
+//! The two runs share everything until 900 s before the first drop (the aircraft wait at their
+//! water source until then), then part: the `constant_wind` twin's aircraft stop reading the
+//! air model. Both drop, so their fires differ only through where the water lands.
+
+use crate::coupled::{AircraftWind, Sortie, World};
+use crate::coupled_run::{write_track_csv, BRANCH_LEAD_S};
+use crate::error::SimError;
+use crate::scenario::Scenario;
+use airattack_aircraft::model::{Controls, Telemetry};
+use airattack_io::plot::{line_plot, map_png, Marker, Polyline, Series};
+use airattack_io::report::{write_report, Figure};
+use airattack_io::table::{write_csv, write_json};
+use serde::Serialize;
+use serde_json::json;
+use std::path::Path;
+use std::time::Instant;
+
+/// Mean, standard deviation and range of one control over a flight (paper Figs. 20 and 24).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ControlStats {
+    /// Control name with its unit.
+    pub control: String,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+/// The named controls of a telemetry sample, in display units (deg, or fractions).
+pub fn control_values(t: &Telemetry) -> Vec<(&'static str, f64)> {
+    match t.controls {
+        Controls::Helicopter(c) => vec![
+            ("collective_deg", c.collective_rad.to_degrees()),
+            ("lateral_cyclic_deg", c.lat_cyclic_rad.to_degrees()),
+            ("longitudinal_cyclic_deg", c.lon_cyclic_rad.to_degrees()),
+            ("pedal_deg", c.pedal_rad.to_degrees()),
+        ],
+        Controls::FixedWing(c) => vec![
+            ("elevator_deg", c.elevator_rad.to_degrees()),
+            ("aileron_deg", c.aileron_rad.to_degrees()),
+            ("rudder_deg", c.rudder_rad.to_degrees()),
+            ("flap", c.flap),
+            ("throttle", c.throttle),
+        ],
+    }
+}
+
+/// Statistics of every control over the airborne part of a track (height above ground over
+/// 2 m: the parked minutes would only weigh the neutral controls in).
+pub fn control_stats(track: &[Telemetry]) -> Vec<ControlStats> {
+    let flying: Vec<&Telemetry> = track.iter().filter(|t| t.agl_m > 2.0).collect();
+    let Some(first) = flying.first() else {
+        return Vec::new();
+    };
+    let names: Vec<&str> = control_values(first).iter().map(|c| c.0).collect();
+    names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let v: Vec<f64> = flying.iter().map(|t| control_values(t)[k].1).collect();
+            let n = v.len() as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+            ControlStats {
+                control: name.to_string(),
+                mean,
+                std: var.sqrt(),
+                min: v.iter().copied().fold(f64::INFINITY, f64::min),
+                max: v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            }
+        })
+        .collect()
+}
+
+/// Largest horizontal distance between two tracks at the same times, m.
+fn track_separation_m(a: &[Telemetry], b: &[Telemetry]) -> f64 {
+    a.iter()
+        .zip(b)
+        .filter(|(p, q)| (p.t_s - q.t_s).abs() < 1e-6)
+        .map(|(p, q)| (p.pos_enu_m - q.pos_enu_m).truncate().length())
+        .fold(0.0, f64::max)
+}
+
+/// Mean and largest speed of the wind the aircraft felt while airborne, m/s.
+fn wind_felt(track: &[Telemetry]) -> (f64, f64, f64) {
+    let v: Vec<&Telemetry> = track.iter().filter(|t| t.agl_m > 2.0).collect();
+    if v.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    let speeds: Vec<f64> = v.iter().map(|t| t.wind_enu_mps.length()).collect();
+    let up: Vec<f64> = v.iter().map(|t| t.wind_enu_mps.z).collect();
+    let mean = speeds.iter().sum::<f64>() / speeds.len() as f64;
+    let max = speeds.iter().copied().fold(0.0, f64::max);
+    let max_up = up.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (mean, max, max_up)
+}
+
+fn run_to(
+    w: &mut World,
+    until: f64,
+    series_dt: f64,
+    progress: &mut dyn FnMut(f64),
+    f0: f64,
+    df: f64,
+) -> Result<(), SimError> {
+    let t0 = w.t_s();
+    let every = ((series_dt / w.schedule.tick_s).round() as u64).max(1);
+    while w.t_s() < until - 1e-9 {
+        if w.tick % every == 0 {
+            w.sample();
+            progress(f0 + df * (w.t_s() - t0) / (until - t0).max(1e-9));
+        }
+        w.tick()?;
+    }
+    Ok(())
+}
+
+/// Run the comparison and write its outputs into `out`.
+pub fn run_wind_comparison(
+    s: &Scenario,
+    file: &str,
+    out: &Path,
+    progress: &mut dyn FnMut(f64),
+) -> Result<serde_json::Value, SimError> {
+    let wall = Instant::now();
+    let r = s
+        .run
+        .clone()
+        .ok_or_else(|| SimError::config(file, "run", "(missing)", "required"))?;
+    let mut coupled = World::new(s, file)?;
+    let first_drop = s
+        .aircraft
+        .iter()
+        .filter_map(|a| a.drop_times_s.first().copied())
+        .fold(f64::INFINITY, f64::min);
+    let t_branch = (first_drop - BRANCH_LEAD_S).clamp(0.0, r.duration_s);
+    let total = t_branch + 2.0 * (r.duration_s - t_branch);
+    let f_shared = t_branch / total.max(1e-9);
+    run_to(
+        &mut coupled,
+        t_branch,
+        r.series_dt_s,
+        progress,
+        0.0,
+        f_shared,
+    )?;
+    let mut constant = coupled.clone();
+    constant.aircraft_wind = AircraftWind::Boundary;
+    let f_twin = (1.0 - f_shared) / 2.0;
+    run_to(
+        &mut coupled,
+        r.duration_s,
+        r.series_dt_s,
+        progress,
+        f_shared,
+        f_twin,
+    )?;
+    run_to(
+        &mut constant,
+        r.duration_s,
+        r.series_dt_s,
+        progress,
+        f_shared + f_twin,
+        f_twin,
+    )?;
+    coupled.sample();
+    constant.sample();
+    progress(1.0);
+    write_outputs(s, out, &coupled, &constant, wall.elapsed().as_secs_f64())
+}
+
+fn km(p: (f64, f64)) -> (f64, f64) {
+    (p.0 / 1000.0, p.1 / 1000.0)
+}
+
+fn write_outputs(
+    s: &Scenario,
+    out: &Path,
+    coupled: &World,
+    constant: &World,
+    wall_s: f64,
+) -> Result<serde_json::Value, SimError> {
+    let twins = [("time_varying_wind", coupled), ("constant_wind", constant)];
+    let colours = [[30, 80, 220], [230, 120, 20]];
+    let mut files: Vec<(String, String)> = vec![("summary.json".into(), "key figures".into())];
+    let mut figures = Vec::new();
+    let mut rows = vec![
+        (
+            "simulated time (min)".to_string(),
+            format!("{:.1}", coupled.t_s() / 60.0),
+        ),
+        ("wall time (s)".to_string(), format!("{wall_s:.1}")),
+    ];
+    let mut aircraft_json = Vec::new();
+    let d = coupled.fire.fuel.dims;
+    let a = coupled.fire.fuel.cell_m as f64;
+    let extent = (d.nx as f64 * a / 1000.0, d.ny as f64 * a / 1000.0);
+    let mut lines: Vec<Polyline> = Vec::new();
+    let mut markers: Vec<Marker> = Vec::new();
+    for (n, so) in coupled.sorties.iter().enumerate() {
+        let name = &so.spec.name;
+        let other: &Sortie = &constant.sorties[n];
+        let mut per_twin = Vec::new();
+        let mut attitude = Vec::new();
+        let mut height = Vec::new();
+        let mut control_series: Vec<Series> = Vec::new();
+        for (k, (label, w)) in twins.iter().enumerate() {
+            let so = &w.sorties[n];
+            let f = format!("track_{name}_{label}.csv");
+            write_track_csv(&out.join(&f), &w.fire, so)?;
+            files.push((
+                f,
+                format!("{name}, {}: track every second", label.replace('_', " ")),
+            ));
+            let c = colours[k];
+            let flying: Vec<&Telemetry> = so.track.iter().filter(|t| t.agl_m > 2.0).collect();
+            lines.push((
+                flying
+                    .iter()
+                    .map(|t| km((t.pos_enu_m.x, t.pos_enu_m.y)))
+                    .collect(),
+                c,
+            ));
+            for dr in &so.drops {
+                markers.push(Marker {
+                    x_km: dr.centre_m.0 / 1000.0,
+                    y_km: dr.centre_m.1 / 1000.0,
+                    color: c,
+                    label: format!("{name} {}", dr.index + 1),
+                });
+            }
+            let shade = |f: f64| c.map(|x| (x as f64 * f) as u8);
+            let ser = |lab: &str, f: &dyn Fn(&Telemetry) -> f64, col: [u8; 3]| Series {
+                label: format!("{lab}, {}", label.replace('_', " ")),
+                points: flying.iter().map(|t| (t.t_s / 60.0, f(t))).collect(),
+                color: col,
+            };
+            attitude.push(ser("roll (deg)", &|t| t.euler.roll_rad.to_degrees(), c));
+            attitude.push(ser(
+                "pitch (deg)",
+                &|t| t.euler.pitch_rad.to_degrees(),
+                shade(0.55),
+            ));
+            height.push(ser("height AGL (m)", &|t| t.agl_m, c));
+            height.push(ser("airspeed (m/s)", &|t| t.airspeed_mps, shade(0.55)));
+            if let Some(first) = flying.first() {
+                let names = control_values(first);
+                for (q, (cname, _)) in names.iter().enumerate() {
+                    let f = 1.0 - 0.18 * q as f64;
+                    control_series.push(ser(cname, &|t| control_values(t)[q].1, shade(f)));
+                }
+            }
+            let stats = control_stats(&so.track);
+            for st in &stats {
+                rows.push((
+                    format!(
+                        "{name}, {}: {} mean / std / min / max",
+                        label.replace('_', " "),
+                        st.control
+                    ),
+                    format!(
+                        "{:.2} / {:.2} / {:.2} / {:.2}",
+                        st.mean, st.std, st.min, st.max
+                    ),
+                ));
+            }
+            let (wm, wx, wup) = wind_felt(&so.track);
+            rows.push((
+                format!(
+                    "{name}, {}: wind felt mean / max / max updraft (m/s)",
+                    label.replace('_', " ")
+                ),
+                format!("{wm:.2} / {wx:.2} / {wup:.2}"),
+            ));
+            per_twin.push(json!({
+                "wind": label,
+                "control_statistics": stats,
+                "wind_felt_mean_mps": wm,
+                "wind_felt_max_mps": wx,
+                "updraft_felt_max_mps": wup,
+                "drops": so.drops,
+            }));
+        }
+        let sep = track_separation_m(&so.track, &other.track);
+        rows.push((
+            format!("{name}: largest distance between the two paths (m)"),
+            format!("{sep:.1}"),
+        ));
+        aircraft_json.push(json!({
+            "aircraft": name,
+            "airframe": so.spec.airframe,
+            "largest_path_separation_m": sep,
+            "twins": per_twin,
+        }));
+        for (fname, title, ser) in [
+            (
+                format!("attitude_{name}.png"),
+                format!("{name}: roll and pitch in both winds (Figs. 18, 22)"),
+                &attitude,
+            ),
+            (
+                format!("height_speed_{name}.png"),
+                format!("{name}: height above ground and airspeed in both winds"),
+                &height,
+            ),
+            (
+                format!("controls_{name}.png"),
+                format!("{name}: controls in both winds (Figs. 19, 23)"),
+                &control_series,
+            ),
+        ] {
+            line_plot(&out.join(&fname), &title, "time (min)", "", ser, &[])?;
+            figures.push(Figure {
+                file: fname,
+                caption: title,
+            });
+        }
+    }
+    map_png(
+        &out.join("paths.png"),
+        &format!(
+            "{}: aircraft paths in the time-varying and the constant wind (Figs. 17, 21)",
+            s.name
+        ),
+        &coupled.fire.map_image(),
+        extent,
+        &lines,
+        &markers,
+        &[
+            (colours[0], "time-varying wind (air model)"),
+            (colours[1], "constant boundary wind"),
+            ([200, 30, 20], "burning"),
+            ([30, 30, 30], "burnt"),
+        ],
+    )?;
+    figures.insert(
+        0,
+        Figure {
+            file: "paths.png".into(),
+            caption: "paths over the fire (time-varying wind run) in both winds".into(),
+        },
+    );
+    // Burning cells of both runs.
+    let series: Vec<(f64, f64, f64)> = coupled
+        .samples
+        .iter()
+        .zip(&constant.samples)
+        .map(|(p, q)| (p.t_s, p.burning as f64, q.burning as f64))
+        .collect();
+    write_csv(
+        &out.join("timeseries.csv"),
+        &[
+            "t_s",
+            "burning_cells_time_varying_wind",
+            "burning_cells_constant_wind",
+        ],
+        &series
+            .iter()
+            .map(|r| vec![r.0, r.1, r.2])
+            .collect::<Vec<_>>(),
+    )?;
+    files.push(("timeseries.csv".into(), "burning cells of both runs".into()));
+    let sim_s = coupled.t_s();
+    let summary = json!({
+        "scenario": s.name,
+        "kind": "wind_comparison",
+        "duration_s": sim_s,
+        "cells": d.cells(),
+        "air_window": coupled.air.as_ref().map(|a| a.window),
+        "burnt_area_m2_time_varying_wind": coupled.fire.state.burnt_area_m2(coupled.fire.fuel.cell_m),
+        "burnt_area_m2_constant_wind": constant.fire.state.burnt_area_m2(constant.fire.fuel.cell_m),
+        "aircraft": aircraft_json,
+        "wall_time_s": wall_s,
+        "model_wall_time": twins.iter().map(|(l, w)| json!({"twin": l, "fire_wall_s": w.wall.fire_s, "air_wall_s": w.wall.air_s, "aircraft_wall_s": w.wall.aircraft_s})).collect::<Vec<_>>(),
+    });
+    write_json(&out.join("summary.json"), &summary)?;
+    files.push(("report.html".into(), "this page".into()));
+    write_report(
+        &out.join("report.html"),
+        &format!("airattack: {}", s.name),
+        &s.description,
+        &rows,
+        &figures,
+        &files,
+    )?;
+    Ok(summary)
+}
