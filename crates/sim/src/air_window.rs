@@ -39,16 +39,17 @@ pub enum WindowMode {
 pub struct WindowSpec {
     /// Which part of the grid.
     pub mode: WindowMode,
-    /// Margin upwind of the burning cells, m. Default 400 m: the air drawn into the plume
-    /// (entrainment) accelerates within about a plume height (the 20-m layers stack to a few
-    /// hundred metres) of the fire, so 400 m upwind the inflow is close to undisturbed.
+    /// Margin upwind of the burning cells, m. Default 300 m: the air drawn into the plume
+    /// (the indraft) accelerates within about a plume-layer depth of the fire (the default
+    /// coupled domains stack 16-24 layers of 20 m, 320-480 m), so 300 m upwind the inflow is
+    /// close to undisturbed.
     pub upwind_m: f64,
-    /// Margin across the wind, m. Default 600 m: the plume's inflow from the sides is drawn over
-    /// a similar distance, and a helicopter working the flanks stays inside the box.
+    /// Margin across the wind, m. Default 400 m: the indraft from the sides reaches a similar
+    /// distance, and a helicopter working the flanks stays inside the box.
     pub crosswind_m: f64,
-    /// Margin downwind of the burning cells, m. Default 1500 m: the bent-over plume carries heat
-    /// and smoke downwind; Briggs rise reaches most of its final height within a kilometre at
-    /// these winds, and the heated air a few cells ahead of the head is what steers the fire.
+    /// Margin downwind of the burning cells, m. Default 1000 m: the bent-over plume carries heat
+    /// and smoke downwind (Briggs rise at these winds reaches most of its final height within a
+    /// kilometre), and the air just ahead of the head, which steers the fire, is well inside.
     pub downwind_m: f64,
 }
 
@@ -56,9 +57,9 @@ impl Default for WindowSpec {
     fn default() -> Self {
         Self {
             mode: WindowMode::Fire,
-            upwind_m: 400.0,
-            crosswind_m: 600.0,
-            downwind_m: 1500.0,
+            upwind_m: 300.0,
+            crosswind_m: 400.0,
+            downwind_m: 1000.0,
         }
     }
 }
@@ -233,10 +234,10 @@ mod tests {
     #[test]
     fn margins_follow_the_wind() {
         let spec = WindowSpec::default();
-        // Wind toward the east on 20-m cells: 75 cells east, 20 west, 30 north and south.
+        // Wind toward the east on 20-m cells: 50 cells east, 15 west, 20 north and south.
         let w = around((100, 110, 200, 210), &spec, 1.0, (1.0, 0.0), 20.0, 448, 448);
-        assert_eq!((w.i0, w.i0 + w.nx), (80, 111 + 75));
-        assert_eq!((w.j0, w.j0 + w.ny), (170, 211 + 30));
+        assert_eq!((w.i0, w.i0 + w.nx), (85, 111 + 50));
+        assert_eq!((w.j0, w.j0 + w.ny), (180, 211 + 20));
     }
 
     #[test]
@@ -264,10 +265,10 @@ mod tests {
         // The head moves 10 cells east: the box grows to 1.5 margins beyond it.
         let w1 = next(w0, (100, 120, 200, 210), &spec, (1.0, 0.0), 20.0, 448, 448);
         assert!(w1.contains(&w0));
-        assert_eq!(w1.i0 + w1.nx, 121 + 113);
+        assert_eq!(w1.i0 + w1.nx, 121 + 75);
         // Within the margins it stays.
         assert_eq!(
-            next(w1, (100, 125, 200, 210), &spec, (1.0, 0.0), 20.0, 448, 448),
+            next(w1, (100, 140, 200, 210), &spec, (1.0, 0.0), 20.0, 448, 448),
             w1
         );
     }

@@ -103,14 +103,39 @@ fn the_no_drop_twin_shares_the_past_and_burns_at_least_as_much() {
     let mut twin = w.clone();
     twin.disable_drops();
     assert_eq!(w.fire.state, twin.fire.state);
-    run(&mut w, 2100.0);
-    run(&mut twin, 2100.0);
+    // Burning cells of both twins every fire step (2 s).
+    let mut counts: Vec<(f64, usize, usize)> = Vec::new();
+    while w.t_s() < 2100.0 {
+        for _ in 0..100 {
+            w.tick().unwrap();
+            twin.tick().unwrap();
+        }
+        counts.push((w.t_s(), w.fire.state.burning, twin.fire.state.burning));
+    }
     assert!(twin.sorties[0].drops.iter().all(|d| d.released_kg == 0.0));
     assert!(
         w.fire.state.put_out > 0,
         "the drops put out no burning cell"
     );
     assert!(w.fire.state.ever_ignited <= twin.fire.state.ever_ignited);
+    // Fig. 27: the burning-cell count falls after each drop, and stays below the twin's.
+    for d in &w.sorties[0].drops {
+        let t0 = d.released_s.expect("released");
+        let at = |t: f64| counts.iter().find(|c| c.0 >= t).copied().unwrap();
+        let (before, after) = (at(t0 - 4.0), at(t0 + 30.0));
+        println!(
+            "drop {}: burning {} before, {} 30 s after ({} without drops)",
+            d.index, before.1, after.1, after.2
+        );
+        assert!(
+            after.1 < before.1 && after.1 < after.2,
+            "drop {} at {t0} s: burning {} before, {} after, {} in the twin",
+            d.index,
+            before.1,
+            after.1,
+            after.2
+        );
+    }
 }
 
 #[test]
