@@ -977,8 +977,8 @@ impl Sortie {
                 let due = self.drops[k].scheduled_s;
                 if self.flight.autopilot.nav().finished && t + run_in >= due {
                     // Where the front is now: the burning cell nearest the planned centre
-                    // (within 300 m), a minute before the water lands.
-                    if let Some(c) = nearest_burning(fire, self.lines[k].centre_m, 300.0) {
+                    // (within 600 m), a minute before the water lands.
+                    if let Some(c) = nearest_burning(fire, self.lines[k].centre_m, 600.0) {
                         self.lines[k].centre_m = c;
                         self.drops[k].centre_m = c;
                     }
@@ -1037,14 +1037,19 @@ fn nearest_burning(fire: &FireWorld, p: (f64, f64), radius_m: f64) -> Option<(f6
     best.map(|b| b.1)
 }
 
-/// Spread rate (m/s) at burning cell `cell` along unit `normal`: one cell over the difference of
-/// arrival times between the cell and the burnt cell a cell behind it; 0 if unknown.
+/// Spread rate (m/s) at burning cell `cell` along unit `normal`: the distance to the cell four
+/// cells behind along the normal over the difference of their arrival times (a baseline of a
+/// few cells: neighbouring cells can ignite within one fire step of each other, which would
+/// read as an absurd rate); 0 if unknown. Capped at 2 m/s (120 m/min, beyond the fastest crown
+/// fires of Cruz et al. 2005), so a bad reading cannot throw the drop line far off the front.
 fn local_ros(fire: &FireWorld, cell: (usize, usize), normal: (f64, f64)) -> f64 {
+    const BACK_CELLS: f64 = 4.0;
+    const MAX_ROS_MPS: f64 = 2.0;
     let d = fire.fuel.dims;
     let a = fire.fuel.cell_m as f64;
     let (i, j) = (
-        cell.0 as f64 - 2.0 * normal.0,
-        cell.1 as f64 - 2.0 * normal.1,
+        cell.0 as f64 - BACK_CELLS * normal.0,
+        cell.1 as f64 - BACK_CELLS * normal.1,
     );
     if i < 0.0 || j < 0.0 || i >= d.nx as f64 || j >= d.ny as f64 {
         return 0.0;
@@ -1055,7 +1060,7 @@ fn local_ros(fire: &FireWorld, cell: (usize, usize), normal: (f64, f64)) -> f64 
     let dist =
         a * ((cell.0 as f64 - bi as f64).powi(2) + (cell.1 as f64 - bj as f64).powi(2)).sqrt();
     if t_here.is_finite() && t_back.is_finite() && t_here > t_back && dist > 0.0 {
-        (dist / (t_here - t_back)).min(5.0)
+        (dist / (t_here - t_back)).min(MAX_ROS_MPS)
     } else {
         0.0
     }

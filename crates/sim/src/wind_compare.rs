@@ -54,10 +54,13 @@ pub fn control_values(t: &Telemetry) -> Vec<(&'static str, f64)> {
     }
 }
 
-/// Statistics of every control over the airborne part of a track (height above ground over
-/// 2 m: the parked minutes would only weigh the neutral controls in).
-pub fn control_stats(track: &[Telemetry]) -> Vec<ControlStats> {
-    let flying: Vec<&Telemetry> = track.iter().filter(|t| t.agl_m > 2.0).collect();
+/// Statistics of every control over the airborne part of a track from `t_from_s` on (height
+/// above ground over 2 m: parked minutes would only weigh the neutral controls in).
+pub fn control_stats(track: &[Telemetry], t_from_s: f64) -> Vec<ControlStats> {
+    let flying: Vec<&Telemetry> = track
+        .iter()
+        .filter(|t| t.agl_m > 2.0 && t.t_s >= t_from_s)
+        .collect();
     let Some(first) = flying.first() else {
         return Vec::new();
     };
@@ -90,9 +93,13 @@ fn track_separation_m(a: &[Telemetry], b: &[Telemetry]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Mean and largest speed of the wind the aircraft felt while airborne, m/s.
-fn wind_felt(track: &[Telemetry]) -> (f64, f64, f64) {
-    let v: Vec<&Telemetry> = track.iter().filter(|t| t.agl_m > 2.0).collect();
+/// Mean and largest speed and largest updraft of the wind the aircraft felt while airborne from
+/// `t_from_s` on, m/s.
+fn wind_felt(track: &[Telemetry], t_from_s: f64) -> (f64, f64, f64) {
+    let v: Vec<&Telemetry> = track
+        .iter()
+        .filter(|t| t.agl_m > 2.0 && t.t_s >= t_from_s)
+        .collect();
     if v.is_empty() {
         return (0.0, 0.0, 0.0);
     }
@@ -175,7 +182,14 @@ pub fn run_wind_comparison(
     coupled.sample();
     constant.sample();
     progress(1.0);
-    write_outputs(s, out, &coupled, &constant, wall.elapsed().as_secs_f64())
+    write_outputs(
+        s,
+        out,
+        &coupled,
+        &constant,
+        t_branch,
+        wall.elapsed().as_secs_f64(),
+    )
 }
 
 fn km(p: (f64, f64)) -> (f64, f64) {
@@ -187,6 +201,7 @@ fn write_outputs(
     out: &Path,
     coupled: &World,
     constant: &World,
+    t_branch: f64,
     wall_s: f64,
 ) -> Result<serde_json::Value, SimError> {
     let twins = [("time_varying_wind", coupled), ("constant_wind", constant)];
@@ -259,7 +274,7 @@ fn write_outputs(
                     control_series.push(ser(cname, &|t| control_values(t)[q].1, shade(f)));
                 }
             }
-            let stats = control_stats(&so.track);
+            let stats = control_stats(&so.track, t_branch);
             for st in &stats {
                 rows.push((
                     format!(
@@ -273,7 +288,7 @@ fn write_outputs(
                     ),
                 ));
             }
-            let (wm, wx, wup) = wind_felt(&so.track);
+            let (wm, wx, wup) = wind_felt(&so.track, t_branch);
             rows.push((
                 format!(
                     "{name}, {}: wind felt mean / max / max updraft (m/s)",
@@ -288,6 +303,7 @@ fn write_outputs(
                 "wind_felt_max_mps": wx,
                 "updraft_felt_max_mps": wup,
                 "drops": so.drops,
+                "mission_log": so.log,
             }));
         }
         let sep = track_separation_m(&so.track, &other.track);
@@ -373,6 +389,8 @@ fn write_outputs(
     let summary = json!({
         "scenario": s.name,
         "kind": "wind_comparison",
+        "twins_part_at_s": t_branch,
+        "statistics_from_s": t_branch,
         "duration_s": sim_s,
         "cells": d.cells(),
         "air_window": coupled.air.as_ref().map(|a| a.window),

@@ -333,3 +333,67 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
         coll_calm.to_degrees()
     );
 }
+
+/// Paper 5.3's comparison: the same flight in the air model's wind and in the constant boundary
+/// wind. The constant-wind flight feels exactly the inflow profile (no vertical wind); the
+/// coupled one feels the plume and the indraft; both drop, and every output is written.
+#[test]
+fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
+    let text = fire_with_air(48, 48, 4.0, "mode = \"full\"", 1000.0)
+        .replace("x_m = 300.0", "x_m = 250.0")
+        .replace(
+            "[run]\n",
+            "[[aircraft]]\nname = \"h\"\nairframe = \"helicopter\"\nwater_source_x_m = 200.0\n\
+             water_source_y_m = 100.0\ndrop_times_s = [800.0]\ndrop_agl_m = 30.0\n\
+             drop_speed_mps = 10.0\ncruise_agl_m = 60.0\n[run]\ntwin = \"constant_wind\"\n",
+        );
+    let s = Scenario::from_toml(&text, "t.toml").unwrap();
+    let out = std::env::temp_dir().join(format!("airattack-windcmp-{}", std::process::id()));
+    let summary = airattack_sim::run(&s, "t.toml", &out, &mut |_| {}).unwrap();
+    assert_eq!(summary["kind"], "wind_comparison");
+    for f in [
+        "summary.json",
+        "report.html",
+        "paths.png",
+        "attitude_h.png",
+        "controls_h.png",
+        "height_speed_h.png",
+        "track_h_time_varying_wind.csv",
+        "track_h_constant_wind.csv",
+        "timeseries.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} written");
+    }
+    let twins = summary["aircraft"][0]["twins"].as_array().unwrap();
+    let (coupled, constant) = (&twins[0], &twins[1]);
+    assert_eq!(coupled["wind"], "time_varying_wind");
+    for t in [coupled, constant] {
+        assert_eq!(t["drops"].as_array().unwrap().len(), 1, "{t}");
+        for c in t["control_statistics"].as_array().unwrap() {
+            let (lo, m, hi) = (
+                c["min"].as_f64().unwrap(),
+                c["mean"].as_f64().unwrap(),
+                c["max"].as_f64().unwrap(),
+            );
+            assert!(
+                lo <= m && m <= hi && c["std"].as_f64().unwrap() >= 0.0,
+                "{c}"
+            );
+        }
+    }
+    let up = |t: &serde_json::Value| t["updraft_felt_max_mps"].as_f64().unwrap();
+    println!(
+        "largest updraft felt: coupled {}, constant {}",
+        up(coupled),
+        up(constant)
+    );
+    assert!(
+        up(constant).abs() < 1e-9,
+        "the boundary wind has no vertical part"
+    );
+    assert!(
+        up(coupled) > 0.05,
+        "the coupled flight feels vertical air motion"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
