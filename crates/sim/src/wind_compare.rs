@@ -379,7 +379,7 @@ fn write_outputs(
             "burning_cells_time_varying_wind",
             "burning_cells_constant_wind",
         ],
-        &series
+        series
             .iter()
             .map(|r| vec![r.0, r.1, r.2])
             .collect::<Vec<_>>(),
