@@ -386,6 +386,9 @@ struct Air {
 }
 
 /// Loads from the airframe and the ground at one instant, and the derivative of the states.
+/// (Inlined into each caller, so that the RK4 stages, which keep only the derivative, do not
+/// build and copy the rest.)
+#[inline(always)]
 fn evaluate(
     p: &Params,
     x: &Dyn,
@@ -484,8 +487,9 @@ fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
     let reach = p
         .contacts()
         .iter()
-        .map(|c| (c.pos_body_m - p.dry().cg_body_m).length())
+        .map(|c| (c.pos_body_m - p.dry().cg_body_m).length_squared())
         .fold(0.0, f64::max)
+        .sqrt()
         + 3.0;
     match &p.airframe {
         Airframe::Helicopter(h) => Air {

@@ -614,10 +614,13 @@ fn blade_element_loads<const N: usize, const L: usize>(
         cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
         live[j] = 1.0;
     }
+    // (Lane loops rather than slice copies of run-time length, which become memcpy calls.)
     let mut beta = [0.0; L];
     let mut beta_dot = [0.0; L];
-    beta[..nb].copy_from_slice(&s.flap_rad[..nb]);
-    beta_dot[..nb].copy_from_slice(&s.flap_rate_rps[..nb]);
+    for j in 0..L.min(MAX_BLADES) {
+        beta[j] = if j < nb { s.flap_rad[j] } else { 0.0 };
+        beta_dot[j] = if j < nb { s.flap_rate_rps[j] } else { 0.0 };
+    }
     let (sb, cb) = small_sin_cos_lanes(&beta);
     // Blade frame per lane: e_r = (-cos psi, sin psi, 0) outward, e_t = (sin psi, cos psi, 0)
     // along the motion, e_s = e_r cos(beta) - z sin(beta) along the flapped blade,
@@ -721,7 +724,9 @@ fn blade_element_loads<const N: usize, const L: usize>(
         out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
         out.aero_torque_nm += q[j];
     }
-    out.flap_acc[..nb].copy_from_slice(&acc[..nb]);
+    for j in 0..L.min(MAX_BLADES) {
+        out.flap_acc[j] = if j < nb { acc[j] } else { 0.0 };
+    }
     out.thrust_n = -out.force_hub_n.z;
     out.power_w = -out.aero_torque_nm * omega;
     out.inflow_rate = inflow_rate(p, s, env, out.thrust_n);
