@@ -724,8 +724,8 @@ fn blade_element_loads<const N: usize, const L: usize>(
         out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
         out.aero_torque_nm += q[j];
     }
-    for j in 0..L.min(MAX_BLADES) {
-        out.flap_acc[j] = if j < nb { acc[j] } else { 0.0 };
+    for (j, (o, a)) in out.flap_acc.iter_mut().zip(acc).enumerate() {
+        *o = if j < nb { a } else { 0.0 };
     }
     out.thrust_n = -out.force_hub_n.z;
     out.power_w = -out.aero_torque_nm * omega;
