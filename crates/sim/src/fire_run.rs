@@ -43,6 +43,13 @@ pub struct FireWorld {
     pending: Vec<(f64, f64, f64, usize)>,
     /// The scenario's weather stream, loaded by `weather::apply` on its first call.
     pub weather: Option<crate::weather::WeatherDriver>,
+    /// Per-cell wind law (padded) of a landscape's surface fuel beds; None without a landscape
+    /// (every cell then takes `wind_adjustment` x the 10-m wind).
+    pub surface_wind: Option<Vec<crate::fuel_models::SurfaceWind>>,
+    /// A landscape's fuel loads by moisture class (padded), for the weather stream.
+    pub landscape_loads: Option<Vec<crate::fuel_models::CellLoads>>,
+    /// A landscape's key figures (CRS, nodata fraction, codes) for the run summary.
+    pub landscape_summary: Option<serde_json::Value>,
 }
 
 /// Build the fire world of a checked scenario (`file` names it in errors).
@@ -50,8 +57,15 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
     let missing = |f: &str| SimError::config(file, f, "(missing)", "required for a fire run");
     let d = s.domain.as_ref().ok_or_else(|| missing("domain"))?;
     let dims = Dims2::new(d.nx, d.ny);
+    let params = s.fire.clone().unwrap_or_default();
+    let mut land = None;
     let mut fuel = match (&s.landscape, &s.fuel) {
-        (Some(l), _) => crate::landscape::fuel_bed(l, s, file)?,
+        (Some(l), _) => {
+            let b = crate::landscape::fuel_bed(l, s, file, &params)?;
+            let fuel = b.fuel.clone();
+            land = Some(b);
+            fuel
+        }
         (None, Some(f)) => {
             let shape = s
                 .terrain
@@ -88,10 +102,9 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
             }
         }
     }
-    let params = s.fire.clone().unwrap_or_default();
     let state = FireState::new(&fuel, &params);
     let scratch = FireScratch::new(&fuel, &params);
-    let (wind_u, wind_v) = fuel_bed_wind(s, file, dims, params.wind_adjustment)?;
+    let (wind_u, wind_v) = fuel_bed_wind(s, file, dims, 1.0)?;
     let mut pending: Vec<(f64, f64, f64, usize)> = s
         .ignition
         .iter()
@@ -111,7 +124,7 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
             }
         }
     }
-    Ok(FireWorld {
+    let mut w = FireWorld {
         wind_u,
         wind_v,
         centre: GeoOrigin {
@@ -124,7 +137,16 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
         scratch,
         pending,
         weather: None,
-    })
+        surface_wind: land.as_ref().map(|b| b.surface_wind.clone()),
+        landscape_loads: land.as_ref().map(|b| b.loads.clone()),
+        landscape_summary: land.map(|b| b.summary),
+    };
+    // The 10-m wind read above becomes the fuel-bed wind of each cell's law.
+    for k in 0..dims.len() {
+        let (u, v) = (w.wind_u[k], w.wind_v[k]);
+        w.set_wind_10m(k, u, v);
+    }
+    Ok(w)
 }
 
 /// The fuel-bed wind per cell (padded): the scenario's uniform 10-m wind or its prescribed field,
@@ -191,6 +213,37 @@ fn fuel_bed_wind(
 }
 
 impl FireWorld {
+    /// Set the fuel-bed wind of cell `k` (padded index) from the 10-m wind (u east, v north,
+    /// m/s): `wind_adjustment` x the 10-m wind, except over a landscape's surface fuel beds,
+    /// whose speed follows [`crate::fuel_models::SurfaceWind::bed_speed`] (Rothermel's wind
+    /// factor through eq 16), in the same direction.
+    pub fn set_wind_10m(&mut self, k: usize, u10: f32, v10: f32) {
+        let law = self.surface_wind.as_ref().map(|s| s[k]).unwrap_or_default();
+        let speed = (u10 * u10 + v10 * v10).sqrt();
+        let bed = law.bed_speed(speed, self.params.k_w_s_m, self.params.wind_adjustment);
+        let f = if speed > 0.0 { bed / speed } else { 0.0 };
+        self.wind_u[k] = u10 * f;
+        self.wind_v[k] = v10 * f;
+    }
+
+    /// The CRS of the domain's plane (transverse Mercator about the domain centre, scale 1,
+    /// WGS84): the CRS of the GeoTIFFs written and of the landscape read in.
+    pub fn plane_crs(&self) -> airattack_io::proj::MapCrs {
+        use airattack_io::proj::{Ellipsoid, MapCrs, Projection};
+        MapCrs {
+            projection: Projection::TransverseMercator {
+                lat0_deg: self.centre.lat_deg,
+                lon0_deg: self.centre.lon_deg,
+                k0: 1.0,
+                false_easting: 0.0,
+                false_northing: 0.0,
+            },
+            ellipsoid: Ellipsoid::WGS84,
+            unit_m: 1.0,
+            name: "domain plane".into(),
+        }
+    }
+
     /// Georeferencing of the fire grid in the local plane about the domain centre (m).
     pub fn grid_geo(&self) -> GridGeo {
         let d = self.fuel.dims;
@@ -402,13 +455,14 @@ pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<Strin
     times.sort_by(f64::total_cmp);
     times.dedup();
     let perims = perimeters(&arrival, &geo, &times).map_err(SimError::Model)?;
-    let c = w.centre;
+    // The GeoTIFFs' own transverse Mercator, so perimeters and rasters agree exactly.
+    let plane = w.plane_crs();
     write_perimeters_geojson(
         &out.join("perimeters.geojson"),
         &times,
         &perims,
         &|x, y| {
-            let (lat, lon) = c.to_lat_lon(x, y);
+            let (lat, lon) = plane.inverse(x, y);
             (lon, lat)
         },
         &json!({"kind": "fire perimeter"}),
@@ -560,6 +614,8 @@ pub fn run_fire(
         "wall_time_s": wall_s,
         "fire_model_wall_time_s": model_wall,
         "fire_real_time_factor": if model_wall > 0.0 { w.state.t_s / model_wall } else { f64::INFINITY },
+        "landscape": w.landscape_summary.clone(),
+        "nodata_fraction": w.landscape_summary.as_ref().and_then(|l| l["nodata_fraction"].as_f64()),
         "outputs": {
             "timeseries": "timeseries.csv",
             "arrival_time": "arrival_time_s.asc",
@@ -591,6 +647,10 @@ pub fn run_fire(
         (
             "fire reached the domain edge (min)".to_string(),
             fmt(edge_t.is_finite().then_some(edge_t / 60.0), 1),
+        ),
+        (
+            "nodata, non-burnable (% of the domain)".to_string(),
+            fmt(summary["nodata_fraction"].as_f64().map(|f| 100.0 * f), 2),
         ),
         ("wall time (s)".to_string(), fmt(Some(wall_s), 2)),
         (

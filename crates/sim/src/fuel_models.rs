@@ -83,9 +83,21 @@ pub struct SurfaceModel {
     pub heat_j_kg: f64,
     /// Dynamic model (herbaceous load transfers to dead as it cures).
     pub dynamic: bool,
-    /// Dead fuel moisture of extinction, fraction (documented; the fire model does not use it).
+    /// Dead fuel moisture of extinction, fraction (Rothermel's M_x; the fire model itself has
+    /// no extinction moisture).
     pub dead_extinction: f64,
+    /// Surface-area-to-volume ratio of the 1-h class, 1/m.
+    pub savr_1h_per_m: f64,
+    /// Surface-area-to-volume ratio of the live (and cured) herbaceous class, 1/m.
+    pub savr_herb_per_m: f64,
+    /// Surface-area-to-volume ratio of the live woody class, 1/m.
+    pub savr_woody_per_m: f64,
 }
+
+/// Metres^-1 per foot^-1.
+pub const PER_M_PER_PER_FT: f64 = 1.0 / M_PER_FT;
+/// Default 1-h, herbaceous and woody SAVR for a custom model, 1/ft (BehavePlus's defaults).
+const DEFAULT_SAVR_PER_FT: [f64; 3] = [2000.0, 1800.0, 1600.0];
 
 /// What a code means.
 #[derive(Clone, Debug, PartialEq)]
@@ -97,71 +109,74 @@ pub enum FuelClass {
 }
 
 /// A row of the Scott & Burgan table: code, name, 1-h, 10-h, 100-h, live herb, live woody loads
-/// (t/ac), depth (ft), dead extinction moisture (%), heat content (BTU/lb), dynamic.
-type Sb40Row = (i32, &'static str, [f64; 5], f64, f64, f64, bool);
+/// (t/ac), depth (ft), dead extinction moisture (%), heat content (BTU/lb), dynamic, and the
+/// surface-area-to-volume ratios of the 1-h, live herbaceous and live woody classes (1/ft;
+/// 10-h and 100-h are 109 and 30 1/ft in every model).
+type Sb40Row = (i32, &'static str, [f64; 5], f64, f64, f64, bool, [f64; 3]);
 
 /// Scott & Burgan (2005) Table 7 (see [`Sb40Row`] for the columns).
 #[rustfmt::skip]
 const SB40: [Sb40Row; 40] = [
-    (101, "GR1", [0.10, 0.0, 0.0, 0.30, 0.0], 0.4, 15.0, 8000.0, true),
-    (102, "GR2", [0.10, 0.0, 0.0, 1.00, 0.0], 1.0, 15.0, 8000.0, true),
-    (103, "GR3", [0.10, 0.40, 0.0, 1.50, 0.0], 2.0, 30.0, 8000.0, true),
-    (104, "GR4", [0.25, 0.0, 0.0, 1.90, 0.0], 2.0, 15.0, 8000.0, true),
-    (105, "GR5", [0.40, 0.0, 0.0, 2.50, 0.0], 1.5, 40.0, 8000.0, true),
-    (106, "GR6", [0.10, 0.0, 0.0, 3.40, 0.0], 1.5, 40.0, 9000.0, true),
-    (107, "GR7", [1.00, 0.0, 0.0, 5.40, 0.0], 3.0, 15.0, 8000.0, true),
-    (108, "GR8", [0.50, 1.00, 0.0, 7.30, 0.0], 4.0, 30.0, 8000.0, true),
-    (109, "GR9", [1.00, 1.00, 0.0, 9.00, 0.0], 5.0, 40.0, 8000.0, true),
-    (121, "GS1", [0.20, 0.0, 0.0, 0.50, 0.65], 0.9, 15.0, 8000.0, true),
-    (122, "GS2", [0.50, 0.50, 0.0, 0.60, 1.00], 1.5, 15.0, 8000.0, true),
-    (123, "GS3", [0.30, 0.25, 0.0, 1.45, 1.25], 1.8, 40.0, 8000.0, true),
-    (124, "GS4", [1.90, 0.30, 0.10, 3.40, 7.10], 2.1, 40.0, 8000.0, true),
-    (141, "SH1", [0.25, 0.25, 0.0, 0.15, 1.30], 1.0, 15.0, 8000.0, true),
-    (142, "SH2", [1.35, 2.40, 0.75, 0.0, 3.85], 1.0, 15.0, 8000.0, false),
-    (143, "SH3", [0.45, 3.00, 0.0, 0.0, 6.20], 2.4, 40.0, 8000.0, false),
-    (144, "SH4", [0.85, 1.15, 0.20, 0.0, 2.55], 3.0, 30.0, 8000.0, false),
-    (145, "SH5", [3.60, 2.10, 0.0, 0.0, 2.90], 6.0, 15.0, 8000.0, false),
-    (146, "SH6", [2.90, 1.45, 0.0, 0.0, 1.40], 2.0, 30.0, 8000.0, false),
-    (147, "SH7", [3.50, 5.30, 2.20, 0.0, 3.40], 6.0, 15.0, 8000.0, false),
-    (148, "SH8", [2.05, 3.40, 0.85, 0.0, 4.35], 3.0, 40.0, 8000.0, false),
-    (149, "SH9", [4.50, 2.45, 0.0, 1.55, 7.00], 4.4, 40.0, 8000.0, true),
-    (161, "TU1", [0.20, 0.90, 1.50, 0.20, 0.90], 0.6, 20.0, 8000.0, true),
-    (162, "TU2", [0.95, 1.80, 1.25, 0.0, 0.20], 1.0, 30.0, 8000.0, false),
-    (163, "TU3", [1.10, 0.15, 0.25, 0.65, 1.10], 1.3, 30.0, 8000.0, true),
-    (164, "TU4", [4.50, 0.0, 0.0, 0.0, 2.00], 0.5, 12.0, 8000.0, false),
-    (165, "TU5", [4.00, 4.00, 3.00, 0.0, 3.00], 1.0, 25.0, 8000.0, false),
-    (181, "TL1", [1.00, 2.20, 3.60, 0.0, 0.0], 0.2, 30.0, 8000.0, false),
-    (182, "TL2", [1.40, 2.30, 2.20, 0.0, 0.0], 0.2, 25.0, 8000.0, false),
-    (183, "TL3", [0.50, 2.20, 2.80, 0.0, 0.0], 0.3, 20.0, 8000.0, false),
-    (184, "TL4", [0.50, 1.50, 4.20, 0.0, 0.0], 0.4, 25.0, 8000.0, false),
-    (185, "TL5", [1.15, 2.50, 4.40, 0.0, 0.0], 0.6, 25.0, 8000.0, false),
-    (186, "TL6", [2.40, 1.20, 1.20, 0.0, 0.0], 0.3, 25.0, 8000.0, false),
-    (187, "TL7", [0.30, 1.40, 8.10, 0.0, 0.0], 0.4, 25.0, 8000.0, false),
-    (188, "TL8", [5.80, 1.40, 1.10, 0.0, 0.0], 0.3, 35.0, 8000.0, false),
-    (189, "TL9", [6.65, 3.30, 4.15, 0.0, 0.0], 0.6, 35.0, 8000.0, false),
-    (201, "SB1", [1.50, 3.00, 11.00, 0.0, 0.0], 1.0, 25.0, 8000.0, false),
-    (202, "SB2", [4.50, 4.25, 4.00, 0.0, 0.0], 1.0, 25.0, 8000.0, false),
-    (203, "SB3", [5.50, 2.75, 3.00, 0.0, 0.0], 1.2, 25.0, 8000.0, false),
-    (204, "SB4", [5.25, 3.50, 5.25, 0.0, 0.0], 2.7, 25.0, 8000.0, false),
+    (101, "GR1", [0.10, 0.0, 0.0, 0.30, 0.0], 0.4, 15.0, 8000.0, true, [2200.0, 2000.0, 1500.0]),
+    (102, "GR2", [0.10, 0.0, 0.0, 1.00, 0.0], 1.0, 15.0, 8000.0, true, [2000.0, 1800.0, 1500.0]),
+    (103, "GR3", [0.10, 0.40, 0.0, 1.50, 0.0], 2.0, 30.0, 8000.0, true, [1500.0, 1300.0, 1500.0]),
+    (104, "GR4", [0.25, 0.0, 0.0, 1.90, 0.0], 2.0, 15.0, 8000.0, true, [2000.0, 1800.0, 1500.0]),
+    (105, "GR5", [0.40, 0.0, 0.0, 2.50, 0.0], 1.5, 40.0, 8000.0, true, [1800.0, 1600.0, 1500.0]),
+    (106, "GR6", [0.10, 0.0, 0.0, 3.40, 0.0], 1.5, 40.0, 9000.0, true, [2200.0, 2000.0, 1500.0]),
+    (107, "GR7", [1.00, 0.0, 0.0, 5.40, 0.0], 3.0, 15.0, 8000.0, true, [2000.0, 1800.0, 1500.0]),
+    (108, "GR8", [0.50, 1.00, 0.0, 7.30, 0.0], 4.0, 30.0, 8000.0, true, [1500.0, 1300.0, 1500.0]),
+    (109, "GR9", [1.00, 1.00, 0.0, 9.00, 0.0], 5.0, 40.0, 8000.0, true, [1800.0, 1600.0, 1500.0]),
+    (121, "GS1", [0.20, 0.0, 0.0, 0.50, 0.65], 0.9, 15.0, 8000.0, true, [2000.0, 1800.0, 1800.0]),
+    (122, "GS2", [0.50, 0.50, 0.0, 0.60, 1.00], 1.5, 15.0, 8000.0, true, [2000.0, 1800.0, 1800.0]),
+    (123, "GS3", [0.30, 0.25, 0.0, 1.45, 1.25], 1.8, 40.0, 8000.0, true, [1800.0, 1600.0, 1600.0]),
+    (124, "GS4", [1.90, 0.30, 0.10, 3.40, 7.10], 2.1, 40.0, 8000.0, true, [1800.0, 1600.0, 1600.0]),
+    (141, "SH1", [0.25, 0.25, 0.0, 0.15, 1.30], 1.0, 15.0, 8000.0, true, [2000.0, 1800.0, 1600.0]),
+    (142, "SH2", [1.35, 2.40, 0.75, 0.0, 3.85], 1.0, 15.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (143, "SH3", [0.45, 3.00, 0.0, 0.0, 6.20], 2.4, 40.0, 8000.0, false, [1600.0, 1800.0, 1400.0]),
+    (144, "SH4", [0.85, 1.15, 0.20, 0.0, 2.55], 3.0, 30.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (145, "SH5", [3.60, 2.10, 0.0, 0.0, 2.90], 6.0, 15.0, 8000.0, false, [750.0, 1800.0, 1600.0]),
+    (146, "SH6", [2.90, 1.45, 0.0, 0.0, 1.40], 2.0, 30.0, 8000.0, false, [750.0, 1800.0, 1600.0]),
+    (147, "SH7", [3.50, 5.30, 2.20, 0.0, 3.40], 6.0, 15.0, 8000.0, false, [750.0, 1800.0, 1600.0]),
+    (148, "SH8", [2.05, 3.40, 0.85, 0.0, 4.35], 3.0, 40.0, 8000.0, false, [750.0, 1800.0, 1600.0]),
+    (149, "SH9", [4.50, 2.45, 0.0, 1.55, 7.00], 4.4, 40.0, 8000.0, true, [750.0, 1800.0, 1500.0]),
+    (161, "TU1", [0.20, 0.90, 1.50, 0.20, 0.90], 0.6, 20.0, 8000.0, true, [2000.0, 1800.0, 1600.0]),
+    (162, "TU2", [0.95, 1.80, 1.25, 0.0, 0.20], 1.0, 30.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (163, "TU3", [1.10, 0.15, 0.25, 0.65, 1.10], 1.3, 30.0, 8000.0, true, [1800.0, 1600.0, 1400.0]),
+    (164, "TU4", [4.50, 0.0, 0.0, 0.0, 2.00], 0.5, 12.0, 8000.0, false, [2300.0, 1800.0, 2000.0]),
+    (165, "TU5", [4.00, 4.00, 3.00, 0.0, 3.00], 1.0, 25.0, 8000.0, false, [1500.0, 1800.0, 750.0]),
+    (181, "TL1", [1.00, 2.20, 3.60, 0.0, 0.0], 0.2, 30.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (182, "TL2", [1.40, 2.30, 2.20, 0.0, 0.0], 0.2, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (183, "TL3", [0.50, 2.20, 2.80, 0.0, 0.0], 0.3, 20.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (184, "TL4", [0.50, 1.50, 4.20, 0.0, 0.0], 0.4, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (185, "TL5", [1.15, 2.50, 4.40, 0.0, 0.0], 0.6, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (186, "TL6", [2.40, 1.20, 1.20, 0.0, 0.0], 0.3, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (187, "TL7", [0.30, 1.40, 8.10, 0.0, 0.0], 0.4, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (188, "TL8", [5.80, 1.40, 1.10, 0.0, 0.0], 0.3, 35.0, 8000.0, false, [1800.0, 1800.0, 1600.0]),
+    (189, "TL9", [6.65, 3.30, 4.15, 0.0, 0.0], 0.6, 35.0, 8000.0, false, [1800.0, 1800.0, 1600.0]),
+    (201, "SB1", [1.50, 3.00, 11.00, 0.0, 0.0], 1.0, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (202, "SB2", [4.50, 4.25, 4.00, 0.0, 0.0], 1.0, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (203, "SB3", [5.50, 2.75, 3.00, 0.0, 0.0], 1.2, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
+    (204, "SB4", [5.25, 3.50, 5.25, 0.0, 0.0], 2.7, 25.0, 8000.0, false, [2000.0, 1800.0, 1600.0]),
 ];
 
 /// Anderson (1982) as stored by BehavePlus: code, name, 1-h, 10-h, 100-h, live herb, live woody
-/// (lb/ft^2), depth (ft), dead extinction moisture (%); heat content 8000 BTU/lb; static.
+/// (lb/ft^2), depth (ft), dead extinction moisture (%), 1-h SAVR (1/ft; live classes 1500);
+/// heat content 8000 BTU/lb; static.
 #[rustfmt::skip]
-const A13: [(i32, &str, [f64; 5], f64, f64); 13] = [
-    (1, "FM1", [0.034, 0.0, 0.0, 0.0, 0.0], 1.0, 12.0),
-    (2, "FM2", [0.092, 0.046, 0.023, 0.023, 0.0], 1.0, 15.0),
-    (3, "FM3", [0.138, 0.0, 0.0, 0.0, 0.0], 2.5, 25.0),
-    (4, "FM4", [0.230, 0.184, 0.092, 0.0, 0.230], 6.0, 20.0),
-    (5, "FM5", [0.046, 0.023, 0.0, 0.0, 0.092], 2.0, 20.0),
-    (6, "FM6", [0.069, 0.115, 0.092, 0.0, 0.0], 2.5, 25.0),
-    (7, "FM7", [0.052, 0.086, 0.069, 0.0, 0.017], 2.5, 40.0),
-    (8, "FM8", [0.069, 0.046, 0.115, 0.0, 0.0], 0.2, 30.0),
-    (9, "FM9", [0.134, 0.019, 0.007, 0.0, 0.0], 0.2, 25.0),
-    (10, "FM10", [0.138, 0.092, 0.230, 0.0, 0.092], 1.0, 25.0),
-    (11, "FM11", [0.069, 0.207, 0.253, 0.0, 0.0], 1.0, 15.0),
-    (12, "FM12", [0.184, 0.644, 0.759, 0.0, 0.0], 2.3, 20.0),
-    (13, "FM13", [0.322, 1.058, 1.288, 0.0, 0.0], 3.0, 25.0),
+const A13: [(i32, &str, [f64; 5], f64, f64, f64); 13] = [
+    (1, "FM1", [0.034, 0.0, 0.0, 0.0, 0.0], 1.0, 12.0, 3500.0),
+    (2, "FM2", [0.092, 0.046, 0.023, 0.023, 0.0], 1.0, 15.0, 3000.0),
+    (3, "FM3", [0.138, 0.0, 0.0, 0.0, 0.0], 2.5, 25.0, 1500.0),
+    (4, "FM4", [0.230, 0.184, 0.092, 0.0, 0.230], 6.0, 20.0, 2000.0),
+    (5, "FM5", [0.046, 0.023, 0.0, 0.0, 0.092], 2.0, 20.0, 2000.0),
+    (6, "FM6", [0.069, 0.115, 0.092, 0.0, 0.0], 2.5, 25.0, 1750.0),
+    (7, "FM7", [0.052, 0.086, 0.069, 0.0, 0.017], 2.5, 40.0, 1750.0),
+    (8, "FM8", [0.069, 0.046, 0.115, 0.0, 0.0], 0.2, 30.0, 2000.0),
+    (9, "FM9", [0.134, 0.019, 0.007, 0.0, 0.0], 0.2, 25.0, 2500.0),
+    (10, "FM10", [0.138, 0.092, 0.230, 0.0, 0.092], 1.0, 25.0, 2000.0),
+    (11, "FM11", [0.069, 0.207, 0.253, 0.0, 0.0], 1.0, 15.0, 1500.0),
+    (12, "FM12", [0.184, 0.644, 0.759, 0.0, 0.0], 2.3, 20.0, 1500.0),
+    (13, "FM13", [0.322, 1.058, 1.288, 0.0, 0.0], 3.0, 25.0, 1500.0),
 ];
 
 /// The meaning of non-burnable codes shared by both tables (Scott & Burgan 2005 p. 8), and
@@ -186,7 +201,7 @@ pub fn lookup(table: FuelCodes, code: i32) -> Option<FuelClass> {
     }
     match table {
         FuelCodes::Sb40 => SB40.iter().find(|m| m.0 == code).map(
-            |&(code, name, loads, depth_ft, mx, heat, dynamic)| {
+            |&(code, name, loads, depth_ft, mx, heat, dynamic, savr)| {
                 FuelClass::Burnable(SurfaceModel {
                     code,
                     name: name.to_string(),
@@ -199,13 +214,16 @@ pub fn lookup(table: FuelCodes, code: i32) -> Option<FuelClass> {
                     heat_j_kg: heat * J_KG_PER_BTU_LB,
                     dynamic,
                     dead_extinction: mx / 100.0,
+                    savr_1h_per_m: savr[0] * PER_M_PER_PER_FT,
+                    savr_herb_per_m: savr[1] * PER_M_PER_PER_FT,
+                    savr_woody_per_m: savr[2] * PER_M_PER_PER_FT,
                 })
             },
         ),
         FuelCodes::Anderson13 => {
             A13.iter()
                 .find(|m| m.0 == code)
-                .map(|&(code, name, loads, depth_ft, mx)| {
+                .map(|&(code, name, loads, depth_ft, mx, savr)| {
                     FuelClass::Burnable(SurfaceModel {
                         code,
                         name: name.to_string(),
@@ -218,6 +236,9 @@ pub fn lookup(table: FuelCodes, code: i32) -> Option<FuelClass> {
                         heat_j_kg: 8000.0 * J_KG_PER_BTU_LB,
                         dynamic: false,
                         dead_extinction: mx / 100.0,
+                        savr_1h_per_m: savr * PER_M_PER_PER_FT,
+                        savr_herb_per_m: 1500.0 * PER_M_PER_PER_FT,
+                        savr_woody_per_m: 1500.0 * PER_M_PER_PER_FT,
                     })
                 })
         }
@@ -268,6 +289,18 @@ pub struct FuelOverride {
     /// Dynamic herbaceous transfer (default false).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dynamic: Option<bool>,
+    /// Dead fuel moisture of extinction, percent (default 25).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dead_extinction_pct: Option<f64>,
+    /// Surface-area-to-volume ratio of the 1-h class, 1/m (default 6562, 2000 1/ft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub savr_1h_per_m: Option<f64>,
+    /// Surface-area-to-volume ratio of the herbaceous class, 1/m (default 5906, 1800 1/ft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub savr_herb_per_m: Option<f64>,
+    /// Surface-area-to-volume ratio of the live woody class, 1/m (default 5249, 1600 1/ft).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub savr_woody_per_m: Option<f64>,
 }
 
 impl FuelOverride {
@@ -282,9 +315,18 @@ impl FuelOverride {
             ("load_woody_kg_m2", self.load_woody_kg_m2, 20.0),
             ("depth_m", self.depth_m, 60.0),
             ("heat_j_kg", self.heat_j_kg, 3e7),
+            ("dead_extinction_pct", self.dead_extinction_pct, 100.0),
+            ("savr_1h_per_m", self.savr_1h_per_m, 4e4),
+            ("savr_herb_per_m", self.savr_herb_per_m, 4e4),
+            ("savr_woody_per_m", self.savr_woody_per_m, 4e4),
         ] {
             if let Some(v) = v {
-                let lo = if name == "heat_j_kg" { 1e6 } else { 0.0 };
+                let lo = match name {
+                    "heat_j_kg" => 1e6,
+                    "dead_extinction_pct" => 5.0,
+                    n if n.starts_with("savr") => 100.0,
+                    _ => 0.0,
+                };
                 check_range(file, &format!("{field}.{name}"), v, lo, hi)?;
             }
         }
@@ -319,7 +361,17 @@ impl FuelOverride {
                 .or(b.map(|m| m.heat_j_kg))
                 .unwrap_or(8000.0 * J_KG_PER_BTU_LB),
             dynamic: self.dynamic.or(b.map(|m| m.dynamic)).unwrap_or(false),
-            dead_extinction: b.map_or(0.25, |m| m.dead_extinction),
+            dead_extinction: self
+                .dead_extinction_pct
+                .map(|v| v / 100.0)
+                .or(b.map(|m| m.dead_extinction))
+                .unwrap_or(0.25),
+            savr_1h_per_m: get(self.savr_1h_per_m, |m| m.savr_1h_per_m)
+                .unwrap_or(DEFAULT_SAVR_PER_FT[0] * PER_M_PER_PER_FT),
+            savr_herb_per_m: get(self.savr_herb_per_m, |m| m.savr_herb_per_m)
+                .unwrap_or(DEFAULT_SAVR_PER_FT[1] * PER_M_PER_PER_FT),
+            savr_woody_per_m: get(self.savr_woody_per_m, |m| m.savr_woody_per_m)
+                .unwrap_or(DEFAULT_SAVR_PER_FT[2] * PER_M_PER_PER_FT),
         }))
     }
 }
@@ -413,18 +465,7 @@ impl Canopy {
 /// The fire-model fuel bed of a burnable surface model under an optional canopy.
 pub fn cell_bed(m: &SurfaceModel, canopy: &Canopy, w: &Moistures) -> CellBed {
     // Dynamic models: cured herbaceous load moves to the dead 1-h class (Scott & Burgan 2005).
-    let cured = if m.dynamic && m.load_herb_kg_m2 > 0.0 {
-        let f = if w.herb < 0.30 {
-            1.0
-        } else if w.herb <= 1.20 {
-            1.333 - 1.11 * w.herb
-        } else {
-            0.0
-        };
-        f.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let cured = cured_fraction(m, w.herb);
     let herb_dead = m.load_herb_kg_m2 * cured;
     let herb_live = m.load_herb_kg_m2 - herb_dead;
     let dead_1h = m.load_1h_kg_m2 + herb_dead;
@@ -462,6 +503,350 @@ pub fn cell_bed(m: &SurfaceModel, canopy: &Canopy, w: &Moistures) -> CellBed {
         loads,
         crown: cfl > 0.0,
     }
+}
+
+/// Fraction of a dynamic model's herbaceous load that is cured at live herbaceous moisture
+/// `herb` (fraction): Scott & Burgan (2005) p. 9, as coded in Behave
+/// (`SurfaceFuelbedIntermediates::dynamicLoadTransfer`); 0 for static models.
+pub fn cured_fraction(m: &SurfaceModel, herb: f64) -> f64 {
+    if !(m.dynamic && m.load_herb_kg_m2 > 0.0) {
+        return 0.0;
+    }
+    let f = if herb < 0.30 {
+        1.0
+    } else if herb <= 1.20 {
+        1.333 - 1.11 * herb
+    } else {
+        0.0
+    };
+    f.clamp(0.0, 1.0)
+}
+
+/// Rothermel's (1972) surface fire spread model for one fuel model and its moistures, with
+/// Albini's (1976) revisions, as BehavePlus codes it (`firelab/behave`,
+/// `SurfaceFuelbedIntermediates`, `SurfaceFireReactionIntensity`, `SurfaceFireSpread`):
+/// characteristic SAVR and packing ratio weighted by surface area, net loads weighted by
+/// size-class bins, live moisture of extinction from the dead-to-live fine fuel ratio, total
+/// mineral 5.55 %, effective mineral 1 %, particle density 32 lb/ft^3.
+///
+/// It is the reference the fire model's surface fuel beds are calibrated on (see
+/// [`surface_calibration`]); [`Rothermel::ros_mps`] is checked against BehavePlus's own test
+/// value in this module's tests.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rothermel {
+    /// No-wind, no-slope rate of spread R_0, m/s.
+    pub r0_mps: f64,
+    /// Wind coefficient C (beta/beta_op)^-E of phi_w = C' U^B, U the midflame wind in ft/min.
+    pub wind_c: f64,
+    /// Wind exponent B.
+    pub wind_b: f64,
+    /// Slope coefficient 5.275 beta^-0.3 of phi_s = k tan^2.
+    pub slope_k: f64,
+    /// Reaction intensity I_R, W/m^2.
+    pub reaction_w_m2: f64,
+}
+
+impl Rothermel {
+    /// Wind factor phi_w at midflame wind `u_mps` (m/s).
+    pub fn phi_wind(&self, u_mps: f64) -> f64 {
+        let u_ft_min = u_mps.max(0.0) / M_PER_FT * 60.0;
+        self.wind_c * u_ft_min.powf(self.wind_b)
+    }
+
+    /// Head rate of spread with midflame wind `u_mps` (m/s) upslope on a slope of tangent
+    /// `tan_slope`: R_0 (1 + phi_w + phi_s), m/s (no wind limit: Andrews, Cruz & Rothermel 2013
+    /// found it too restrictive).
+    pub fn ros_mps(&self, u_mps: f64, tan_slope: f64) -> f64 {
+        self.r0_mps * (1.0 + self.phi_wind(u_mps) + self.slope_k * tan_slope * tan_slope)
+    }
+}
+
+/// Rothermel's model for surface model `m` at moistures `w` (the canopy is not part of it);
+/// None when the bed is too wet to burn (the dead fuel at or above its extinction moisture and
+/// no live fuel that carries fire) or has no fuel.
+pub fn rothermel(m: &SurfaceModel, w: &Moistures) -> Option<Rothermel> {
+    const RHO_P: f64 = 32.0; // lb/ft^3
+    const S_T: f64 = 0.0555;
+    const S_E: f64 = 0.010;
+    let lb = |kg_m2: f64| kg_m2 / KG_M2_PER_LB_FT2;
+    let ft = |per_m: f64| per_m / PER_M_PER_PER_FT;
+    let btu = m.heat_j_kg / J_KG_PER_BTU_LB;
+    let cured = cured_fraction(m, w.herb);
+    // (load lb/ft^2, SAVR 1/ft, moisture fraction) per class.
+    let dead = [
+        (lb(m.load_1h_kg_m2), ft(m.savr_1h_per_m), w.m1),
+        (lb(m.load_10h_kg_m2), 109.0, w.m10),
+        (lb(m.load_100h_kg_m2), 30.0, w.m100),
+        (lb(m.load_herb_kg_m2) * cured, ft(m.savr_herb_per_m), w.m1),
+    ];
+    let live = [
+        (
+            lb(m.load_herb_kg_m2) * (1.0 - cured),
+            ft(m.savr_herb_per_m),
+            w.herb,
+        ),
+        (lb(m.load_woody_kg_m2), ft(m.savr_woody_per_m), w.woody),
+    ];
+    let depth_ft = m.depth_m / M_PER_FT;
+    let area = |c: &[(f64, f64, f64)]| c.iter().map(|p| p.0 * p.1 / RHO_P).sum::<f64>();
+    let (a_dead, a_live) = (area(&dead), area(&live));
+    let a_total = a_dead + a_live;
+    if a_total <= 0.0 || depth_ft <= 0.0 {
+        return None;
+    }
+    // Size-class bin of a SAVR for the net-load weights (Albini 1976).
+    let bin = |s: f64| match s {
+        s if s >= 1200.0 => 0,
+        s if s >= 192.0 => 1,
+        s if s >= 96.0 => 2,
+        s if s >= 48.0 => 3,
+        s if s >= 16.0 => 4,
+        _ => 5,
+    };
+    struct Cat {
+        frac: f64,
+        savr: f64,
+        heat: f64,
+        moisture: f64,
+        net_load: f64,
+        sink: f64,
+    }
+    let category = |c: &[(f64, f64, f64)], a_cat: f64| -> Cat {
+        if a_cat <= 0.0 {
+            return Cat {
+                frac: 0.0,
+                savr: 0.0,
+                heat: 0.0,
+                moisture: 0.0,
+                net_load: 0.0,
+                sink: 0.0,
+            };
+        }
+        let f: Vec<f64> = c.iter().map(|p| p.0 * p.1 / RHO_P / a_cat).collect();
+        let mut g = [0.0f64; 6];
+        for (p, fi) in c.iter().zip(&f) {
+            g[bin(p.1)] += fi;
+        }
+        let mut out = Cat {
+            frac: a_cat / a_total,
+            savr: 0.0,
+            heat: 0.0,
+            moisture: 0.0,
+            net_load: 0.0,
+            sink: 0.0,
+        };
+        for (p, fi) in c.iter().zip(&f) {
+            out.savr += fi * p.1;
+            out.heat += fi * btu;
+            out.moisture += fi * p.2;
+            if p.0 > 0.0 {
+                out.net_load += g[bin(p.1)] * p.0 * (1.0 - S_T);
+                out.sink += fi * (-138.0 / p.1).exp() * (250.0 + 1116.0 * p.2);
+            }
+        }
+        out
+    };
+    let (cd, cl) = (category(&dead, a_dead), category(&live, a_live));
+    let sigma = cd.frac * cd.savr + cl.frac * cl.savr;
+    let total_load: f64 = dead.iter().chain(&live).map(|p| p.0).sum();
+    let rho_b = total_load / depth_ft;
+    let beta = rho_b / RHO_P;
+    let beta_op = 3.348 * sigma.powf(-0.8189);
+    let ratio = beta / beta_op;
+    // Live moisture of extinction (Rothermel 1972 with Albini 1976).
+    let fine_dead: f64 = dead.iter().map(|p| p.0 * (-138.0 / p.1).exp()).sum();
+    let fine_dead_m: f64 = dead.iter().map(|p| p.0 * (-138.0 / p.1).exp() * p.2).sum();
+    let fine_live: f64 = live.iter().map(|p| p.0 * (-500.0 / p.1).exp()).sum();
+    let mx_dead = m.dead_extinction;
+    let mx_live = if fine_live > 0.0 && fine_dead > 0.0 {
+        (2.9 * fine_dead / fine_live * (1.0 - fine_dead_m / fine_dead / mx_dead) - 0.226)
+            .max(mx_dead)
+    } else {
+        mx_dead
+    };
+    let damp = |mf: f64, mx: f64| {
+        let r = (mf / mx).min(1.0);
+        (1.0 - 2.59 * r + 5.11 * r * r - 3.52 * r * r * r).max(0.0)
+    };
+    let eta_s = (0.174 * S_E.powf(-0.19)).min(1.0);
+    let gamma_max = sigma.powf(1.5) / (495.0 + 0.0594 * sigma.powf(1.5));
+    let a = 133.0 * sigma.powf(-0.7913);
+    let gamma = gamma_max * ratio.powf(a) * (a * (1.0 - ratio)).exp();
+    // BTU/ft^2/min.
+    let i_r = gamma
+        * eta_s
+        * (cd.net_load * cd.heat * damp(cd.moisture, mx_dead)
+            + cl.net_load * cl.heat * damp(cl.moisture, mx_live));
+    if i_r <= 0.0 {
+        return None;
+    }
+    let xi = ((0.792 + 0.681 * sigma.sqrt()) * (beta + 0.1)).exp() / (192.0 + 0.2595 * sigma);
+    let sink = rho_b * (cd.frac * cd.sink + cl.frac * cl.sink);
+    let r0_ft_min = i_r * xi / sink;
+    let c = 7.47 * (-0.133 * sigma.powf(0.55)).exp();
+    let b = 0.02526 * sigma.powf(0.54);
+    let e = 0.715 * (-3.59e-4 * sigma).exp();
+    Some(Rothermel {
+        r0_mps: r0_ft_min * M_PER_FT / 60.0,
+        wind_c: c * ratio.powf(-e),
+        wind_b: b,
+        slope_k: 5.275 * beta.powf(-0.3),
+        reaction_w_m2: i_r * J_KG_PER_BTU_LB * 0.453_592_37 / 0.092_903_04 / 60.0,
+    })
+}
+
+/// Wind adjustment factor, midflame over 20-ft wind (Albini & Baughman 1979 as BehavePlus
+/// applies it, `WindAdjustmentFactor`): sheltered by a canopy when cover x crown ratio / 3 is
+/// at least 0.05 and the canopy is at least 6 ft tall, `0.555 / (sqrt(f H) ln((20 + 0.36 H) /
+/// (0.13 H)))`; otherwise unsheltered, `1.83 / ln((20 + 0.36 d) / (0.13 d))` with the fuel-bed
+/// depth d (H, d in ft; f the crown fill fraction).
+pub fn wind_adjustment_factor(
+    depth_m: f64,
+    cover_pct: f64,
+    canopy_height_m: f64,
+    crown_ratio: f64,
+) -> f64 {
+    let f = cover_pct / 100.0 * crown_ratio / 3.0;
+    let h = canopy_height_m / M_PER_FT;
+    if cover_pct > 0.0 && f >= 0.05 && h >= 6.0 {
+        0.555 / ((f * h).sqrt() * ((20.0 + 0.36 * h) / (0.13 * h)).ln())
+    } else {
+        let d = depth_m / M_PER_FT;
+        if d > 0.0 {
+            (1.83 / ((20.0 + 0.36 * d) / (0.13 * d)).ln()).min(1.0)
+        } else {
+            1.0
+        }
+    }
+}
+
+/// 10-m over 20-ft (6.1 m) open wind, the factor the weather streams use (`mph_20ft`).
+pub const U10_OVER_U20FT: f64 = 1.15;
+
+/// How the 10-m wind reaches eq 16 over a surface fuel bed. The fire model's wind factor is
+/// `exp(k_w V)`, V its fuel-bed wind; Rothermel's is `1 + phi_w(U_mid)`, a power of the midflame
+/// wind. Over a surface bed V is the wind that makes the two equal,
+/// `V = ln(1 + C' (waf U10)^B) / k_w`, so the fire model's head rate is Rothermel's at every
+/// wind; under a crown fuel bed (and where `waf` is 0) V stays `wind_adjustment x U10`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SurfaceWind {
+    /// Midflame over 10-m wind: the wind adjustment factor over 1.15; 0 = not a surface bed.
+    pub waf: f32,
+    /// Rothermel's wind coefficient C' (U in ft/min).
+    pub c: f32,
+    /// Rothermel's wind exponent B.
+    pub b: f32,
+}
+
+impl SurfaceWind {
+    /// True for a surface bed with its own wind law.
+    pub fn is_surface(&self) -> bool {
+        self.waf > 0.0
+    }
+
+    /// Fuel-bed wind speed V for eq 16 at 10-m wind speed `u10_mps`, with the fire model's wind
+    /// constant `k_w_s_m` and (for non-surface beds) its `wind_adjustment`, m/s.
+    pub fn bed_speed(&self, u10_mps: f32, k_w_s_m: f32, wind_adjustment: f32) -> f32 {
+        if !self.is_surface() {
+            return wind_adjustment * u10_mps;
+        }
+        let u_ft_min = (self.waf * u10_mps).max(0.0) as f64 / M_PER_FT * 60.0;
+        let phi = self.c as f64 * u_ft_min.powf(self.b as f64);
+        ((1.0 + phi).ln() / k_w_s_m as f64) as f32
+    }
+}
+
+/// A surface fuel bed fitted to Rothermel's rate of spread.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceFit {
+    /// h_t of the bed, m: the height of the radiating fuel face whose eq-14 rate (eqs 10-14 on
+    /// the domain's cells) is Rothermel's R_0.
+    pub thickness_m: f64,
+    /// Load multiplier applied to rho (1 unless the view-factor table's 0.5-m levels leave a gap
+    /// at R_0; then within 1/sqrt(2)..sqrt(2)).
+    pub load_scale: f64,
+    /// Rothermel's model at the reference moistures.
+    pub rothermel: Rothermel,
+    /// The fire model's no-wind rate with the fitted bed, m/s (equals R_0 up to bisection).
+    pub ros0_mps: f64,
+}
+
+/// The fire model's no-wind, no-slope rate of spread (eq 2 with eq 14) of a bed of thickness
+/// `h_m`, load `rho` and moisture `h_mu` on cells of `cell_m`, m/s: computed by the fire crate
+/// itself on a one-cell bed, so the view-factor table and its levels are exactly the run's.
+pub fn fire_model_ros0(
+    params: &airattack_fire::FireParams,
+    cell_m: f64,
+    h_m: f64,
+    rho: f64,
+    h_mu: f64,
+) -> f64 {
+    use airattack_core::{terrain::TerrainShape, Dims2, Terrain};
+    let d = Dims2::new(1, 1);
+    let t = Terrain::synthetic(d, cell_m, &TerrainShape::Flat { base_m: 0.0 });
+    let bed = airattack_fire::FuelBed::uniform(
+        &t,
+        airattack_fire::CellFuel {
+            thickness_m: h_m as f32,
+            load_kg_m2: rho as f32,
+            moisture: h_mu as f32,
+            heat_j_kg: 1.86e7,
+        },
+    );
+    let sc = airattack_fire::FireScratch::new(&bed, params);
+    sc.ros0_mps(d.idx(0, 0), params) as f64
+}
+
+/// Fit the fire-model bed of surface model `m` at moistures `w` (no canopy fuel) on cells of
+/// `cell_m` to Rothermel: the thickness h_t is found by bisection so that the fire model's
+/// no-wind rate equals Rothermel's R_0 (the rate grows with h_t through the flame face h_f0 =
+/// `flame_height_ratio` h_t and its view factor). The view-factor table quantises h_t in 0.5-m
+/// levels, so the rate jumps where the level changes; where R_0 falls in such a jump the nearer
+/// side is taken and rho is scaled to close it (eq 14's rate is inversely proportional to rho).
+/// None when Rothermel's bed does not burn at `w`.
+pub fn surface_calibration(
+    m: &SurfaceModel,
+    w: &Moistures,
+    cell_m: f64,
+    params: &airattack_fire::FireParams,
+) -> Option<SurfaceFit> {
+    let roth = rothermel(m, w)?;
+    let bed = cell_bed(m, &Canopy::default(), w);
+    if bed.load_kg_m2 <= 0.0 {
+        return None;
+    }
+    let target = roth.r0_mps;
+    let ros = |h: f64| fire_model_ros0(params, cell_m, h, bed.load_kg_m2, bed.moisture);
+    let (mut lo, mut hi) = (1e-3, 1e-3);
+    while ros(hi) < target {
+        lo = hi;
+        hi *= 2.0;
+        if hi > 200.0 {
+            break;
+        }
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if ros(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let (r_lo, r_hi) = (ros(lo), ros(hi));
+    // Take the side nearer R_0 (in ratio) and scale the load to land on it.
+    let (h, r) = if r_lo > 0.0 && (target / r_lo) < (r_hi / target) {
+        (lo, r_lo)
+    } else {
+        (hi, r_hi)
+    };
+    let load_scale = r / target;
+    Some(SurfaceFit {
+        thickness_m: h,
+        load_scale,
+        rothermel: roth,
+        ros0_mps: r / load_scale,
+    })
 }
 
 #[cfg(test)]
@@ -594,5 +979,28 @@ mod tests {
             nb.apply(102, base.as_ref()),
             Ok(FuelClass::NonBurnable(_))
         ));
+    }
+    /// BehavePlus's own test of the surface module (`firelab/behave`,
+    /// `src/testBehave/testBehave.cpp`, "Test upslope oriented mode, 5 mph 20 foot upslope
+    /// wind"): GS4 at 6/7/8 % dead, 60 % herb, 90 % woody moisture, 5 mph 20-ft wind upslope on a
+    /// 30 % slope, 50 % canopy cover 30 ft tall with crown ratio 0.5: 8.876216 ch/h.
+    #[test]
+    fn rothermel_reproduces_behaveplus_gs4_test_value() {
+        let Some(FuelClass::Burnable(gs4)) = lookup(FuelCodes::Sb40, 124) else {
+            panic!("GS4 is burnable");
+        };
+        let w = Moistures {
+            m1: 0.06,
+            m10: 0.07,
+            m100: 0.08,
+            herb: 0.60,
+            woody: 0.90,
+            foliar: 1.0,
+        };
+        let r = rothermel(&gs4, &w).expect("GS4 burns");
+        let waf = wind_adjustment_factor(gs4.depth_m, 50.0, 30.0 * M_PER_FT, 0.5);
+        let ros = r.ros_mps(waf * 5.0 * 0.447_04, 0.30);
+        let ch_h = ros / 20.1168 * 3600.0;
+        assert!((ch_h - 8.876216).abs() < 1e-5, "{ch_h} ch/h");
     }
 }

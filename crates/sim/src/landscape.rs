@@ -26,7 +26,8 @@
 
 use crate::error::{check_range, SimError};
 use crate::fuel_models::{
-    cell_bed, lookup, Canopy, CellLoads, FuelClass, FuelCodes, FuelOverride, Moistures,
+    cell_bed, lookup, surface_calibration, wind_adjustment_factor, Canopy, CellLoads, FuelClass,
+    FuelCodes, FuelOverride, Moistures, SurfaceWind, U10_OVER_U20FT,
 };
 use crate::scenario::{Domain, Scenario};
 use airattack_core::{Dims2, Terrain};
@@ -324,9 +325,80 @@ pub struct Landscape {
     pub crs: MapCrs,
     /// What the user should know (one line each): sources, units, fractions.
     pub notes: Vec<String>,
+    /// The wind law of each cell (padded): surface beds carry their midflame wind adjustment
+    /// and, once [`Landscape::calibrate_surface`] ran, Rothermel's wind coefficients.
+    pub surface_wind: Vec<SurfaceWind>,
+    /// What each fuel code of the domain means (table or override).
+    pub classes: BTreeMap<i32, FuelClass>,
 }
 
 impl Landscape {
+    /// Fit every surface fuel bed (burnable cells without canopy fuel) to Rothermel's rate of
+    /// spread at the `reference` moistures ([`crate::fuel_models::surface_calibration`]), one
+    /// fit per fuel code: h_t (and, to close a view-factor level gap, rho) so that the fire
+    /// model's no-wind rate is Rothermel's R_0, and the cell's wind law so that eq 16's factor
+    /// is Rothermel's 1 + phi_w. Codes whose Rothermel bed does not burn at `reference` keep
+    /// the fuel-bed depth and the fire model's own wind adjustment. Returns one note per code.
+    pub fn calibrate_surface(
+        &mut self,
+        reference: &Moistures,
+        params: &airattack_fire::FireParams,
+    ) -> Vec<String> {
+        let d = self.fuel.dims;
+        let a = self.fuel.cell_m as f64;
+        let mut fits = BTreeMap::new();
+        let mut notes = Vec::new();
+        for j in 0..d.ny {
+            for i in 0..d.nx {
+                let k = d.idx(i, j);
+                if !self.surface_wind[k].is_surface() {
+                    continue;
+                }
+                let Some(code) = self.codes[j * d.nx + i] else {
+                    continue;
+                };
+                let fit = *fits.entry(code).or_insert_with(|| {
+                    let FuelClass::Burnable(m) = &self.classes[&code] else {
+                        return None;
+                    };
+                    let fit = surface_calibration(m, reference, a, params);
+                    notes.push(match &fit {
+                        Some(f) => format!(
+                            "surface fuel {code} {}: Rothermel R0 {:.2} m/min at the reference moisture; fire-model bed h_t {:.2} m (fuel-bed depth {:.2} m), load x {:.3}",
+                            m.name,
+                            f.rothermel.r0_mps * 60.0,
+                            f.thickness_m,
+                            m.depth_m,
+                            f.load_scale
+                        ),
+                        None => format!(
+                            "surface fuel {code} {}: Rothermel's bed does not burn at the reference moisture; kept at its fuel-bed depth",
+                            m.name
+                        ),
+                    });
+                    fit
+                });
+                match fit {
+                    Some(f) => {
+                        self.fuel.thickness_m[k] = f.thickness_m as f32;
+                        let sc = f.load_scale as f32;
+                        self.fuel.load0_kg_m2[k] *= sc;
+                        let l = &mut self.loads[k];
+                        l.dead_1h *= sc;
+                        l.dead_10h *= sc;
+                        l.dead_100h *= sc;
+                        l.live_water *= sc;
+                        l.total *= sc;
+                        self.surface_wind[k].c = f.rothermel.wind_c as f32;
+                        self.surface_wind[k].b = f.rothermel.wind_b as f32;
+                    }
+                    None => self.surface_wind[k] = SurfaceWind::default(),
+                }
+            }
+        }
+        notes
+    }
+
     /// Key figures for a run summary.
     pub fn summary(&self) -> serde_json::Value {
         serde_json::json!({
@@ -748,6 +820,7 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
     let terrain = Terrain::from_rows(dims, d.cell_m, &z);
     let mut bed = FuelBed::uniform(&terrain, CellFuel::NONE);
     let mut loads = vec![CellLoads::default(); dims.len()];
+    let mut surface_wind = vec![SurfaceWind::default(); dims.len()];
     let w = spec.moistures();
     let (mut nodata, mut nonburn, mut crown) = (0usize, 0usize, 0usize);
     for j in 0..d.ny {
@@ -778,6 +851,21 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
                         },
                     );
                     loads[dims.idx(i, j)] = b.loads;
+                    if !b.crown {
+                        let ratio = if canopy.height_m > 0.0 {
+                            ((canopy.height_m - canopy.base_m.max(0.0)) / canopy.height_m)
+                                .clamp(0.0, 1.0)
+                        } else {
+                            0.0
+                        };
+                        let waf = wind_adjustment_factor(
+                            m.depth_m,
+                            canopy.cover_pct,
+                            canopy.height_m,
+                            ratio,
+                        );
+                        surface_wind[dims.idx(i, j)].waf = (waf / U10_OVER_U20FT) as f32;
+                    }
                 }
             }
         }
@@ -813,6 +901,8 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
         code_counts,
         crs,
         notes,
+        surface_wind,
+        classes,
     })
 }
 
@@ -840,11 +930,34 @@ fn fill_nearest(v: &[Option<f64>], nx: usize, ny: usize) -> Vec<f64> {
     out.into_iter().map(|x| x.unwrap_or(0.0)).collect()
 }
 
+/// A landscape's fuel bed ready for a fire run.
+#[derive(Clone, Debug)]
+pub struct LandscapeBed {
+    /// The fuel bed with its terrain (surface beds fitted to Rothermel).
+    pub fuel: FuelBed,
+    /// Fuel loads by moisture class (padded), for the weather stream's moisture updates.
+    pub loads: Vec<CellLoads>,
+    /// The wind law of each cell (padded).
+    pub surface_wind: Vec<SurfaceWind>,
+    /// [`Landscape::summary`] for the run's summary.
+    pub summary: serde_json::Value,
+    /// Fraction of the domain that is nodata.
+    pub nodata_fraction: f64,
+}
+
 /// The fuel bed (with its terrain) of a landscape on the scenario's grid; the dead fuel moisture
-/// comes from the weather stream at the first ignition when the scenario has one. Prints the
-/// landscape's notes (nodata fraction, CRS) to standard error.
-pub fn fuel_bed(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<FuelBed, SimError> {
+/// comes from the weather stream at the first ignition when the scenario has one, and the
+/// surface beds are fitted to Rothermel at that moisture (the domain's mean dead moisture over
+/// burnable cells; the spec's live moistures). Prints the landscape's notes (nodata fraction,
+/// CRS, fits) to standard error.
+pub fn fuel_bed(
+    spec: &LandscapeSpec,
+    s: &Scenario,
+    file: &str,
+    params: &airattack_fire::FireParams,
+) -> Result<LandscapeBed, SimError> {
     let mut l = load(spec, s, file)?;
+    let mut reference = spec.moistures();
     if s.weather.is_some() {
         let t0 = s
             .ignition
@@ -852,12 +965,31 @@ pub fn fuel_bed(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<FuelBe
             .map(|g| g.t_s)
             .fold(f64::INFINITY, f64::min);
         let t0 = if t0.is_finite() { t0 } else { 0.0 };
-        if let Some(note) = crate::weather::initial_moisture(&mut l, s, file, t0)? {
+        if let Some((note, mean)) = crate::weather::initial_moisture(&mut l, s, file, t0)? {
             l.notes.push(note);
+            reference.m1 = mean[0];
+            reference.m10 = mean[1];
+            reference.m100 = mean[2];
         }
     }
+    l.notes.push(format!(
+        "surface fuels fitted to Rothermel at 1-h {:.1} %, 10-h {:.1} %, 100-h {:.1} %, herbaceous {:.0} %, woody {:.0} %",
+        100.0 * reference.m1,
+        100.0 * reference.m10,
+        100.0 * reference.m100,
+        100.0 * reference.herb,
+        100.0 * reference.woody
+    ));
+    let fit_notes = l.calibrate_surface(&reference, params);
+    l.notes.extend(fit_notes);
     for n in &l.notes {
         eprintln!("{n}");
     }
-    Ok(l.fuel)
+    Ok(LandscapeBed {
+        summary: l.summary(),
+        nodata_fraction: l.nodata_fraction,
+        fuel: l.fuel,
+        loads: l.loads,
+        surface_wind: l.surface_wind,
+    })
 }

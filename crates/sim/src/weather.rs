@@ -583,15 +583,12 @@ impl WeatherDriver {
     /// Fill the world's fuel-bed wind and the moisture of unheated cells for time `t`.
     fn refresh(&self, w: &mut FireWorld, t: f64) {
         let d = w.fuel.dims;
-        let adjust = w.params.wind_adjustment;
         let u = Self::at_time(&self.u10, &self.times, t);
         let v = Self::at_time(&self.v10, &self.times, t);
         for j in 0..d.ny {
             for i in 0..d.nx {
                 let c = j * d.nx + i;
-                let k = d.idx(i, j);
-                w.wind_u[k] = adjust * self.sample(&u, c);
-                w.wind_v[k] = adjust * self.sample(&v, c);
+                w.set_wind_10m(d.idx(i, j), self.sample(&u, c), self.sample(&v, c));
             }
         }
         let (Some(loads), Some(dead)) = (&self.loads, &self.dead) else {
@@ -624,19 +621,21 @@ impl WeatherDriver {
 }
 
 /// Set the landscape's initial fuel moisture from the weather stream at time `t0` (the first
-/// ignition). Returns a note for the user, or None when the stream has no moisture.
+/// ignition). Returns a note for the user and the mean 1-h, 10-h and 100-h moistures (fractions)
+/// over burnable cells, or None when the stream has no moisture.
 pub fn initial_moisture(
     l: &mut Landscape,
     s: &Scenario,
     file: &str,
     t0: f64,
-) -> Result<Option<String>, SimError> {
+) -> Result<Option<(String, [f64; 3])>, SimError> {
     let drv = WeatherDriver::load(s, file, None)?;
     let d = l.fuel.dims;
     let Some(dead) = drv.dead_moisture(t0, d.cells()) else {
         return Ok(None);
     };
     let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+    let (mut sum, mut n) = ([0.0f64; 3], 0usize);
     for j in 0..d.ny {
         for i in 0..d.nx {
             let k = d.idx(i, j);
@@ -646,13 +645,25 @@ pub fn initial_moisture(
             let c = j * d.nx + i;
             lo = lo.min(dead[0][c]);
             hi = hi.max(dead[0][c]);
+            for (s, m) in sum.iter_mut().zip(&dead) {
+                *s += m[c] as f64;
+            }
+            n += 1;
             l.fuel.moisture0[k] = l.loads[k].moisture(dead[0][c], dead[1][c], dead[2][c]);
         }
     }
-    Ok(Some(format!(
-        "weather: initial dead fuel moisture from the stream at t = {t0} s (1-h {:.1} to {:.1} %)",
-        100.0 * lo,
-        100.0 * hi
+    if n == 0 {
+        return Ok(None);
+    }
+    let mean = sum.map(|s| s / n as f64);
+    Ok(Some((
+        format!(
+            "weather: initial dead fuel moisture from the stream at t = {t0} s (1-h {:.1} to {:.1} %, mean {:.1} %)",
+            100.0 * lo,
+            100.0 * hi,
+            100.0 * mean[0]
+        ),
+        mean,
     )))
 }
 
@@ -664,9 +675,10 @@ pub fn apply(w: &mut FireWorld, s: &Scenario, file: &str, t_s: f64) -> Result<()
         return Ok(());
     }
     if w.weather.is_none() {
-        let loads = match &s.landscape {
-            Some(spec) => Some(crate::landscape::load(spec, s, file)?.loads),
-            None => None,
+        let loads = match (&w.landscape_loads, &s.landscape) {
+            (Some(l), _) => Some(l.clone()),
+            (None, Some(spec)) => Some(crate::landscape::load(spec, s, file)?.loads),
+            (None, None) => None,
         };
         let drv = WeatherDriver::load(s, file, loads)?;
         for n in &drv.notes {

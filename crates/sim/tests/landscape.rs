@@ -9,7 +9,10 @@ use airattack_io::geotiff::{write_geotiff, Crs};
 use airattack_io::lcp::{write_lcp, Lcp, LcpUnits, BAND_NAMES};
 use airattack_io::proj::MapCrs;
 use airattack_sim::fire_run::{build_fire, local_prj};
-use airattack_sim::fuel_models::{lookup, FuelClass, FuelCodes, KG_M2_PER_TON_ACRE};
+use airattack_sim::fuel_models::{
+    lookup, rothermel, surface_calibration, wind_adjustment_factor, Canopy, FuelClass, FuelCodes,
+    Moistures, SurfaceWind, KG_M2_PER_TON_ACRE,
+};
 use airattack_sim::landscape::load;
 use airattack_sim::weather::apply;
 use airattack_sim::Scenario;
@@ -469,8 +472,35 @@ fn weather_csv_sets_the_fuel_bed_wind_and_dries_unheated_cells_over_time() {
         w.fuel.moisture0[k]
     );
     apply(&mut w, &s, "synthetic.toml", 0.0).unwrap();
-    // West wind (from 270): toward the east, fuel-bed = wind_adjustment x 10 m/s.
-    assert!((w.wind_u[k] - p.wind_adjustment * 10.0).abs() < 1e-4 && w.wind_v[k].abs() < 1e-4);
+    // West wind (from 270): toward the east. Over GR2 (a surface bed) the fuel-bed wind is the
+    // one whose eq-16 factor exp(k_w V) is Rothermel's 1 + phi_w at the midflame wind
+    // (unsheltered wind adjustment factor of a 1-ft bed, 20-ft wind = 10-m wind / 1.15).
+    let Some(FuelClass::Burnable(gr2)) = lookup(FuelCodes::Sb40, 102) else {
+        panic!("GR2 is burnable");
+    };
+    let roth = rothermel(
+        &gr2,
+        &Moistures {
+            m1: 0.1,
+            m10: 0.11,
+            m100: 0.12,
+            herb: 0.3,
+            woody: 0.6,
+            foliar: 1.0,
+        },
+    )
+    .unwrap();
+    let waf = wind_adjustment_factor(gr2.depth_m, 0.0, 0.0, 0.0);
+    assert!((waf - 1.83 / (20.36f64 / 0.13).ln()).abs() < 1e-12);
+    let phi = roth.phi_wind(waf * 10.0 / 1.15);
+    let got = (p.k_w_s_m as f64 * w.wind_u[k] as f64).exp();
+    assert!((got / (1.0 + phi) - 1.0).abs() < 1e-3, "{got} {phi}");
+    assert!(w.wind_v[k].abs() < 1e-4);
+    // A crown cell keeps wind_adjustment x the 10-m wind.
+    let sw = w.surface_wind.as_ref().unwrap();
+    if let Some(kc) = (0..sw.len()).find(|&kc| w.fuel.burnable(kc) && !sw[kc].is_surface()) {
+        assert!((w.wind_u[kc] - p.wind_adjustment * 10.0).abs() < 1e-4);
+    }
     apply(&mut w, &s, "synthetic.toml", 1800.0).unwrap();
     assert!(
         (w.state.moisture[k] - 0.07).abs() < 1e-5,
@@ -547,7 +577,10 @@ fn gridded_weather_interpolates_in_time_and_refuses_mismatched_band_counts() {
     apply(&mut w, &s, "synthetic.toml", 1800.0).unwrap();
     // 15 mph at 20 ft from the north at t = 1800 s: toward the south, 15 x 0.44704 x 1.15 m/s.
     let k = w.fuel.dims.idx(10, 8);
-    let want = -(FireParams::default().wind_adjustment as f64 * 15.0 * 0.44704 * 1.15);
+    let p = FireParams::default();
+    let law = w.surface_wind.as_ref().unwrap()[k];
+    let want =
+        -(law.bed_speed((15.0 * 0.44704 * 1.15) as f32, p.k_w_s_m, p.wind_adjustment) as f64);
     assert!(
         (w.wind_v[k] as f64 - want).abs() < 1e-4,
         "{} {want}",
@@ -578,4 +611,106 @@ fn sb40_table_covers_every_code_the_tubbs_fuel_raster_can_hold() {
         .filter(|&c| matches!(lookup(FuelCodes::Sb40, c), Some(FuelClass::Burnable(_))))
         .count();
     assert_eq!(burnable, 40);
+}
+
+/// Head rates of spread of five Scott & Burgan (2005) models by Rothermel's model as BehavePlus
+/// computes it (`fuel_models::rothermel`, which reproduces BehavePlus's published GS4 test value
+/// 8.876216 ch/h to 1e-6): moisture scenario D2L2 (1-h 6 %, 10-h 7 %, 100-h 8 %, live herbaceous
+/// 60 %, live woody 90 %), flat, 10 mph 20-ft wind over an unsheltered bed (wind adjustment
+/// 1.83 / ln((20 + 0.36 d) / 0.13 d)). Columns: code, name, R_0 (m/min), head rate (m/min).
+const ROTHERMEL_D2L2_10MPH: [(i32, &str, f64, f64); 5] = [
+    (102, "GR2", 0.46933, 7.4684),
+    (122, "GS2", 0.36360, 5.5097),
+    (145, "SH5", 0.72807, 21.279),
+    (165, "TU5", 0.31128, 2.2244),
+    (183, "TL3", 0.06423, 0.32005),
+];
+
+#[test]
+fn surface_beds_spread_at_rothermel_head_rates() {
+    use airattack_core::{terrain::TerrainShape, Dims2, Terrain};
+    use airattack_fire::metrics::ros_between;
+    use airattack_fire::validation::Experiment;
+    use airattack_fire::FuelBed;
+    let p = FireParams::default();
+    let w = Moistures {
+        m1: 0.06,
+        m10: 0.07,
+        m100: 0.08,
+        herb: 0.60,
+        woody: 0.90,
+        foliar: 1.0,
+    };
+    let u20_mps = 10.0 * 0.44704;
+    for (code, name, r0_ref, head_ref) in ROTHERMEL_D2L2_10MPH {
+        let Some(FuelClass::Burnable(m)) = lookup(FuelCodes::Sb40, code) else {
+            panic!("{name} is burnable");
+        };
+        assert_eq!(m.name, name);
+        let roth = rothermel(&m, &w).unwrap();
+        let waf = wind_adjustment_factor(m.depth_m, 0.0, 0.0, 0.0);
+        let head = roth.ros_mps(waf * u20_mps, 0.0) * 60.0;
+        // Rothermel itself: the tabulated values to 0.1 %.
+        assert!(
+            (roth.r0_mps * 60.0 / r0_ref - 1.0).abs() < 1e-3,
+            "{name}: R0 {} m/min",
+            roth.r0_mps * 60.0
+        );
+        assert!(
+            (head / head_ref - 1.0).abs() < 1e-3,
+            "{name}: head {head} m/min"
+        );
+        // The fire model on the fitted bed with the surface wind law, on 20-m and 60-m cells
+        // (a / tree spacing whole, see ARCHITECTURE.md on eq 8).
+        for a in [20.0, 60.0] {
+            let fit = surface_calibration(&m, &w, a, &p).unwrap();
+            let bed = airattack_sim::fuel_models::cell_bed(&m, &Canopy::default(), &w);
+            let law = SurfaceWind {
+                waf: (waf / 1.15) as f32,
+                c: roth.wind_c as f32,
+                b: roth.wind_b as f32,
+            };
+            let v = law.bed_speed((u20_mps * 1.15) as f32, p.k_w_s_m, p.wind_adjustment);
+            let (nx, ny) = (30, 9);
+            let r_mps = head_ref / 60.0;
+            let ex = Experiment {
+                nx,
+                ny,
+                cell_m: a,
+                terrain: TerrainShape::Flat { base_m: 0.0 },
+                params: p.clone(),
+                u10_kmh: v * 3.6 / p.wind_adjustment,
+                wind_toward_deg: 0.0,
+                ignition: (2.5 * a as f32, 4.5 * a as f32),
+                ignition_radius_m: 0.0,
+                duration_s: 26.0 * a / r_mps,
+                dt_s: (a / r_mps / 20.0).min(10.0),
+            };
+            let fuel = FuelBed::uniform(
+                &Terrain::synthetic(Dims2::new(nx, ny), a, &ex.terrain),
+                airattack_fire::CellFuel {
+                    thickness_m: fit.thickness_m as f32,
+                    load_kg_m2: (bed.load_kg_m2 * fit.load_scale) as f32,
+                    moisture: bed.moisture as f32,
+                    heat_j_kg: bed.heat_j_kg as f32,
+                },
+            );
+            let st = ex.run_on(&fuel, None);
+            let ros = ros_between(
+                &fuel,
+                &st.arrival_s,
+                ex.ignition,
+                0.0,
+                5.0 * a as f32,
+                25.0 * a as f32,
+            )
+            .unwrap_or_else(|| panic!("{name}, {a}-m cells: the head did not cross the ray"))
+                as f64
+                * 60.0;
+            assert!(
+                (ros > 0.9 * head_ref && ros < 1.1 * head_ref),
+                "{name}, {a}-m cells: fire model head {ros} m/min against Rothermel {head_ref}"
+            );
+        }
+    }
 }
