@@ -644,35 +644,58 @@ fn blade_element_loads<const N: usize, const L: usize>(
     let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
     let mut ok = [[0.0; L]; N];
     let mut n_bad = [0.0; L];
-    for i in 0..n {
-        let r = radii[i];
-        for j in 0..L {
-            let ut = a_t[j] + r * b_t[j];
-            let up = a_p[j] + r * b_p[j];
-            let u = (ut * ut + up * up).sqrt();
-            // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the
-            // half angle is below 0.237 and five series terms give phi to 2.3e-8 rad. (The
-            // denominator floor only keeps masked-out reverse-flow elements finite.)
-            let h = up / (u + ut).max(1e-9);
-            let h2 = h * h;
-            let h4 = h2 * h2;
-            let series =
-                (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
-            let phi = 2.0 * h * series;
-            let alpha = pitch[i] + cyc[j] - phi;
-            let cl = cl0 + a_l * alpha;
-            let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
-            let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
-            let m = if good { live[j] } else { 0.0 };
-            let k = m * qw[i] * u;
-            let dfn = k * (cl * ut - cdr * up);
-            let dft = -k * (cl * up + cdr * ut);
-            f_n[j] += dfn;
-            f_t[j] += dft;
-            m_flap[j] += r * dfn;
-            m_lag[j] += r * dft;
-            ok[i][j] = if good { 1.0 } else { 0.0 };
-            n_bad[j] += live[j] - m;
+    // Two lanes at a time (one SSE2 vector; L is even), so that the pair's coefficients and
+    // sums stay in registers through the stations.
+    for c in 0..L / 2 {
+        let c = 2 * c;
+        let pair = |x: &[f64; L]| [x[c], x[c + 1]];
+        let (at, bt, ap, bp, cy, lv) = (
+            pair(&a_t),
+            pair(&b_t),
+            pair(&a_p),
+            pair(&b_p),
+            pair(&cyc),
+            pair(&live),
+        );
+        let (mut sn, mut st, mut sf, mut sl, mut sbad) =
+            ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        for i in 0..n {
+            let r = radii[i];
+            for k in 0..2 {
+                let ut = at[k] + r * bt[k];
+                let up = ap[k] + r * bp[k];
+                let u = (ut * ut + up * up).sqrt();
+                // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the
+                // half angle is below 0.237 and five series terms give phi to 2.3e-8 rad.
+                // (The denominator floor only keeps masked-out reverse-flow elements finite.)
+                let h = up / (u + ut).max(1e-9);
+                let h2 = h * h;
+                let h4 = h2 * h2;
+                let series =
+                    (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
+                let phi = 2.0 * h * series;
+                let alpha = pitch[i] + cy[k] - phi;
+                let cl = cl0 + a_l * alpha;
+                let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
+                let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
+                let m = if good { lv[k] } else { 0.0 };
+                let kq = m * qw[i] * u;
+                let dfn = kq * (cl * ut - cdr * up);
+                let dft = -kq * (cl * up + cdr * ut);
+                sn[k] += dfn;
+                st[k] += dft;
+                sf[k] += r * dfn;
+                sl[k] += r * dft;
+                ok[i][c + k] = if good { 1.0 } else { 0.0 };
+                sbad[k] += lv[k] - m;
+            }
+        }
+        for k in 0..2 {
+            f_n[c + k] = sn[k];
+            f_t[c + k] = st[k];
+            m_flap[c + k] = sf[k];
+            m_lag[c + k] = sl[k];
+            n_bad[c + k] = sbad[k];
         }
     }
     // The rest (reverse flow, stall) by the general element kernel.
