@@ -1,9 +1,10 @@
 //! Boundary constraints (paper eqs 46-47), applied after every stage of the step.
 //!
 //! Projected formulation (default):
-//! - west (x = 0): inflow, face velocity = the inflow profile, ambient temperature and gas in the
-//!   ghost cells (eq 46);
-//! - east, top and (unless walls) south/north: open. Face velocities through them come from the
+//! - the inflow sides (those the ambient wind of `Params::inflow_from_deg` enters through; the west
+//!   alone for the default 270 degrees): face velocity = the inflow profile's normal component,
+//!   the ambient tangential velocity, temperature and gas in the ghost cells (eq 46);
+//! - the other lateral sides (unless walls) and the top: open. Face velocities through them come from the
 //!   projection (fixed ambient pressure there); tangential velocities have zero gradient;
 //!   scalars are ambient where the flow enters and have zero gradient where it leaves;
 //! - ground and terrain: no flow through (w = 0 on the face) and free slip (zero normal gradient
@@ -28,22 +29,42 @@ pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) 
     let d = p.dims;
     let paper = p.config().formulation == Formulation::PaperNoProjection;
     let walls = p.y_walls();
-    let amb_u = &p.ambient.u_mps;
+    let sides = p.inflow_sides();
+    let (amb_u, amb_v) = (&p.ambient.u_mps, &p.ambient.v_mps);
     let fluid = &p.geometry.fluid;
     let (nx, ny, nz) = (d.nx, d.ny, d.nz);
-    // x-velocity.
+    let sy = d.sy();
+    // x-velocity: the inflow faces take the profile (eq 46), the open ones are the
+    // projection's (their ghost face beyond has zero gradient).
     for (pk, &ua) in amb_u.iter().enumerate().take(nz + 2) {
         for pj in 0..ny + 2 {
             let c1 = d.pidx(1, pj, pk);
-            let inflow = if fluid[c1] == 1 { ua } else { 0.0 };
-            u[c1] = inflow;
-            u[c1 - 1] = inflow;
+            if sides.west {
+                let inflow = if fluid[c1] == 1 { ua } else { 0.0 };
+                u[c1] = inflow;
+                u[c1 - 1] = inflow;
+            } else {
+                u[c1 - 1] = u[c1];
+            }
+            if sides.east {
+                let e = d.pidx(nx + 1, pj, pk);
+                u[e] = if fluid[e - 1] == 1 { ua } else { 0.0 };
+            }
         }
     }
-    for pk in 0..nz + 2 {
+    for (pk, &ua) in amb_u.iter().enumerate().take(nz + 2) {
         for pi in 0..nx + 2 {
-            u[d.pidx(pi, 0, pk)] = u[d.pidx(pi, 1, pk)];
-            u[d.pidx(pi, ny + 1, pk)] = u[d.pidx(pi, ny, pk)];
+            let (s0, n1) = (d.pidx(pi, 0, pk), d.pidx(pi, ny + 1, pk));
+            u[s0] = if sides.south && !paper {
+                ua
+            } else {
+                u[s0 + sy]
+            };
+            u[n1] = if sides.north && !paper {
+                ua
+            } else {
+                u[n1 - sy]
+            };
         }
     }
     // Ground: free slip (ambient u_amb[0] = u_amb[1]). Top: zero gradient of the departure
@@ -55,7 +76,7 @@ pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) 
         copy_perturbation(u, d, nz, nz + 1, amb_u[nz], amb_u[nz + 1]);
     }
     // y-velocity.
-    for pk in 0..nz + 2 {
+    for (pk, &va) in amb_v.iter().enumerate().take(nz + 2) {
         for pi in 0..nx + 2 {
             let (s0, s1) = (d.pidx(pi, 0, pk), d.pidx(pi, 1, pk));
             let n2 = d.pidx(pi, ny + 1, pk);
@@ -63,36 +84,56 @@ pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) 
                 v[s0] = 0.0;
                 v[s1] = 0.0;
                 v[n2] = 0.0;
+                continue;
+            }
+            if sides.south {
+                let inflow = if fluid[s1] == 1 { va } else { 0.0 };
+                v[s0] = inflow;
+                v[s1] = inflow;
             } else if paper {
-                v[s0] = 0.0;
+                v[s0] = va;
             } else {
                 v[s0] = v[s1];
             }
+            if sides.north {
+                v[n2] = if fluid[n2 - sy] == 1 { va } else { 0.0 };
+            }
         }
     }
-    for pk in 0..nz + 2 {
+    for (pk, &va) in amb_v.iter().enumerate().take(nz + 2) {
         for pj in 0..ny + 2 {
-            v[d.pidx(0, pj, pk)] = 0.0;
+            let w0 = d.pidx(0, pj, pk);
+            v[w0] = if sides.west || paper { va } else { v[w0 + 1] };
             let e = d.pidx(nx + 1, pj, pk);
-            v[e] = if paper { 0.0 } else { v[e - 1] };
+            v[e] = if sides.east || paper { va } else { v[e - 1] };
         }
     }
     copy_layer(v, d, 1, 0);
     if paper {
-        fill_layer(v, d, nz + 1, 0.0);
+        fill_layer(v, d, nz + 1, amb_v[nz + 1]);
     } else {
-        copy_layer(v, d, nz, nz + 1);
+        copy_perturbation(v, d, nz, nz + 1, amb_v[nz], amb_v[nz + 1]);
     }
-    // z-velocity.
+    // z-velocity: zero (the ambient) beyond inflow sides, zero gradient beyond open ones.
     for pk in 0..nz + 2 {
         for pj in 0..ny + 2 {
-            w[d.pidx(0, pj, pk)] = 0.0;
+            let w0 = d.pidx(0, pj, pk);
+            w[w0] = if sides.west || paper { 0.0 } else { w[w0 + 1] };
             let e = d.pidx(nx + 1, pj, pk);
-            w[e] = if paper { 0.0 } else { w[e - 1] };
+            w[e] = if sides.east || paper { 0.0 } else { w[e - 1] };
         }
         for pi in 0..nx + 2 {
-            w[d.pidx(pi, 0, pk)] = w[d.pidx(pi, 1, pk)];
-            w[d.pidx(pi, ny + 1, pk)] = w[d.pidx(pi, ny, pk)];
+            let (s0, n1) = (d.pidx(pi, 0, pk), d.pidx(pi, ny + 1, pk));
+            w[s0] = if sides.south && !paper {
+                0.0
+            } else {
+                w[s0 + sy]
+            };
+            w[n1] = if sides.north && !paper {
+                0.0
+            } else {
+                w[n1 - sy]
+            };
         }
     }
     let sz = d.sz();
@@ -158,12 +199,14 @@ pub fn scalar_field(f: &mut [f32], amb: &[f32], u: &[f32], v: &[f32], w: &[f32],
         let (c, g) = (c as usize, g as usize);
         f[c] = amb[c / sz] + (f[g] - amb[g / sz]);
     }
+    let sides = p.inflow_sides();
     for (pk, &a) in amb.iter().enumerate().take(nz + 1).skip(1) {
         for pj in 1..=ny {
             let west = d.pidx(0, pj, pk);
-            f[west] = a;
+            let entering = sides.west || u[west + 1] > 0.0;
+            f[west] = if paper || entering { a } else { f[west + 1] };
             let east = d.pidx(nx + 1, pj, pk);
-            let entering = u[east] < 0.0;
+            let entering = sides.east || u[east] < 0.0;
             f[east] = if paper || entering {
                 amb[pk]
             } else {
@@ -176,8 +219,8 @@ pub fn scalar_field(f: &mut [f32], amb: &[f32], u: &[f32], v: &[f32], w: &[f32],
                 f[s0] = f[s0 + sy];
                 f[n1] = f[n1 - sy];
             } else {
-                let in_s = v[s0 + sy] > 0.0;
-                let in_n = v[n1] < 0.0;
+                let in_s = sides.south || v[s0 + sy] > 0.0;
+                let in_n = sides.north || v[n1] < 0.0;
                 f[s0] = if paper || in_s { amb[pk] } else { f[s0 + sy] };
                 f[n1] = if paper || in_n { amb[pk] } else { f[n1 - sy] };
             }

@@ -97,12 +97,12 @@ pub fn confinement(
     let d = p.dims;
     let (sz, sy) = (d.sz(), d.sy());
     let h = p.cell_m() as f32;
-    let ua = &p.ambient.u_mps;
+    let (ua, va) = (&p.ambient.u_mps, &p.ambient.v_mps);
     let (u, v, w) = (&s.u, &s.v, &s.w);
     let fluid = &p.geometry.fluid;
-    // Centre velocity (departure from the inflow) of padded cell c in layer pk.
+    // Centre velocity (departure from the inflow, both components) of padded cell c in layer pk.
     let cu = |c: usize, pk: usize| 0.5 * (u[c] + u[c + 1]) - ua[pk];
-    let cv = |c: usize| 0.5 * (v[c] + v[c + sy]);
+    let cv = |c: usize, pk: usize| 0.5 * (v[c] + v[c + sy]) - va[pk];
     let cw = |c: usize| 0.5 * (w[c] + w[c + sz]);
     let inv2h = 0.5 / h;
     // eq 26: omega = curl u at centres, central differences.
@@ -122,10 +122,10 @@ pub fn confinement(
                     let c = base + pj * sy + pi;
                     let o = if fluid[c] == 1 {
                         let dwdy = (cw(c + sy) - cw(c - sy)) * inv2h;
-                        let dvdz = (cv(c + sz) - cv(c - sz)) * inv2h;
+                        let dvdz = (cv(c + sz, pk + 1) - cv(c - sz, pk - 1)) * inv2h;
                         let dudz = (cu(c + sz, pk + 1) - cu(c - sz, pk - 1)) * inv2h;
                         let dwdx = (cw(c + 1) - cw(c - 1)) * inv2h;
-                        let dvdx = (cv(c + 1) - cv(c - 1)) * inv2h;
+                        let dvdx = (cv(c + 1, pk) - cv(c - 1, pk)) * inv2h;
                         let dudy = (cu(c + sy, pk) - cu(c - sy, pk)) * inv2h;
                         [dwdy - dvdz, dudz - dwdx, dvdx - dudy]
                     } else {

@@ -156,7 +156,10 @@ pub struct AirConfig {
     pub atmosphere: Atmosphere,
     /// The ambient air's composition.
     pub composition: AirComposition,
-    /// Inflow wind speed along +x (at the profile's reference height), m/s (paper 5.1: 6).
+    /// Inflow wind speed (at the profile's reference height), m/s (paper 5.1: 6). It blows along
+    /// +x (from 270 degrees, the paper's set-up) unless `Params::set_inflow` gives another
+    /// direction. (The direction lives on `Params`, not here, so that existing exhaustive
+    /// initialisers of this struct keep compiling.)
     pub inflow_speed_mps: f64,
     /// Vertical profile of the inflow.
     pub inflow_profile: InflowProfile,
@@ -236,8 +239,10 @@ pub struct Ambient {
     pub exner: Vec<f32>,
     /// Dry-air density, kg/m^3.
     pub rho_kg_m3: Vec<f32>,
-    /// Inflow speed (x-velocity of the undisturbed flow), m/s.
+    /// x-velocity of the undisturbed inflow, m/s.
     pub u_mps: Vec<f32>,
+    /// y-velocity of the undisturbed inflow, m/s (zero for the default west wind).
+    pub v_mps: Vec<f32>,
     /// Ambient amount of each species per cell, mol (eqs 44-45), `[species][layer]`.
     pub gas_mol: [Vec<f32>; NS],
 }
@@ -264,6 +269,9 @@ pub struct Geometry {
 #[derive(Clone, Debug)]
 pub struct Params {
     cfg: AirConfig,
+    /// Direction the inflow blows from, degrees clockwise from north (270 unless
+    /// `set_inflow` changed it).
+    from_deg: f64,
     /// Grid dimensions.
     pub dims: Dims3,
     /// Ambient profiles per layer.
@@ -306,7 +314,7 @@ impl Params {
                 ));
             }
         }
-        let ambient = ambient(&cfg, dims);
+        let ambient = ambient(&cfg, dims, DEFAULT_FROM_DEG);
         let geometry = geometry(&cfg, dims, terrain)?;
         let rho0 = ambient.rho_kg_m3[1] as f64;
         let u_ref = cfg.inflow_speed_mps.abs().max(1.0);
@@ -317,6 +325,7 @@ impl Params {
             rho0_kg_m3: rho0,
             u_ref_mps: u_ref,
             cfg,
+            from_deg: DEFAULT_FROM_DEG,
         })
     }
 
@@ -344,6 +353,94 @@ impl Params {
     pub fn projected(&self) -> bool {
         self.cfg.formulation == Formulation::Projected
     }
+
+    /// The sides the ambient wind enters through (set by the direction alone, also in calm
+    /// air, so that a calm start and a later breeze from the same quarter agree).
+    pub fn inflow_sides(&self) -> InflowSides {
+        InflowSides::of(wind_to_unit(self.from_deg), self.y_walls())
+    }
+
+    /// Direction the inflow blows from, degrees clockwise from north (north = +y, east = +x):
+    /// 270 (a west wind along +x, the paper's set-up) unless [`Params::set_inflow`] changed it.
+    pub fn inflow_from_deg(&self) -> f64 {
+        self.from_deg
+    }
+
+    /// Change the inflow at run time (weather streams): speed (m/s, at the profile's reference
+    /// height) and the direction it blows from (degrees clockwise from north). Recomputes the
+    /// ambient u and v profiles, the inflow sides and the divergence scale; the `State` is not
+    /// touched. The boundary ghost cells take the new inflow at the start of the next `step`,
+    /// and the projection is rebuilt there if the set of inflow sides changed. The departure
+    /// from ambient that diffusion and vorticity confinement act on is measured against the new
+    /// profile from then on.
+    pub fn set_inflow(&mut self, speed_mps: f64, from_deg: f64) -> Result<(), AirError> {
+        let mut cfg = self.cfg.clone();
+        cfg.inflow_speed_mps = speed_mps;
+        validate(&cfg)?;
+        check("inflow_from_deg", from_deg, -360.0, 720.0)?;
+        if self.y_walls() && wind_to_unit(from_deg)[1] != 0.0 {
+            return Err(AirError::config(
+                "inflow_from_deg",
+                from_deg,
+                "90 or 270 (a wind along x) with y-walls (ny = 1 or lateral = slip)",
+            ));
+        }
+        let (u, v) = inflow_profiles(&cfg, self.dims, from_deg);
+        self.ambient.u_mps = u;
+        self.ambient.v_mps = v;
+        self.u_ref_mps = cfg.inflow_speed_mps.abs().max(1.0);
+        self.cfg = cfg;
+        self.from_deg = from_deg;
+        Ok(())
+    }
+}
+
+/// The inflow direction of [`Params::new`]: from the west, along +x (degrees from north).
+pub const DEFAULT_FROM_DEG: f64 = 270.0;
+
+/// Which lateral sides take the inflow: the ambient wind points into the domain through them.
+/// Their normal face velocity is the inflow profile's component and their ghost cells hold the
+/// ambient state (eq 46); the projection treats them as closed (Neumann). The other sides are
+/// open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct InflowSides {
+    /// x = 0 (wind with an eastward component).
+    pub west: bool,
+    /// x = nx a (wind with a westward component).
+    pub east: bool,
+    /// y = 0 (wind with a northward component).
+    pub south: bool,
+    /// y = ny a (wind with a southward component).
+    pub north: bool,
+}
+
+impl InflowSides {
+    fn of(e: [f64; 2], y_walls: bool) -> Self {
+        Self {
+            west: e[0] > 0.0,
+            east: e[0] < 0.0,
+            south: !y_walls && e[1] > 0.0,
+            north: !y_walls && e[1] < 0.0,
+        }
+    }
+}
+
+/// Unit vector (east, north) the wind blows TOWARD for a meteorological direction `from_deg`
+/// (the direction it blows FROM, clockwise from north): (-sin, -cos). Multiples of 90 degrees
+/// give exact components (270 gives exactly (1, 0)), and components within 1e-12 of 0 or 1 are
+/// snapped, so an axis-aligned wind has no spurious cross component.
+pub fn wind_to_unit(from_deg: f64) -> [f64; 2] {
+    let r = from_deg.rem_euclid(360.0).to_radians();
+    let snap = |x: f64| {
+        if x.abs() < 1e-12 {
+            0.0
+        } else if (x.abs() - 1.0).abs() < 1e-12 {
+            x.signum()
+        } else {
+            x
+        }
+    };
+    [snap(-r.sin()), snap(-r.cos())]
 }
 
 fn validate(c: &AirConfig) -> Result<(), AirError> {
@@ -531,7 +628,7 @@ fn validate(c: &AirConfig) -> Result<(), AirError> {
     Ok(())
 }
 
-fn ambient(c: &AirConfig, d: Dims3) -> Ambient {
+fn ambient(c: &AirConfig, d: Dims3, from_deg: f64) -> Ambient {
     let n = d.nz + 2;
     let atm = &c.atmosphere;
     let vol = c.cell_m.powi(3);
@@ -542,12 +639,12 @@ fn ambient(c: &AirConfig, d: Dims3) -> Ambient {
         theta_k: Vec::with_capacity(n),
         exner: Vec::with_capacity(n),
         rho_kg_m3: Vec::with_capacity(n),
-        u_mps: Vec::with_capacity(n),
+        u_mps: Vec::new(),
+        v_mps: Vec::new(),
         gas_mol: std::array::from_fn(|_| Vec::with_capacity(n)),
     };
+    (amb.u_mps, amb.v_mps) = inflow_profiles(c, d, from_deg);
     for pk in 0..n {
-        // The ghost layer below the ground mirrors the lowest layer's inflow speed (free slip).
-        let z_agl = (pk.max(1) as f64 - 0.5) * c.cell_m;
         let z_agl_true = (pk as f64 - 0.5) * c.cell_m;
         let z = c.base_m + z_agl_true;
         amb.z_m.push(z);
@@ -556,10 +653,6 @@ fn ambient(c: &AirConfig, d: Dims3) -> Ambient {
         amb.theta_k.push(atm.potential_temperature_k(z) as f32);
         amb.exner.push(atm.exner(z) as f32);
         amb.rho_kg_m3.push(atm.density_kg_m3(z) as f32);
-        amb.u_mps.push(
-            c.inflow_profile
-                .speed_mps(c.inflow_speed_mps, z_agl.max(0.0)) as f32,
-        );
         // eq 44-45: n_a = n_std (T / T_std)^(gM/(R L_T) - 1), n_std = p_std V / (R T_std).
         let n_std = atm.sea_level_pressure_pa * vol
             / (airattack_core::consts::R_GAS * atm.sea_level_temperature_k);
@@ -569,6 +662,22 @@ fn ambient(c: &AirConfig, d: Dims3) -> Ambient {
         }
     }
     amb
+}
+
+/// The ambient inflow's x- and y-velocity per layer (padded index 0..=nz+1): the profile's
+/// speed along the direction of `wind_to_unit`.
+fn inflow_profiles(c: &AirConfig, d: Dims3, from_deg: f64) -> (Vec<f32>, Vec<f32>) {
+    let e = wind_to_unit(from_deg);
+    (0..d.nz + 2)
+        .map(|pk| {
+            // The ghost layer below the ground mirrors the lowest layer's speed (free slip).
+            let z_agl = (pk.max(1) as f64 - 0.5) * c.cell_m;
+            let sp = c
+                .inflow_profile
+                .speed_mps(c.inflow_speed_mps, z_agl.max(0.0));
+            ((sp * e[0]) as f32, (sp * e[1]) as f32)
+        })
+        .unzip()
 }
 
 fn geometry(c: &AirConfig, d: Dims3, terrain: Option<&Terrain>) -> Result<Geometry, AirError> {

@@ -64,6 +64,8 @@ pub struct Projection {
     q: Vec<f32>,
     res: Vec<f32>,
     traffic: u64,
+    /// The inflow sides the operator was built for (closed faces).
+    sides: crate::params::InflowSides,
 }
 
 impl Projection {
@@ -75,22 +77,26 @@ impl Projection {
         let y_walls = params.y_walls();
         let fl = |c: usize| fluid[c] == 1;
         let open_y = !y_walls;
+        let sides = params.inflow_sides();
         for pk in 1..=d.nz + 1 {
             for pj in 1..=d.ny + 1 {
                 for pi in 1..=d.nx + 1 {
                     let c = d.pidx(pi, pj, pk);
                     if pj <= d.ny && pk <= d.nz {
-                        // West face: pi = 1 is the inflow (closed), pi = nx + 1 the open east.
+                        // West face: an inflow side's face is closed (its velocity is
+                        // fixed), an open side's couples to the ghost's psi = 0.
                         fine.cw[c] = match pi {
-                            1 => 0.0,
-                            _ if pi == d.nx + 1 => f32::from(u8::from(fl(c - 1))),
+                            1 => f32::from(u8::from(!sides.west && fl(c))),
+                            _ if pi == d.nx + 1 => f32::from(u8::from(!sides.east && fl(c - 1))),
                             _ => f32::from(u8::from(fl(c - 1) && fl(c))),
                         };
                     }
                     if pi <= d.nx && pk <= d.nz {
                         fine.cs[c] = match pj {
-                            1 => f32::from(u8::from(open_y && fl(c))),
-                            _ if pj == d.ny + 1 => f32::from(u8::from(open_y && fl(c - d.sy()))),
+                            1 => f32::from(u8::from(open_y && !sides.south && fl(c))),
+                            _ if pj == d.ny + 1 => {
+                                f32::from(u8::from(open_y && !sides.north && fl(c - d.sy())))
+                            }
                             _ => f32::from(u8::from(fl(c - d.sy()) && fl(c))),
                         };
                     }
@@ -126,7 +132,14 @@ impl Projection {
             q: d.zeros(),
             res: d.zeros(),
             traffic: 0,
+            sides,
         }
+    }
+
+    /// True when the operator was built for the inflow sides `params` has now (see
+    /// `Params::set_inflow`); otherwise the projection must be rebuilt.
+    pub fn matches(&self, params: &Params) -> bool {
+        self.sides == params.inflow_sides()
     }
 
     /// Bytes the last projection's passes had to move (each pass's arrays read and written

@@ -61,7 +61,7 @@ impl State {
         };
         let mut s = Self {
             u: layer(&a.u_mps),
-            v: d.zeros(),
+            v: layer(&a.v_mps),
             w: d.zeros(),
             theta: layer(&a.theta_k),
             gas: std::array::from_fn(|k| layer(&a.gas_mol[k])),
@@ -102,8 +102,9 @@ impl State {
                         t.excess_heat_j += p.rho0_kg_m3 * cp * dth * ex * vol;
                         let (uc, vc, wc) = centre_velocity(self, d, c);
                         let du = uc - p.ambient.u_mps[pk];
+                        let dv = vc - p.ambient.v_mps[pk];
                         t.disturbance_energy_j +=
-                            0.5 * p.rho0_kg_m3 * ((du * du + vc * vc + wc * wc) as f64) * vol;
+                            0.5 * p.rho0_kg_m3 * ((du * du + dv * dv + wc * wc) as f64) * vol;
                         let sp = self.u[c].abs().max(self.v[c].abs()).max(self.w[c].abs()) as f64;
                         t.max_speed_mps = t.max_speed_mps.max(sp);
                         t.max_temperature_k = t.max_temperature_k.max(self.theta[c] as f64 * ex);

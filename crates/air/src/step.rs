@@ -137,6 +137,10 @@ pub fn step(
     boundary::velocity(s, p);
     clock.lap(&mut report, 3);
     if p.projected() {
+        if !w.projection.matches(p) {
+            // The inflow moved to other sides (`Params::set_inflow`): rebuild the operator.
+            w.projection = Projection::new(p);
+        }
         report.projection = w.projection.project(s, p); // the pressure term of eq 23
         w.traffic_bytes += w.projection.last_traffic_bytes();
         if !report.projection.final_divergence.is_finite() {
@@ -252,12 +256,15 @@ fn add_forces(s: &mut State, p: &Params, inp: &Inputs, w: &mut Scratch, dt: f32)
     forces::add_cell_forces(s, p, &inp.forces, dt); // eq 29
 }
 
+/// The faces advection updates: all but those the boundary fixes (inflow sides, walls,
+/// the ground).
 fn face_ranges(p: &Params) -> [Option<Range3>; 3] {
     let d = p.dims;
     let (nx, ny, nz) = (d.nx, d.ny, d.nz);
+    let sides = p.inflow_sides();
     let u = Range3 {
-        lo: [2, 1, 1],
-        hi: [nx + 1, ny, nz],
+        lo: [if sides.west { 2 } else { 1 }, 1, 1],
+        hi: [if sides.east { nx } else { nx + 1 }, ny, nz],
     };
     let v = if p.is_2d() {
         None
@@ -269,8 +276,8 @@ fn face_ranges(p: &Params) -> [Option<Range3>; 3] {
     } else {
         debug_assert_eq!(p.config().lateral, Lateral::Open);
         Some(Range3 {
-            lo: [1, 1, 1],
-            hi: [nx, ny + 1, nz],
+            lo: [1, if sides.south { 2 } else { 1 }, 1],
+            hi: [nx, if sides.north { ny } else { ny + 1 }, nz],
         })
     };
     let w = Range3 {
@@ -307,7 +314,7 @@ fn diffuse_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
     ];
     let fields: [(&mut Vec<f32>, &[f32]); 3] = [
         (&mut s.u, &p.ambient.u_mps),
-        (&mut s.v, &zero),
+        (&mut s.v, &p.ambient.v_mps),
         (&mut s.w, &zero),
     ];
     for (a, ((f, bg), r)) in fields.into_iter().zip(ranges).enumerate() {

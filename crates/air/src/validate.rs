@@ -225,18 +225,20 @@ fn rest() -> CaseOutcome {
     }
 }
 
-/// Largest relative departure of the interior x-velocity from the inflow profile.
+/// Largest relative departure of the interior face velocities from the inflow profile (u, v
+/// and w = 0), relative to the profile's speed in the layer.
 fn profile_error(s: &State, p: &Params) -> f64 {
     let d = p.dims;
     let mut worst = 0.0f64;
     for k in 0..d.nz {
-        let want = p.ambient.u_mps[k + 1] as f64;
+        let (ua, va) = (p.ambient.u_mps[k + 1] as f64, p.ambient.v_mps[k + 1] as f64);
+        let speed = ua.hypot(va);
         for j in 0..d.ny {
             for i in 0..=d.nx {
                 let c = d.idx(i, j, k);
                 let e =
-                    (s.u[c] as f64 - want).abs() + (s.v[c] as f64).abs() + (s.w[c] as f64).abs();
-                worst = worst.max(e / want.max(1e-9));
+                    (s.u[c] as f64 - ua).abs() + (s.v[c] as f64 - va).abs() + (s.w[c] as f64).abs();
+                worst = worst.max(e / speed.max(1e-9));
             }
         }
     }
@@ -245,15 +247,14 @@ fn profile_error(s: &State, p: &Params) -> f64 {
 
 fn inflow() -> CaseOutcome {
     let mut checks = Vec::new();
-    for (profile, label) in [
-        (InflowProfile::Uniform, "uniform"),
-        (
-            InflowProfile::LogLaw {
-                roughness_m: 0.5,
-                reference_height_m: 10.0,
-            },
-            "log-law",
-        ),
+    let log = InflowProfile::LogLaw {
+        roughness_m: 0.5,
+        reference_height_m: 10.0,
+    };
+    for (profile, from_deg, label) in [
+        (InflowProfile::Uniform, 270.0, "uniform"),
+        (log, 270.0, "log-law"),
+        (log, 225.0, "log-law from 225 deg"),
     ] {
         let cfg = AirConfig {
             nx: 32,
@@ -264,7 +265,10 @@ fn inflow() -> CaseOutcome {
             inflow_profile: profile,
             ..AirConfig::default()
         };
-        let p = match Params::new(cfg, None) {
+        let p = match Params::new(cfg, None).and_then(|mut p| {
+            p.set_inflow(6.0, from_deg)?;
+            Ok(p)
+        }) {
             Ok(p) => p,
             Err(e) => return failed("inflow", e.to_string()),
         };
@@ -284,8 +288,8 @@ fn inflow() -> CaseOutcome {
     }
     CaseOutcome {
         checks,
-        note: "32 x 16 x 12 cells of 20 m, 6 m/s, no fire, dt = 2 s; the departure includes |v| and |w|. \
-               The bound is the issue's 1 %."
+        note: "32 x 16 x 12 cells of 20 m, 6 m/s, no fire, dt = 2 s; the departure includes |v - v_in| and |w|. \
+               The diagonal wind enters through the west and south sides. The bound is the issue's 1 %."
             .into(),
     }
 }

@@ -289,3 +289,135 @@ fn uniform_inflow_over_flat_ground_is_preserved_exactly() {
         }
     }
 }
+
+/// Run `steps` calm steps of `dt` and return the largest departure of any interior face
+/// velocity from the ambient profile (u, v) and from w = 0, and the largest theta change.
+fn departure_after(p: &Params, s: &mut State, steps: usize, dt: f64) -> (f64, f64) {
+    let s0 = s.clone();
+    let mut w = Scratch::new(p);
+    let inp = Inputs::calm(p.dims.horizontal());
+    for _ in 0..steps {
+        step(s, p, &inp, &mut w, dt).unwrap();
+    }
+    let d = p.dims;
+    let (mut dv, mut dth) = (0.0f64, 0.0f64);
+    for k in 0..d.nz {
+        let (ua, va) = (p.ambient.u_mps[k + 1], p.ambient.v_mps[k + 1]);
+        for j in 0..d.ny {
+            for i in 0..d.nx {
+                let c = d.idx(i, j, k);
+                let e = (s.u[c] - ua)
+                    .abs()
+                    .max((s.v[c] - va).abs())
+                    .max(s.w[c].abs());
+                dv = dv.max(e as f64);
+                dth = dth.max((s.theta[c] - s0.theta[c]).abs() as f64);
+            }
+        }
+    }
+    (dv, dth)
+}
+
+#[test]
+fn diagonal_inflow_from_225_degrees_is_preserved_exactly() {
+    for profile in [
+        airattack_air::InflowProfile::Uniform,
+        airattack_air::InflowProfile::LogLaw {
+            roughness_m: 0.5,
+            reference_height_m: 10.0,
+        },
+    ] {
+        let cfg = AirConfig {
+            nx: 14,
+            ny: 12,
+            nz: 8,
+            cell_m: 20.0,
+            inflow_speed_mps: 7.0,
+            inflow_profile: profile,
+            ..AirConfig::default()
+        };
+        let mut p = Params::new(cfg, None).unwrap();
+        p.set_inflow(7.0, 225.0).unwrap();
+        assert_eq!(p.inflow_from_deg(), 225.0);
+        // A south-west wind: toward +x and +y in equal parts, through the west and south sides.
+        let k = p.dims.nz / 2;
+        let (ua, va) = (p.ambient.u_mps[k], p.ambient.v_mps[k]);
+        assert!(ua > 1.0 && (ua - va).abs() < 1e-5 * ua, "{ua} {va}");
+        let sides = p.inflow_sides();
+        assert!(sides.west && sides.south && !sides.east && !sides.north);
+        let mut s = State::ambient(&p);
+        let (dv, dth) = departure_after(&p, &mut s, 40, 3.0);
+        assert!(dv < 1e-4, "velocity departs by {dv} m/s ({profile:?})");
+        assert!(dth < 1e-3, "theta departs by {dth} K");
+    }
+}
+
+#[test]
+fn set_inflow_turns_the_wind_and_the_new_inflow_becomes_the_steady_state() {
+    let cfg = AirConfig {
+        nx: 12,
+        ny: 12,
+        nz: 8,
+        cell_m: 20.0,
+        inflow_speed_mps: 5.0,
+        ..AirConfig::default()
+    };
+    let mut p = Params::new(cfg, None).unwrap();
+    assert_eq!(p.ambient.v_mps[3], 0.0);
+    let s = State::ambient(&p);
+    let before = s.clone();
+    // A north-east wind of 4 m/s: toward -x and -y, in through the east and north sides.
+    p.set_inflow(4.0, 45.0).unwrap();
+    assert!(
+        s.u == before.u && s.v == before.v,
+        "the state is not touched"
+    );
+    let e = 4.0 / 2f32.sqrt();
+    assert!((p.ambient.u_mps[3] + e).abs() < 1e-5 && (p.ambient.v_mps[3] + e).abs() < 1e-5);
+    let sides = p.inflow_sides();
+    assert!(sides.east && sides.north && !sides.west && !sides.south);
+    assert!(p.set_inflow(f64::NAN, 45.0).is_err());
+    assert!(p.set_inflow(4.0, f64::INFINITY).is_err());
+    // Start from the new ambient state: it is steady, with the projection rebuilt for the new
+    // sides by the step itself.
+    let mut s = State::ambient(&p);
+    let (dv, dth) = departure_after(&p, &mut s, 30, 3.0);
+    assert!(dv < 1e-4 && dth < 1e-3, "{dv} {dth}");
+    // And the old west-wind state, stepped under the new inflow, turns toward it.
+    let mut w = Scratch::new(&p);
+    let inp = Inputs::calm(p.dims.horizontal());
+    let mut s2 = before;
+    for _ in 0..60 {
+        step(&mut s2, &p, &inp, &mut w, 3.0).unwrap();
+    }
+    let d = p.dims;
+    let c = d.idx(6, 6, 4);
+    assert!(
+        s2.u[c] < 0.0 && s2.v[c] < 0.0,
+        "u {} v {}",
+        s2.u[c],
+        s2.v[c]
+    );
+}
+
+#[test]
+fn the_default_direction_is_the_west_wind_and_walls_need_an_x_wind() {
+    let p = Params::new(AirConfig::default(), None).unwrap();
+    assert_eq!(p.inflow_from_deg(), 270.0);
+    assert_eq!(airattack_air::params::wind_to_unit(270.0), [1.0, 0.0]);
+    assert_eq!(airattack_air::params::wind_to_unit(90.0), [-1.0, 0.0]);
+    assert_eq!(airattack_air::params::wind_to_unit(180.0), [0.0, 1.0]);
+    let two_d = AirConfig {
+        ny: 1,
+        ..AirConfig::default()
+    };
+    let mut p = Params::new(two_d, None).unwrap();
+    assert!(p.set_inflow(6.0, 225.0).is_err());
+    assert_eq!(
+        p.inflow_from_deg(),
+        270.0,
+        "a refused change leaves the inflow as it was"
+    );
+    assert!(p.set_inflow(6.0, 90.0).is_ok());
+    assert!(p.inflow_sides().east && !p.inflow_sides().west);
+}
