@@ -602,17 +602,15 @@ fn blade_element_loads<const N: usize, const L: usize>(
         qw[i] *= half_rho_c;
         pitch[i] = sw.collective_rad + (twist_per_m * radii[i] - 0.75 * p.twist_rad);
     }
-    // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing; lanes
-    // past the last blade carry no load (weight 0).
+    // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing. Lanes
+    // past the last blade keep zero coefficients (their elements come out masked) and are
+    // never summed.
     let (sd, cd) = blade_spacing(p.blades);
     let (mut sp, mut cp) = ([0.0; L], [0.0; L]);
-    let mut live = [0.0; L];
     (sp[0], cp[0]) = sin_cos(s.azimuth_rad);
-    live[0] = 1.0;
     for j in 1..nb {
         sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
         cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
-        live[j] = 1.0;
     }
     // (Lane loops rather than slice copies of run-time length, which become memcpy calls.)
     let mut beta = [0.0; L];
@@ -649,14 +647,7 @@ fn blade_element_loads<const N: usize, const L: usize>(
     for c in 0..L / 2 {
         let c = 2 * c;
         let pair = |x: &[f64; L]| [x[c], x[c + 1]];
-        let (at, bt, ap, bp, cy, lv) = (
-            pair(&a_t),
-            pair(&b_t),
-            pair(&a_p),
-            pair(&b_p),
-            pair(&cyc),
-            pair(&live),
-        );
+        let (at, bt, ap, bp, cy) = (pair(&a_t), pair(&b_t), pair(&a_p), pair(&b_p), pair(&cyc));
         let (mut sn, mut st, mut sf, mut sl, mut sbad) =
             ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
         for i in 0..n {
@@ -678,7 +669,7 @@ fn blade_element_loads<const N: usize, const L: usize>(
                 let cl = cl0 + a_l * alpha;
                 let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
                 let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
-                let m = if good { lv[k] } else { 0.0 };
+                let m = if good { 1.0 } else { 0.0 };
                 let kq = m * qw[i] * u;
                 let dfn = kq * (cl * ut - cdr * up);
                 let dft = -kq * (cl * up + cdr * ut);
@@ -686,8 +677,8 @@ fn blade_element_loads<const N: usize, const L: usize>(
                 st[k] += dft;
                 sf[k] += r * dfn;
                 sl[k] += r * dft;
-                ok[i][c + k] = if good { 1.0 } else { 0.0 };
-                sbad[k] += lv[k] - m;
+                ok[i][c + k] = m;
+                sbad[k] += 1.0 - m;
             }
         }
         for k in 0..2 {
