@@ -4,7 +4,8 @@
 //! Prints cell-steps per second and the fraction of the roofline: the bytes the step's passes
 //! must move (each pass's arrays read and written once, counted by `Scratch::traffic_bytes`)
 //! divided by the step time, over a STREAM-triad bandwidth (a[i] = b[i] + s c[i], 3 arrays of
-//! 2^25 f32, rayon over all threads, best of 5) measured in the same run.
+//! 2^25 f32, rayon over all threads, best of 5) measured in the same run, then the mean wall
+//! time of each stage of the step (`StepReport::phase_s`).
 
 #![allow(missing_docs)] // reason: criterion's macros generate undocumented items.
 
@@ -74,10 +75,14 @@ fn bench(c: &mut Criterion) {
     let n = 5;
     let mut bytes = 0u64;
     let mut iters = 0;
+    let mut phases = [0.0f64; 9];
     for _ in 0..n {
         let r = step(&mut s, &p, &inp, &mut sc, dt).expect("step");
         bytes += sc.traffic_bytes;
         iters += r.projection.iterations;
+        for (a, b) in phases.iter_mut().zip(r.phase_s) {
+            *a += b / n as f64;
+        }
     }
     let secs = t.elapsed().as_secs_f64() / n as f64;
     let per_step = bytes as f64 / n as f64;
@@ -93,6 +98,11 @@ fn bench(c: &mut Criterion) {
         rayon::current_num_threads(),
         iters as f64 / n as f64
     );
+    let total: f64 = phases.iter().sum();
+    println!("air_step per-stage split (mean of {n} steps):");
+    for (name, t) in airattack_air::step::PHASES.iter().zip(phases) {
+        println!("  {name:<18} {t:>7.3} s  {:>5.1} %", 100.0 * t / total);
+    }
     let mut g = c.benchmark_group("air");
     g.sample_size(10);
     g.measurement_time(std::time::Duration::from_secs(20));

@@ -22,6 +22,24 @@ fn stagger_index(off: [f32; 3]) -> usize {
 use airattack_core::Dims3;
 use rayon::prelude::*;
 
+/// Copy the values of a layer `src` that lie outside the x-y part of `range` into `dst` (all
+/// of them when the layer itself is outside, `inside` false): the kernels write the rest.
+fn copy_outside(dst: &mut [f32], src: &[f32], range: Range3, sy: usize, inside: bool) {
+    if !inside {
+        dst.copy_from_slice(src);
+        return;
+    }
+    let (r0, r1) = (range.lo[1] * sy, (range.hi[1] + 1) * sy);
+    dst[..r0].copy_from_slice(&src[..r0]);
+    dst[r1..].copy_from_slice(&src[r1..]);
+    for pj in range.lo[1]..=range.hi[1] {
+        let row = pj * sy;
+        let (a, b) = (row + range.lo[0], row + range.hi[0] + 1);
+        dst[row..a].copy_from_slice(&src[row..a]);
+        dst[b..row + sy].copy_from_slice(&src[b..row + sy]);
+    }
+}
+
 /// Semi-Lagrangian step of `src` fields (sampled at offset `off`) into `dst` over `range`;
 /// `s` = dt / a (times a velocity factor). Values outside `range` are copied. With `bounds`,
 /// the least and greatest of the eight values each result was interpolated from are written
@@ -72,14 +90,16 @@ fn sl_impl<const S: usize>(
         .enumerate()
         .map(|(pk, mut out)| {
             let base = pk * sz;
+            let inside = range.has_z(pk);
             for f in 0..nf {
-                out[f].copy_from_slice(&src[f][base..base + sz]);
+                let sl = &src[f][base..base + sz];
+                copy_outside(out[f], sl, range, sy, inside);
                 if with_bounds {
-                    out[nf + 2 * f].copy_from_slice(&src[f][base..base + sz]);
-                    out[nf + 2 * f + 1].copy_from_slice(&src[f][base..base + sz]);
+                    copy_outside(out[nf + 2 * f], sl, range, sy, inside);
+                    copy_outside(out[nf + 2 * f + 1], sl, range, sy, inside);
                 }
             }
-            if !range.has_z(pk) {
+            if !inside {
                 return true;
             }
             let mut ok = true;
@@ -148,10 +168,11 @@ fn mc_impl<const S: usize>(
         .enumerate()
         .map(|(pk, mut out)| {
             let base = pk * sz;
+            let inside = range.has_z(pk);
             for (f, o) in out.iter_mut().enumerate() {
-                o.copy_from_slice(&hat[f][base..base + sz]);
+                copy_outside(o, &hat[f][base..base + sz], range, sy, inside);
             }
-            if !range.has_z(pk) {
+            if !inside {
                 return true;
             }
             let mut ok = true;
