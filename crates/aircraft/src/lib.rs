@@ -6,6 +6,7 @@ pub mod atmosphere;
 pub mod autopilot;
 pub mod body;
 pub mod error;
+pub mod fastmath;
 pub mod fixed_wing;
 pub mod flight;
 pub mod footprint;
