@@ -19,3 +19,7 @@ pub mod vector;
 pub mod weather_csv;
 
 pub use atomic::{write_atomic, IoError};
+
+/// The `tiff` crate itself, re-exported so that tests elsewhere in the workspace can read the
+/// GeoTIFFs written here with an independent decoder (raw tags and pixels, not [`geotiff`]).
+pub use tiff;

@@ -311,6 +311,23 @@ fn nodata_cells_cannot_burn_and_their_fraction_is_reported() {
         "{:?}",
         l.notes
     );
+    // A run on it carries the fraction into summary.json and its report.
+    let mut s = s;
+    s.ignition[0].y_m = 10.5 * A;
+    let out = d.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let summary =
+        airattack_sim::fire_run::run_fire(&s, "synthetic.toml", &out, &mut |_| {}).unwrap();
+    assert_eq!(summary["nodata_fraction"].as_f64(), Some(0.25), "{summary}");
+    assert_eq!(summary["landscape"]["nodata_fraction"].as_f64(), Some(0.25));
+    let on_disk: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(on_disk["nodata_fraction"].as_f64(), Some(0.25));
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        report.contains("nodata") && report.contains("25.00"),
+        "report lacks the nodata share"
+    );
 }
 
 #[test]

@@ -106,6 +106,7 @@ fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
     println!("run in {:.1} s: {summary}", t.elapsed().as_secs_f64());
     let burnt_ha = summary["burnt_area_ha"].as_f64().unwrap();
     assert!(burnt_ha > 10.0, "{burnt_ha} ha");
+    assert_eq!(summary["nodata_fraction"].as_f64(), Some(0.0), "{summary}");
     let l = load(s.landscape.as_ref().unwrap(), &s, FILE).unwrap();
     let d = l.fuel.dims;
     let fs = read_geotiff(&out.join("final_state.tif")).unwrap();
