@@ -6,6 +6,7 @@ use crate::chemistry::{
 };
 use crate::inputs::Inputs;
 use crate::params::{AirConfig, Formulation, Lateral, Params};
+use crate::sampler::sample;
 use crate::state::State;
 use crate::step::{step, Scratch, StepReport};
 use crate::InflowProfile;
@@ -55,6 +56,11 @@ pub fn validation_cases() -> Vec<Case> {
             name: "air/fig9-combustion",
             reference: "paper 5.1 Fig. 9: 100 mol of air (21 O2, 0.04 CO2, 78.96 inert) with wood and methane",
             run: fig9,
+        },
+        Case {
+            name: "air/heskestad",
+            reference: "Heskestad plume centreline, Q_c = 1000 kW, D = 1 m, z = 3 m: dT0 = 476.327 K, u0 = 7.4003 m/s (VALIDATION.md)",
+            run: heskestad,
         },
         Case {
             name: "air/strong-fire",
@@ -905,6 +911,103 @@ fn strong_fire() -> CaseOutcome {
              the speeds show what very large steps cost in accuracy (a back-trace over a step gains up \
              to g dt of buoyancy). {}",
             notes.join("; ")
+        ),
+    }
+}
+
+/// Heskestad's (2016, SFPE Handbook ch. 13) mean centreline excess temperature and velocity
+/// above a 1 MW fire of 1 m diameter in still air, at z = 3 m (VALIDATION.md's values, for
+/// T_inf = 293.15 K, rho_inf = 1.2 kg/m^3, c_p = 1.0 kJ/(kg K)).
+fn heskestad() -> CaseOutcome {
+    let (cell, dt, t_end) = (0.25, 0.1, 20.0);
+    let (side, height) = (6.0, 7.0);
+    let n = (side / cell) as usize;
+    let cfg = AirConfig {
+        nx: n,
+        ny: n,
+        nz: (height / cell) as usize,
+        cell_m: cell,
+        inflow_speed_mps: 0.0,
+        atmosphere: Atmosphere {
+            sea_level_temperature_k: 293.15,
+            ..Atmosphere::isa()
+        },
+        ..AirConfig::default()
+    };
+    let p = match Params::new(cfg, None) {
+        Ok(p) => p,
+        Err(e) => return failed("heskestad", e.to_string()),
+    };
+    // The fire: the cells whose centres lie within 0.5 m of the domain's centre, with the heat
+    // flux that makes exactly 1000 kW of convective heat.
+    let c0 = 0.5 * side;
+    let cells: Vec<(usize, usize)> = (0..n)
+        .flat_map(|j| (0..n).map(move |i| (i, j)))
+        .filter(|&(i, j)| {
+            let (x, y) = ((i as f64 + 0.5) * cell - c0, (j as f64 + 0.5) * cell - c0);
+            x * x + y * y <= 0.25
+        })
+        .collect();
+    let flux = 1.0e6 / (cells.len() as f64 * cell * cell);
+    let t_amb = p.config().atmosphere.temperature_k(3.0);
+    let mut s = State::ambient(&p);
+    let steps = (t_end / dt) as usize;
+    let (mut dt_sum, mut w_sum, mut m) = (0.0, 0.0, 0usize);
+    let mut k = 0usize;
+    let r = run(
+        &p,
+        &mut s,
+        steps,
+        dt,
+        |inp, _| {
+            for &(i, j) in &cells {
+                let g = inp.dims.idx(i, j);
+                inp.heat_flux_w_m2[g] = flux as f32;
+            }
+        },
+        |s, _, _| {
+            k += 1;
+            // Mean over the second half of the run (the plume stands after about 5 s).
+            if k * 2 > steps {
+                let a = sample(s, &p, [c0, c0, 3.0]);
+                dt_sum += a.temperature_k - t_amb;
+                w_sum += a.wind_mps[2];
+                m += 1;
+            }
+        },
+    );
+    if let Err(e) = r {
+        return failed("heskestad", e);
+    }
+    let (dt0, u0) = (dt_sum / m as f64, w_sum / m as f64);
+    let (dt_ref, u_ref) = (476.327, 7.4003);
+    CaseOutcome {
+        checks: vec![
+            Check::abs(
+                "centreline dT at z = 3 m: model / Heskestad",
+                1.0,
+                dt0 / dt_ref,
+                0.4,
+            ),
+            Check::abs(
+                "centreline w at z = 3 m: model / Heskestad",
+                1.0,
+                u0 / u_ref,
+                0.4,
+            ),
+            Check::report("centreline dT at z = 3 m (K)", dt_ref, dt0),
+            Check::report("centreline w at z = 3 m (m/s)", u_ref, u0),
+        ],
+        note: format!(
+            "{n} x {n} x {} cells of {cell} m, still air (ISA with 293.15 K at the ground), {} cells \
+             carry 1 MW of prescribed heat flux; dt = {dt} s, mean over {:.0}-{t_end:.0} s at the \
+             centre, 3 m up. D / a = 4, the coarse end of plume resolution (D* = 0.96 m): the \
+             two-sided bound of +-40 % on the ratios covers that and the correlation's own scatter \
+             (about 20 %). The model's ambient (rho = 1.204 kg/m^3, c_p = 1.005 kJ/(kg K)) moves \
+             the reference by 0.3 %.",
+            p.dims.nz,
+            cells.len(),
+            t_end / 2.0
         ),
     }
 }
