@@ -13,7 +13,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::frames::{body_to_enu, enu_to_body};
+use crate::frames::{body_to_enu, Rotation};
 use airattack_core::consts::G0;
 
 /// Rigid-body state of the aircraft.
@@ -140,15 +140,27 @@ impl std::ops::AddAssign for Loads {
 /// Time derivative of the rigid body under `loads` (gravity added here, g0 in NED down).
 #[inline]
 pub fn body_derivative(s: &BodyState, mp: &MassProps, loads: &Loads) -> BodyState {
+    body_derivative_rotated(s, mp, loads, &Rotation::new(s.att))
+}
+
+/// [`body_derivative`] with the attitude's matrix `rot` already built (it is the same map).
+#[inline]
+pub(crate) fn body_derivative_rotated(
+    s: &BodyState,
+    mp: &MassProps,
+    loads: &Loads,
+    rot: &Rotation,
+) -> BodyState {
     let w = s.rates_body_rps;
     let v = s.vel_body_mps;
-    let g_body = enu_to_body(s.att, DVec3::new(0.0, 0.0, -G0));
+    // Gravity: g0 along NED down.
+    let g_body = rot.down_in_body() * G0;
     let dv = loads.force_n * (1.0 / mp.mass_kg) + g_body - w.cross(v);
     let iw = mp.inertia_kgm2 * w;
     let dw = mp.inertia_inv * (loads.moment_nm - w.cross(iw));
     let dq = s.att * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
     BodyState {
-        pos_enu_m: s.vel_enu_mps(),
+        pos_enu_m: rot.body_to_enu(v),
         vel_body_mps: dv,
         att: dq,
         rates_body_rps: dw,

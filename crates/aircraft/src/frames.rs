@@ -8,7 +8,7 @@
 //! `v_ned = q_bn * v_body`. Euler angles (roll, pitch, heading clockwise from north; the
 //! aerospace Z-Y-X sequence) exist only for input and output.
 
-use glam::{DQuat, DVec3};
+use glam::{DMat3, DQuat, DVec3};
 
 /// ENU vector to NED (swap east/north, negate up). The map is its own inverse.
 #[inline]
@@ -32,6 +32,66 @@ pub fn body_to_enu(q_bn: DQuat, v_body: DVec3) -> DVec3 {
 #[inline]
 pub fn enu_to_body(q_bn: DQuat, v_enu: DVec3) -> DVec3 {
     q_bn.inverse() * enu_to_ned(v_enu)
+}
+
+/// A rotation by a quaternion as a matrix, built once when several vectors turn by it: `apply`
+/// is the same map as `q * v` (glam's formula s v + 2 b (b . v) + 2 w (b x v),
+/// s = w^2 - |b|^2, for a quaternion of any norm, as the RK4 stages carry) and
+/// `apply_inverse` that of `q.inverse() * v` (the conjugate: the transpose).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotation {
+    m: DMat3,
+}
+
+impl Rotation {
+    /// The matrix of `q`.
+    #[inline]
+    pub fn new(q: DQuat) -> Self {
+        let (w, b) = (q.w, DVec3::new(q.x, q.y, q.z));
+        let s = w * w - b.dot(b);
+        let (w2, bx2, by2, bz2) = (2.0 * w, 2.0 * b.x, 2.0 * b.y, 2.0 * b.z);
+        Self {
+            m: DMat3::from_cols(
+                DVec3::new(s + bx2 * b.x, by2 * b.x + w2 * b.z, bz2 * b.x - w2 * b.y),
+                DVec3::new(bx2 * b.y - w2 * b.z, s + by2 * b.y, bz2 * b.y + w2 * b.x),
+                DVec3::new(bx2 * b.z + w2 * b.y, by2 * b.z - w2 * b.x, s + bz2 * b.z),
+            ),
+        }
+    }
+
+    /// `q * v`.
+    #[inline]
+    pub fn apply(&self, v: DVec3) -> DVec3 {
+        self.m * v
+    }
+
+    /// `q.inverse() * v`.
+    #[inline]
+    pub fn apply_inverse(&self, v: DVec3) -> DVec3 {
+        DVec3::new(
+            self.m.x_axis.dot(v),
+            self.m.y_axis.dot(v),
+            self.m.z_axis.dot(v),
+        )
+    }
+
+    /// `q.inverse() * (0, 0, 1)`: for an attitude, NED down (gravity's direction) in body axes.
+    #[inline]
+    pub fn down_in_body(&self) -> DVec3 {
+        DVec3::new(self.m.x_axis.z, self.m.y_axis.z, self.m.z_axis.z)
+    }
+
+    /// [`body_to_enu`] with this attitude.
+    #[inline]
+    pub fn body_to_enu(&self, v_body: DVec3) -> DVec3 {
+        ned_to_enu(self.apply(v_body))
+    }
+
+    /// [`enu_to_body`] with this attitude.
+    #[inline]
+    pub fn enu_to_body(&self, v_enu: DVec3) -> DVec3 {
+        self.apply_inverse(enu_to_ned(v_enu))
+    }
 }
 
 /// Euler angles (radians) of the Z-Y-X sequence: roll about body x, pitch about y, heading
@@ -157,5 +217,25 @@ mod tests {
         assert!((heading_of_enu(enu_of_heading(h)) - h).abs() < 1e-12);
         assert!((wrap_pi(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
         assert!((wrap_pi(-0.5 - std::f64::consts::TAU) + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rotation_matrix_is_the_quaternion_map_for_any_norm() {
+        for k in 0..50 {
+            let k = k as f64;
+            let q = DQuat::from_xyzw(
+                (0.3 * k).sin(),
+                (0.7 * k + 1.0).cos(),
+                0.2 * (1.1 * k).sin(),
+                0.9 + 0.1 * (0.5 * k).cos(),
+            ) * (1.0 + 1e-3 * (k - 25.0));
+            let r = Rotation::new(q);
+            let v = DVec3::new(1.5 - 0.1 * k, 0.3 * k.cos(), -2.0 + (0.4 * k).sin());
+            assert!((r.apply(v) - q * v).length() < 1e-13 * v.length());
+            assert!((r.apply_inverse(v) - q.inverse() * v).length() < 1e-13 * v.length());
+            assert!((r.body_to_enu(v) - body_to_enu(q, v)).length() < 1e-13 * v.length());
+            assert!((r.enu_to_body(v) - enu_to_body(q, v)).length() < 1e-13 * v.length());
+            assert!((r.down_in_body() - q.inverse() * DVec3::Z).length() < 1e-13);
+        }
     }
 }

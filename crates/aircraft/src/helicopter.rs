@@ -16,6 +16,7 @@ use glam::DVec3;
 use crate::aero::Airfoil;
 use crate::body::Loads;
 use crate::error::{check_positive, check_range, AircraftError};
+use crate::frames::Rotation;
 use crate::ground::{Contact, ContactKind};
 use crate::pid::Actuator;
 use crate::rotor::{rotor_derivative, rotor_loads, RotorEnv, RotorParams, RotorState, SwashInputs};
@@ -404,19 +405,18 @@ pub fn heli_loads(
     let cg = env.cg_body_m;
     let omega = s.rotor.omega_rps;
     // 1. Main rotor in the hub frame.
-    let q_hub = env.hub_rotation;
-    let q_inv = q_hub.inverse();
+    let q_hub = Rotation::new(env.hub_rotation);
     let r_hub = p.rotor.hub_body_m - cg;
-    let v_hub = q_inv * (env.vel_air_body + env.omega_body.cross(r_hub));
+    let v_hub = q_hub.apply_inverse(env.vel_air_body + env.omega_body.cross(r_hub));
     let renv = RotorEnv {
         vel_hub_air_mps: v_hub,
-        omega_hub_rps: q_inv * env.omega_body,
+        omega_hub_rps: q_hub.apply_inverse(env.omega_body),
         rho: env.rho,
         hub_agl_m: env.hub_agl_m,
     };
     let ro = rotor_loads(&p.rotor, &s.rotor, &c.swash(), &renv);
-    loads.add_at(q_hub * ro.force_hub_n, r_hub);
-    loads.moment_nm += q_hub * ro.moment_hub_nm;
+    loads.add_at(q_hub.apply(ro.force_hub_n), r_hub);
+    loads.moment_nm += q_hub.apply(ro.moment_hub_nm);
     // 2. Engine: PI governor on rotor speed within the power available.
     let e = &p.engine;
     let droop = p.rotor.omega_nom_rps - omega;
@@ -431,7 +431,7 @@ pub fn heli_loads(
         droop
     };
     // Reaction on the fuselage: the engine turns the rotor along -z_h, so it pushes back +z_h.
-    loads.moment_nm += q_hub * DVec3::new(0.0, 0.0, q_eng);
+    loads.moment_nm += q_hub.apply(DVec3::new(0.0, 0.0, q_eng));
     // 3. Tail rotor.
     let tr = &p.tail_rotor;
     let r_tr = tr.hub_body_m - cg;

@@ -14,10 +14,10 @@
 use glam::{DMat3, DVec3};
 
 use crate::atmosphere::isa;
-use crate::body::{body_derivative, rk4, BodyState, Integrable, Loads, MassProps};
+use crate::body::{body_derivative_rotated, rk4, BodyState, Integrable, Loads, MassProps};
 use crate::error::{check_range, AircraftError};
 use crate::fixed_wing::{fw_loads, FwControls, FwEnv, FwParams, FwReport, FwState, MAX_ENGINES};
-use crate::frames::{body_to_enu, enu_to_body, Euler};
+use crate::frames::{body_to_enu, enu_to_body, Euler, Rotation};
 use crate::ground::{contact_loads, Contact, ContactLoads, Friction, Ground};
 use crate::helicopter::{
     heli_loads, DryMass, HeliControls, HeliEnv, HeliParams, HeliReport, HeliState,
@@ -400,11 +400,13 @@ fn evaluate(
 ) -> (Dyn, Loads, ContactLoads, Report) {
     let b = &x.body;
     let wind_enu = inp.wind.at(b.pos_enu_m, t);
-    let vel_air_body = b.vel_body_mps - enu_to_body(b.att, wind_enu);
+    // One matrix for every vector this attitude turns (the same map as the quaternion's).
+    let att = Rotation::new(b.att);
+    let vel_air_body = b.vel_body_mps - att.enu_to_body(wind_enu);
     let omega = b.rates_body_rps;
     let (mut loads, ext_d, report, steer, brake) = match (&p.airframe, &x.ext, c) {
         (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) => {
-            let hub = b.pos_enu_m + body_to_enu(b.att, h.rotor.hub_body_m - mp.cg_body_m);
+            let hub = b.pos_enu_m + att.body_to_enu(h.rotor.hub_body_m - mp.cg_body_m);
             let env = HeliEnv {
                 vel_air_body,
                 omega_body: omega,
@@ -439,7 +441,7 @@ fn evaluate(
         _ => unreachable!("airframe, state and controls are built together"),
     };
     let aero = loads;
-    let rot = |v: DVec3| body_to_enu(b.att, v);
+    let rot = |v: DVec3| att.body_to_enu(v);
     let high =
         b.pos_enu_m.z - inp.ground.height_at(b.pos_enu_m.x, b.pos_enu_m.y) > air.contact_reach_m;
     let cl = if high {
@@ -459,11 +461,11 @@ fn evaluate(
         )
     };
     if cl.normal_n > 0.0 {
-        loads.force_n += enu_to_body(b.att, cl.force_enu_n);
-        loads.moment_nm += enu_to_body(b.att, cl.moment_enu_nm);
+        loads.force_n += att.enu_to_body(cl.force_enu_n);
+        loads.moment_nm += att.enu_to_body(cl.moment_enu_nm);
     }
     let d = Dyn {
-        body: body_derivative(b, mp, &loads),
+        body: body_derivative_rotated(b, mp, &loads, &att),
         ext: ext_d,
     };
     (d, aero, cl, report)
