@@ -33,8 +33,29 @@
 //!   Group 1992, "Development and structure of the Canadian Forest Fire Behavior Prediction
 //!   System", ST-X-3, the H of Byram's intensity, eq 69).
 //!
-//! The fire model (a crown-fire radiation CA) was calibrated on crown fuel beds; on a surface-
-//! only bed of 0.1-2 m its radiative spread is slow (see ARCHITECTURE.md).
+//! # Surface fuel beds: fitted to Rothermel
+//! The fire model (a crown-fire radiation CA) was calibrated on crown fuel beds. Taken at its
+//! fuel-bed depth (0.06-1.8 m), a surface bed radiates from a flame face so low that eq 14 gives
+//! it 0.1-3 m/min at a 15 m/s 10-m wind, against Rothermel's 10-60 m/min; and eq 16's
+//! `exp(k_w V)` grows far more slowly with wind than Rothermel's `1 + phi_w`. So every burnable
+//! cell without canopy fuel is fitted ([`surface_calibration`], [`SurfaceWind`]):
+//! - [`rothermel`] computes Rothermel's (1972) model with Albini's (1976) revisions exactly as
+//!   BehavePlus does (it reproduces BehavePlus's published GS4 test value 8.876216 ch/h to six
+//!   digits), from the models' loads, depths, SAVRs (Behave's `fuelModels.cpp`), heat contents
+//!   and extinction moistures at the run's reference moistures (the stream's mean dead moisture
+//!   over the domain at the first ignition, the spec's live moistures);
+//! - h_t is set so that the fire model's own no-wind rate (eqs 10-14 on the run's cell size) is
+//!   Rothermel's R_0 (h_t is then the height of the radiating fuel face, 0.1-3.3 m on Tubbs);
+//! - the fuel-bed wind of the cell is the speed V with `exp(k_w V) = 1 + phi_w(U_mid)`, U_mid the
+//!   midflame wind from the 20-ft wind by Albini & Baughman's (1979) adjustment factor, so the
+//!   head rate is Rothermel's at every wind (checked for GR2, GS2, SH5, TU5 and TL3 in
+//!   `tests/landscape.rs`).
+//!
+//! What is not Rothermel's: slope enters by eq 17 (multiplied, not added to phi_w); moisture
+//! changes after the fit act through eq 14's heat of ignition only (Rothermel's damping is
+//! stronger); the flank shape follows Alexander's length-to-breadth for V (larger than the
+//! 10-m wind over surface beds, so surface fires are more elongated at low wind); canopy cells
+//! keep the crown fuel bed (no crown-fire initiation test).
 
 use serde::{Deserialize, Serialize};
 
@@ -162,8 +183,11 @@ const SB40: [Sb40Row; 40] = [
 /// Anderson (1982) as stored by BehavePlus: code, name, 1-h, 10-h, 100-h, live herb, live woody
 /// (lb/ft^2), depth (ft), dead extinction moisture (%), 1-h SAVR (1/ft; live classes 1500);
 /// heat content 8000 BTU/lb; static.
+type A13Row = (i32, &'static str, [f64; 5], f64, f64, f64);
+
+/// See [`A13Row`].
 #[rustfmt::skip]
-const A13: [(i32, &str, [f64; 5], f64, f64, f64); 13] = [
+const A13: [A13Row; 13] = [
     (1, "FM1", [0.034, 0.0, 0.0, 0.0, 0.0], 1.0, 12.0, 3500.0),
     (2, "FM2", [0.092, 0.046, 0.023, 0.023, 0.0], 1.0, 15.0, 3000.0),
     (3, "FM3", [0.138, 0.0, 0.0, 0.0, 0.0], 2.5, 25.0, 1500.0),
