@@ -579,10 +579,11 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
 /// Deepest penetration of any contact point below the terrain, m (<= 0: airborne).
 pub fn contact_depth(p: &Params, s: &State, ground: &Ground) -> f64 {
     let b = &s.dy.body;
+    let att = Rotation::new(b.att);
     p.contacts()
         .iter()
         .map(|c| {
-            let q = b.pos_enu_m + body_to_enu(b.att, c.pos_body_m - s.mass.cg_body_m);
+            let q = b.pos_enu_m + att.body_to_enu(c.pos_body_m - s.mass.cg_body_m);
             ground.height_at(q.x, q.y) - q.z
         })
         .fold(f64::NEG_INFINITY, f64::max)
