@@ -604,6 +604,42 @@ fn gridded_weather_interpolates_in_time_and_refuses_mismatched_band_counts() {
         w.wind_v[k]
     );
     assert!(w.wind_u[k].abs() < 1e-5);
+    // Hourly dead-moisture bands drive the moisture of unheated cells over time: 1-h 12 % at
+    // 0 s, 4 % at 3600 s (10-h and 100-h one and two points above), read every update.
+    for (name, add) in [("m1.tif", 0.0f32), ("m10.tif", 1.0), ("m100.tif", 2.0)] {
+        write_geotiff(
+            &d.join(name),
+            &g,
+            &local(),
+            Some(-9999.0),
+            &bands(&[12.0 + add, 4.0 + add, 4.0 + add]),
+        )
+        .unwrap();
+    }
+    let s = scenario(
+        &d,
+        RASTERS,
+        "[weather]\nws = \"ws.tif\"\nwd = \"wd.tif\"\nm1 = \"m1.tif\"\nm10 = \"m10.tif\"\nm100 = \"m100.tif\"\nupdate_interval_s = 60",
+    )
+    .unwrap();
+    let mut w = build_fire(&s, "synthetic.toml").unwrap();
+    let k = w.fuel.dims.idx(3, 3);
+    let l = load(s.landscape.as_ref().unwrap(), &s, "synthetic.toml").unwrap();
+    let at = |m1: f32| l.loads[k].moisture(m1, m1 + 0.01, m1 + 0.02);
+    // Initial moisture: the bands at the ignition (t = 0).
+    assert!((w.fuel.moisture0[k] - at(0.12)).abs() < 1e-6);
+    let mut seen = Vec::new();
+    for t in [0.0, 900.0, 1800.0, 2700.0, 3600.0] {
+        apply(&mut w, &s, "synthetic.toml", t).unwrap();
+        let want = at(0.12 - 0.08 * (t / 3600.0) as f32);
+        assert!(
+            (w.state.moisture[k] - want).abs() < 1e-5,
+            "t = {t}: {} against {want}",
+            w.state.moisture[k]
+        );
+        seen.push(w.state.moisture[k]);
+    }
+    assert!(seen.windows(2).all(|p| p[1] < p[0]), "{seen:?}");
     let s = scenario(&d, RASTERS, "[weather]\nws = \"ws.tif\"\nwd = \"wd2.tif\"").unwrap();
     let e = build_fire(&s, "synthetic.toml")
         .err()
