@@ -585,8 +585,28 @@ fn blade_element_loads<const N: usize, const L: usize>(
     // Branch-free pass over every station of every blade for attached flow with
     // |U_P| < U_T / 2; the sums of eqs 56-59 per blade: normal and tangential force, and
     // their moments about the hub (flap and lag).
+    // One element with attached flow and |U_P| < U_T / 2, without branches: (1 if it is such
+    // an element else 0, F_n, F_t), the forces zero when it is not.
+    let attached = |ut: f64, up: f64, theta: f64, q_prime: f64| {
+        let u = (ut * ut + up * up).sqrt();
+        // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the half
+        // angle is below 0.237 and five series terms give phi to 2.3e-8 rad. (The denominator
+        // floor only keeps masked-out reverse-flow elements finite.)
+        let h = up / (u + ut).max(1e-9);
+        let h2 = h * h;
+        let h4 = h2 * h2;
+        let series =
+            (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
+        let phi = 2.0 * h * series;
+        let alpha = theta - phi;
+        let cl = cl0 + a_l * alpha;
+        let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
+        let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
+        let m = if good { 1.0 } else { 0.0 };
+        let kq = m * q_prime * u;
+        (m, kq * (cl * ut - cdr * up), -kq * (cl * up + cdr * ut))
+    };
     let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
-    let mut ok = [[0.0; L]; N];
     let mut n_bad = [0.0; L];
     // Two lanes at a time (one SSE2 vector; L is even), so that the pair's coefficients and
     // sums stay in registers through the stations.
@@ -599,31 +619,16 @@ fn blade_element_loads<const N: usize, const L: usize>(
         for i in 0..n {
             let r = radii[i];
             for k in 0..2 {
-                let ut = at[k] + r * bt[k];
-                let up = ap[k] + r * bp[k];
-                let u = (ut * ut + up * up).sqrt();
-                // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the
-                // half angle is below 0.237 and five series terms give phi to 2.3e-8 rad.
-                // (The denominator floor only keeps masked-out reverse-flow elements finite.)
-                let h = up / (u + ut).max(1e-9);
-                let h2 = h * h;
-                let h4 = h2 * h2;
-                let series =
-                    (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
-                let phi = 2.0 * h * series;
-                let alpha = pitch[i] + cy[k] - phi;
-                let cl = cl0 + a_l * alpha;
-                let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
-                let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
-                let m = if good { 1.0 } else { 0.0 };
-                let kq = m * qw[i] * u;
-                let dfn = kq * (cl * ut - cdr * up);
-                let dft = -kq * (cl * up + cdr * ut);
+                let (m, dfn, dft) = attached(
+                    at[k] + r * bt[k],
+                    ap[k] + r * bp[k],
+                    pitch[i] + cy[k],
+                    qw[i],
+                );
                 sn[k] += dfn;
                 st[k] += dft;
                 sf[k] += r * dfn;
                 sl[k] += r * dft;
-                ok[i][c + k] = m;
                 sbad[k] += 1.0 - m;
             }
         }
@@ -639,22 +644,19 @@ fn blade_element_loads<const N: usize, const L: usize>(
             n_bad[c + k] = sbad[k];
         }
     }
-    // The rest (reverse flow, stall) by the general element kernel.
+    // The rest (reverse flow, stall) by the general element kernel; which elements those are
+    // is found again by the same arithmetic.
     for j in 0..nb {
         if n_bad[j] == 0.0 {
             continue;
         }
-        for i in (0..n).filter(|&i| ok[i][j] == 0.0) {
+        for i in 0..n {
             let r = radii[i];
-            let (fi, ti) = element_force(
-                foil,
-                a_t[j] + r * b_t[j],
-                a_p[j] + r * b_p[j],
-                pitch[i] + cyc[j],
-                qw[i],
-                0.0,
-                0.0,
-            );
+            let (ut, up) = (a_t[j] + r * b_t[j], a_p[j] + r * b_p[j]);
+            if attached(ut, up, pitch[i] + cyc[j], qw[i]).0 != 0.0 {
+                continue;
+            }
+            let (fi, ti) = element_force(foil, ut, up, pitch[i] + cyc[j], qw[i], 0.0, 0.0);
             f_n[j] += fi;
             f_t[j] += ti;
             m_flap[j] += r * fi;
