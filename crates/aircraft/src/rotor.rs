@@ -441,12 +441,10 @@ fn small_sin_cos_series(b: f64) -> (f64, f64) {
 #[inline(always)]
 fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
     let (mut s, mut c) = ([0.0; L], [0.0; L]);
-    let mut big = false;
     for j in 0..L {
         (s[j], c[j]) = small_sin_cos_series(b[j]);
-        big |= b[j].abs() >= 0.3;
     }
-    if big {
+    if b.iter().any(|x| x.abs() >= 0.3) {
         for j in 0..L {
             (s[j], c[j]) = small_sin_cos(b[j]);
         }

@@ -54,7 +54,7 @@ impl Surface {
     /// Eqs 50-54 for this surface: `vel_air_body` is the CG's velocity relative to the air,
     /// `omega` the body rates, `cg` the CG (body, from the datum); `dcl`, `dcd` are control
     /// increments (eq 68). Returns the force; it acts at `pos_body_m`.
-    #[inline]
+    #[inline(always)]
     pub fn load(
         &self,
         vel_air_body: DVec3,
