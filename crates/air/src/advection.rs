@@ -32,7 +32,7 @@ fn copy_outside(dst: &mut [f32], src: &[f32], range: Range3, sy: usize, inside: 
     let (r0, r1) = (range.lo[1] * sy, (range.hi[1] + 1) * sy);
     dst[..r0].copy_from_slice(&src[..r0]);
     dst[r1..].copy_from_slice(&src[r1..]);
-    for pj in range.lo[1]..=range.hi[1] {
+    for pj in range.lo[1]..range.hi[1] + 1 {
         let row = pj * sy;
         let (a, b) = (row + range.lo[0], row + range.hi[0] + 1);
         dst[row..a].copy_from_slice(&src[row..a]);
@@ -103,8 +103,8 @@ fn sl_impl<const S: usize>(
                 return true;
             }
             let mut ok = true;
-            for pj in range.lo[1]..=range.hi[1] {
-                for pi in range.lo[0]..=range.hi[0] {
+            for pj in range.lo[1]..range.hi[1] + 1 {
+                for pi in range.lo[0]..range.hi[0] + 1 {
                     let x = [pi as f32 + off[0], pj as f32 + off[1], pk as f32 + off[2]];
                     let i = pj * sy + pi;
                     let xd = vel.trace_from(d, x, vel.at_sample(d, off, base + i), s);
@@ -176,15 +176,23 @@ fn mc_impl<const S: usize>(
                 return true;
             }
             let mut ok = true;
-            for pj in range.lo[1]..=range.hi[1] {
-                for pi in range.lo[0]..=range.hi[0] {
+            for pj in range.lo[1]..range.hi[1] + 1 {
+                for pi in range.lo[0]..range.hi[0] + 1 {
                     let x = [pi as f32 + off[0], pj as f32 + off[1], pk as f32 + off[2]];
                     let c = base + pj * sy + pi;
                     let xf = vel.trace_from(d, x, vel.at_sample(d, off, c), -s);
                     for (f, o) in out.iter_mut().enumerate() {
                         let back = interp(hat[f], d, off, xf);
                         let (lo, hi) = (bounds[f].0[c], bounds[f].1[c]);
-                        let v = (hat[f][c] + 0.5 * (src[f][c] - back)).clamp(lo, hi);
+                        let x = hat[f][c] + 0.5 * (src[f][c] - back);
+                        // Clamp by comparisons: never panics, a NaN stays NaN (and is reported).
+                        let v = if x < lo {
+                            lo
+                        } else if x > hi {
+                            hi
+                        } else {
+                            x
+                        };
                         ok &= v.is_finite();
                         o[c - base] = v;
                     }

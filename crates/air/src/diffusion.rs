@@ -67,7 +67,7 @@ pub fn half_sweep(
             for (f, o) in out.iter_mut().enumerate() {
                 let (x, b, g, nuf) = (src[f], rhs[f], bg[f], nu[f]);
                 let (gc, gd, gu) = (g[pk], g[pk - 1], g[pk + 1]);
-                for pj in range.lo[1]..=range.hi[1] {
+                for pj in range.lo[1]..range.hi[1] + 1 {
                     let start = range.lo[0] + (range.lo[0] + pj + pk + colour) % 2;
                     for pi in (start..=range.hi[0]).step_by(2) {
                         let c = base + pj * sy + pi;
@@ -357,7 +357,7 @@ pub fn diffuse_conservative(
                 return;
             }
             let gc = bg[pk];
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let start = 1 + (1 + pj + pk + colour) % 2;
                 for pi in (start..=d.nx).step_by(2) {
                     let c = base + pj * d.sy() + pi;
@@ -386,8 +386,8 @@ pub fn diffuse_conservative(
             return;
         }
         let gc = bg[pk];
-        for pj in 1..=d.ny {
-            for pi in 1..=d.nx {
+        for pj in 1..d.ny + 1 {
+            for pi in 1..d.nx + 1 {
                 let c = base + pj * d.sy() + pi;
                 if fluid.is_some_and(|f| f[c] == 0) {
                     continue;
@@ -477,8 +477,8 @@ pub fn face_coefficients(
                 return;
             }
             let base = pk * sz;
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let c = base + pj * sy + pi;
                     if !fl(c) {
                         continue;
@@ -505,9 +505,9 @@ pub fn face_coefficients(
             return;
         }
         let base = pk * sz;
-        for pj in 1..=d.ny {
+        for pj in 1..d.ny + 1 {
             let r = base + pj * sy;
-            for pi in 1..=d.nx {
+            for pi in 1..d.nx + 1 {
                 let c = r + pi;
                 let n = fw[c] + fw[c + 1] + fs[c] + fs[c + sy] + fb[c] + fb[c + sz];
                 o[c - base] = 1.0 / (1.0 + n);
@@ -585,7 +585,7 @@ pub fn diffuse_conservative_fields(
                     }
                     let base = pk * sz;
                     let mut t = vec![0.0f32; nx];
-                    for pj in 1..=d.ny {
+                    for pj in 1..d.ny + 1 {
                         // The first cell of the row with this colour, as an offset from pi = 1.
                         let first = (1 + pj + pk + colour) % 2;
                         let r = pj * sy + 1;
@@ -635,7 +635,7 @@ pub fn diffuse_conservative_fields(
             return;
         }
         let base = pk * sz;
-        for pj in 1..=d.ny {
+        for pj in 1..d.ny + 1 {
             let r = pj * sy + 1;
             let c0 = base + r;
             let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);

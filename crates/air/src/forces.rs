@@ -55,8 +55,8 @@ pub fn add_body_forces(s: &mut State, p: &Params, conf: Option<&[Vec<f32>; 3]>, 
         let (t_lo, t_hi) = (amb.t_k[lo], amb.t_k[hi]);
         let (e_lo, e_hi) = (amb.exner[lo], amb.exner[hi]);
         let base = pk * sz;
-        for pj in 1..=d.ny {
-            for pi in 1..=d.nx {
+        for pj in 1..d.ny + 1 {
+            for pi in 1..d.nx + 1 {
                 let c = base + pj * sy + pi;
                 let mut fz = 0.0;
                 if pk >= 2 && fluid[c] == 1 && fluid[c - sz] == 1 {
@@ -117,8 +117,8 @@ pub fn confinement(
                 return;
             }
             let base = pk * sz;
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let c = base + pj * sy + pi;
                     let o = if fluid[c] == 1 {
                         let dwdy = (cw(c + sy) - cw(c - sy)) * inv2h;
@@ -150,8 +150,8 @@ pub fn confinement(
             return;
         }
         let base = pk * sz;
-        for pj in 1..=d.ny {
-            for pi in 1..=d.nx {
+        for pj in 1..d.ny + 1 {
+            for pi in 1..d.nx + 1 {
                 let c = base + pj * sy + pi;
                 let i = c - base;
                 let g = [

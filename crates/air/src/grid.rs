@@ -103,11 +103,17 @@ pub fn interp_minmax(f: &[f32], d: Dims3, off: [f32; 3], x: [f32; 3]) -> (f32, f
         lerp(lerp(v[4], v[5], tx), lerp(v[6], v[7], tx), ty),
         tz,
     );
+    // Plain comparisons (not f32::min/max, whose NaN handling costs several instructions per
+    // value); a NaN among the values makes the result NaN, which the kernels report.
     let mut lo = v[0];
     let mut hi = v[0];
     for &x in &v[1..] {
-        lo = lo.min(x);
-        hi = hi.max(x);
+        if x < lo {
+            lo = x;
+        }
+        if x > hi {
+            hi = x;
+        }
     }
     (val, lo, hi)
 }
@@ -172,7 +178,8 @@ impl Vel<'_> {
     /// the interpolation's); farther it takes the midpoint rule.
     #[inline(always)]
     pub fn trace_from(&self, d: Dims3, x: [f32; 3], v0: [f32; 3], s: f32) -> [f32; 3] {
-        let c = s.abs() * v0[0].abs().max(v0[1].abs()).max(v0[2].abs());
+        let big = |a: f32, b: f32| if a > b { a } else { b };
+        let c = s.abs() * big(big(v0[0].abs(), v0[1].abs()), v0[2].abs());
         if c < EULER_COURANT {
             return [x[0] - s * v0[0], x[1] - s * v0[1], x[2] - s * v0[2]];
         }

@@ -79,8 +79,8 @@ impl Projection {
         let open_y = !y_walls;
         let sides = params.inflow_sides();
         for pk in 1..=d.nz + 1 {
-            for pj in 1..=d.ny + 1 {
-                for pi in 1..=d.nx + 1 {
+            for pj in 1..d.ny + 2 {
+                for pi in 1..d.nx + 2 {
                     let c = d.pidx(pi, pj, pk);
                     if pj <= d.ny && pk <= d.nz {
                         // West face: an inflow side's face is closed (its velocity is
@@ -178,8 +178,8 @@ impl Projection {
                     return;
                 }
                 let base = pk * sz;
-                for pj in 1..=d.ny {
-                    for pi in 1..=d.nx {
+                for pj in 1..d.ny + 1 {
+                    for pi in 1..d.nx + 1 {
                         let c = base + pj * sy + pi;
                         if diag[c] > 0.0 {
                             bl[c - base] = -(u[c + 1] - u[c] + v[c + sy] - v[c] + w[c + sz] - w[c]);
@@ -267,8 +267,8 @@ impl Projection {
                 }
                 let base = pk * sz;
                 let mut ok = true;
-                for pj in 1..=d.ny + 1 {
-                    for pi in 1..=d.nx + 1 {
+                for pj in 1..d.ny + 2 {
+                    for pi in 1..d.nx + 2 {
                         let c = base + pj * sy + pi;
                         let i = c - base;
                         if fine.cw[c] > 0.0 {
@@ -358,7 +358,7 @@ impl Level {
         let d = self.d;
         let (sy, sz) = (d.sy(), d.sz());
         for pk in 1..=d.nz {
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let ok = (2..d.nx).all(|pi| {
                     let c = d.pidx(pi, pj, pk);
                     [
@@ -381,8 +381,8 @@ impl Level {
     fn set_diag(&mut self) {
         let d = self.d;
         for pk in 1..=d.nz {
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let c = d.pidx(pi, pj, pk);
                     self.diag[c] = self.cw[c]
                         + self.cw[c + 1]
@@ -414,8 +414,8 @@ impl Level {
         };
         let low_face = |pc: usize, a: usize| ((pc - 1) * ratio[a] + 1).min(nf[a] + 1);
         for pk in 1..=d.nz + 1 {
-            for pj in 1..=d.ny + 1 {
-                for pi in 1..=d.nx + 1 {
+            for pj in 1..d.ny + 2 {
+                for pi in 1..d.nx + 2 {
                     let cc = d.pidx(pi, pj, pk);
                     let (in_x, in_y, in_z) = (pi <= d.nx, pj <= d.ny, pk <= d.nz);
                     if in_y && in_z {
@@ -454,8 +454,8 @@ impl Level {
         // A coarse cell is active if any child is.
         c.set_diag();
         for pk in 1..=d.nz {
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let mut any = false;
                     for fk in children(pk, 2) {
                         for fj in children(pj, 1) {
@@ -502,7 +502,7 @@ impl Level {
                     let base = pk * sz;
                     let nx = d.nx;
                     let mut t = vec![0.0f32; nx];
-                    for pj in 1..=d.ny {
+                    for pj in 1..d.ny + 1 {
                         let start = 1 + (1 + pj + pk + colour) % 2;
                         let fast = plain[pk * (d.ny + 2) + pj];
                         let general = |xl: &mut [f32], pi: usize| {
@@ -595,7 +595,7 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
             }
             let base = pk * sz;
             let nx = d.nx;
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let fast = l.plain[pk * (d.ny + 2) + pj] && nx >= 3;
                 let general = |ol: &mut [f32], pi: usize| {
                     let c = base + pj * sy + pi;
@@ -665,9 +665,9 @@ fn restrict(fine: &Level, coarse: &mut Level) {
             }
             let base = pk * d.sz();
             let kr = ((pk - 1) * r[2] + 1)..((pk - 1) * r[2] + 1 + r[2]).min(nf[2] + 1);
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let jr = ((pj - 1) * r[1] + 1)..((pj - 1) * r[1] + 1 + r[1]).min(nf[1] + 1);
-                for pi in 1..=d.nx {
+                for pi in 1..d.nx + 1 {
                     let c = base + pj * d.sy() + pi;
                     if cdiag[c] <= 0.0 {
                         continue;

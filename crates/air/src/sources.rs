@@ -119,8 +119,8 @@ pub fn gas_phase(s: &mut State, p: &Params) -> (f64, bool) {
             let base = pk * sz;
             let mut heat = 0.0;
             let mut ok = true;
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let i = pj * d.sy() + pi;
                     let th = l[0][i];
                     ok &= th.is_finite() && th > 0.0;

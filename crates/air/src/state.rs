@@ -89,8 +89,8 @@ impl State {
             .map(|pk| {
                 let mut t = Totals::default();
                 let ex = p.ambient.exner[pk] as f64;
-                for pj in 1..=d.ny {
-                    for pi in 1..=d.nx {
+                for pj in 1..d.ny + 1 {
+                    for pi in 1..d.nx + 1 {
                         let c = d.pidx(pi, pj, pk);
                         if g.fluid[c] == 0 {
                             continue;

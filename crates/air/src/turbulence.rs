@@ -85,8 +85,8 @@ pub fn eddy_viscosity(
                     }
                     let base = pk * sz;
                     let mut m = bg;
-                    for pj in 1..=d.ny {
-                        for pi in 1..=d.nx {
+                    for pj in 1..d.ny + 1 {
+                        for pi in 1..d.nx + 1 {
                             let c = base + pj * sy + pi;
                             if fluid[c] == 0 {
                                 continue;
