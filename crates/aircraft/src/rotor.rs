@@ -583,6 +583,11 @@ fn blade_element_loads<const N: usize, const L: usize>(
     // Branch-free pass over every station of every blade for attached flow with
     // |U_P| < U_T / 2; the sums of eqs 56-59 per blade: normal and tangential force, and
     // their moments about the hub (flap and lag).
+    let (drag0, drag1, drag2) = (
+        cd0 + k_i * cl0 * cl0,
+        2.0 * k_i * cl0 * a_l,
+        cd2 + k_i * a_l * a_l,
+    );
     // One element with attached flow and |U_P| < U_T / 2, without branches: (1 if it is such
     // an element else 0, F_n, F_t), the forces zero when it is not.
     let attached = |ut: f64, up: f64, theta: f64, q_prime: f64| {
@@ -598,21 +603,22 @@ fn blade_element_loads<const N: usize, const L: usize>(
         let phi = 2.0 * h * series;
         let alpha = theta - phi;
         let cl = cl0 + a_l * alpha;
-        let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
+        // c_d0 + c_d2 alpha^2 + K c_l^2 as a quadratic in alpha.
+        let cdr = drag0 + alpha * (drag1 + alpha * drag2);
         let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
         let m = if good { 1.0 } else { 0.0 };
         let kq = m * q_prime * u;
         (m, kq * (cl * ut - cdr * up), -kq * (cl * up + cdr * ut))
     };
     let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
-    let mut n_bad = [0.0; L];
+    let mut n_good = [0.0; L];
     // Two lanes at a time (one SSE2 vector; L is even), so that the pair's coefficients and
     // sums stay in registers through the stations.
     for c in 0..L / 2 {
         let c = 2 * c;
         let pair = |x: &[f64; L]| [x[c], x[c + 1]];
         let (at, bt, ap, bp, cy) = (pair(&a_t), pair(&b_t), pair(&a_p), pair(&b_p), pair(&cyc));
-        let (mut sn, mut st, mut sf, mut sl, mut sbad) =
+        let (mut sn, mut st, mut sf, mut sl, mut sgood) =
             ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
         for i in 0..n {
             let r = radii[i];
@@ -627,7 +633,7 @@ fn blade_element_loads<const N: usize, const L: usize>(
                 st[k] += dft;
                 sf[k] += r * dfn;
                 sl[k] += r * dft;
-                sbad[k] += 1.0 - m;
+                sgood[k] += m;
             }
         }
         #[allow(
@@ -639,13 +645,13 @@ fn blade_element_loads<const N: usize, const L: usize>(
             f_t[c + k] = st[k];
             m_flap[c + k] = sf[k];
             m_lag[c + k] = sl[k];
-            n_bad[c + k] = sbad[k];
+            n_good[c + k] = sgood[k];
         }
     }
     // The rest (reverse flow, stall) by the general element kernel; which elements those are
-    // is found again by the same arithmetic.
+    // is found again by the same arithmetic (`n_good` counts the others).
     for j in 0..nb {
-        if n_bad[j] == 0.0 {
+        if n_good[j] == n as f64 {
             continue;
         }
         for i in 0..n {
