@@ -1,6 +1,7 @@
 //! One simulated second of each aircraft at its production time step (0.01 s), autopilot
-//! included. Criterion reports the time per simulated second; the real-time factors are
-//! printed at the end, by the wall clock and by the thread's own CPU time.
+//! included, one thread. Criterion reports the time per simulated second; the real-time factors
+//! are printed at the end, by the wall clock, by the thread's own CPU time and as the best of
+//! ten 20-second blocks.
 
 #![allow(
     missing_docs,
@@ -102,8 +103,10 @@ fn bench(c: &mut Criterion) {
     let mut f = fw_flight();
     g.bench_function("airtanker_dt0.01", |b| b.iter(|| one_second(&mut f)));
     g.finish();
-    // Real-time factors over 200 simulated seconds each: by the wall clock, and by the thread's
-    // own time on a CPU, which the other load of a shared machine does not inflate.
+    // Real-time factors, single-threaded, at the production step: over 200 simulated seconds
+    // by the wall clock and by the thread's own time on a CPU (which the other load of a
+    // shared machine inflates less), and the best of ten 20-second blocks by the wall clock
+    // (the closest a shared machine comes to an idle one).
     for (name, mut fl) in [("helicopter", heli_flight()), ("airtanker", fw_flight())] {
         let cpu0 = on_cpu_ns();
         let t0 = std::time::Instant::now();
@@ -111,14 +114,26 @@ fn bench(c: &mut Criterion) {
             one_second(&mut fl);
         }
         let wall = t0.elapsed().as_secs_f64();
-        match on_cpu_ns().zip(cpu0) {
+        let cpu1 = on_cpu_ns();
+        let best_block = (0..10)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                for _ in 0..20 {
+                    one_second(&mut fl);
+                }
+                20.0 / t.elapsed().as_secs_f64()
+            })
+            .fold(0.0, f64::max);
+        match cpu1.zip(cpu0) {
             Some((a, b)) => println!(
-                "{name}: {:.0} x real time by wall clock, {:.0} x by on-CPU time, at dt = {DT} s",
+                "{name}: {:.0} x real time by wall clock, {:.0} x by on-CPU time, best 20-s block \
+                 {best_block:.0} x, at dt = {DT} s",
                 200.0 / wall,
                 200.0 / ((a - b) as f64 * 1e-9)
             ),
             None => println!(
-                "{name}: {:.0} x real time by wall clock at dt = {DT} s",
+                "{name}: {:.0} x real time by wall clock, best 20-s block {best_block:.0} x, at \
+                 dt = {DT} s",
                 200.0 / wall
             ),
         }
