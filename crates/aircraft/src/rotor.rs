@@ -11,6 +11,13 @@
 //! velocity r dbeta/dt. Lift and drag follow eqs 52-54 ([`crate::aero::element_force`]) and
 //! are summed over elements and blades (eqs 56-59).
 //!
+//! The span integral: eq 48's N equal elements at their midpoints, or N Gauss-Legendre
+//! stations ([`Spanwise`]); the UH-60A default is 4 Gauss stations, which agree with a
+//! 32-element midpoint sum within 0.1 % in thrust and 0.25 % in torque, instant by instant,
+//! from hover to 60 m/s trimmed flight, with cyclic and body rates (the old default of 8
+//! midpoints was 0.2-0.4 % off in thrust; see the tests). The kernel keeps one blade per
+//! vector lane and is compiled for each small station count (issue 4's speed target).
+//!
 //! Decisions the paper leaves open (DESIGN.md 4.3):
 //! - Induced inflow: uniform momentum inflow with a first-order lag, the apparent-mass form of
 //!   Pitt-Peters' uniform mode, m_a dv_i/dt = T - 2 rho A V_T v_i with m_a = (8/3) rho R^3 and
