@@ -9,8 +9,13 @@
 //!
 //! Red-black ordering updates all cells of one colour from the other colour's values, so a
 //! half-sweep is independent of cell order and runs on rayon with bit-identical results.
-//! Half-sweeps write into a second array (the other colour copied through), which costs the
-//! same memory traffic as updating in place and needs no unsafe aliasing.
+//! The velocity's half-sweeps ([`diffuse`]) write into a second array (the other colour copied
+//! through). Temperature and the gases ([`diffuse_conservative_fields`], used by the step) go
+//! together and in place: a half-sweep updates the z-layers of one parity in parallel while the
+//! others are only read (a cell reads only the other colour, which lies in its own layer's
+//! neighbours and in the layers above and below), each row computed as a straight line from the
+//! old values and its colour written back, with the face diffusion numbers computed once per
+//! step ([`face_coefficients`]).
 
 use crate::grid::{layers_mut, Range3};
 use airattack_core::Dims3;

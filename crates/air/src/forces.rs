@@ -55,30 +55,51 @@ pub fn add_body_forces(s: &mut State, p: &Params, conf: Option<&[Vec<f32>; 3]>, 
         let (t_lo, t_hi) = (amb.t_k[lo], amb.t_k[hi]);
         let (e_lo, e_hi) = (amb.exner[lo], amb.exner[hi]);
         let base = pk * sz;
+        let nx = d.nx;
+        let (syi, szi) = (sy as isize, sz as isize);
+        let [lu, lv, lw] = &mut l[..] else {
+            unreachable!("three fields")
+        };
         for pj in 1..d.ny + 1 {
-            for pi in 1..d.nx + 1 {
-                let c = base + pj * sy + pi;
-                let mut fz = 0.0;
-                if pk >= 2 && fluid[c] == 1 && fluid[c - sz] == 1 {
-                    fz = if paper {
-                        let t = 0.5 * (theta[c - sz] * e_lo + theta[c] * e_hi);
+            // Rows as straight lines, so the loops vectorise.
+            let c0 = base + pj * sy + 1;
+            let r = c0 - base;
+            let (ou, ov, ow) = (&mut lu[r..r + nx], &mut lv[r..r + nx], &mut lw[r..r + nx]);
+            let at = |f, o| crate::grid::line(f, c0, o, nx);
+            if pk >= 2 {
+                let (th_lo, th_hi) = (at(theta, -szi), at(theta, 0));
+                let (fl_lo, fl_hi) = (&fluid[c0 - sz..c0 - sz + nx], &fluid[c0..c0 + nx]);
+                let f2 = conf.map(|f| (at(&f[2], -szi), at(&f[2], 0)));
+                for q in 0..nx {
+                    let open = fl_hi[q] == 1 && fl_lo[q] == 1;
+                    let b = if paper {
+                        let t = 0.5 * (th_lo[q] * e_lo + th_hi[q] * e_hi);
                         paper_force(t, 0.5 * (t_lo + t_hi))
                     } else {
-                        buoyancy(theta[c - sz], theta[c], a_lo, a_hi)
+                        buoyancy(th_lo[q], th_hi[q], a_lo, a_hi)
                     };
-                }
-                if let Some(f) = conf {
-                    if pk <= d.nz {
-                        l[0][c - base] += dt * 0.5 * (f[0][c - 1] + f[0][c]);
-                        if has_v {
-                            l[1][c - base] += dt * 0.5 * (f[1][c - sy] + f[1][c]);
-                        }
+                    let mut fz = if open { b } else { 0.0 };
+                    if let Some((lo, hi)) = f2 {
+                        fz += 0.5 * (lo[q] + hi[q]);
                     }
-                    if pk >= 2 {
-                        fz += 0.5 * (f[2][c - sz] + f[2][c]);
+                    ow[q] += dt * fz;
+                }
+            } else {
+                for x in ow.iter_mut() {
+                    *x += dt * 0.0;
+                }
+            }
+            if let (Some(f), true) = (conf, pk <= d.nz) {
+                let (w0, e0) = (at(&f[0], -1), at(&f[0], 0));
+                for q in 0..nx {
+                    ou[q] += dt * 0.5 * (w0[q] + e0[q]);
+                }
+                if has_v {
+                    let (s1, n1) = (at(&f[1], -syi), at(&f[1], 0));
+                    for q in 0..nx {
+                        ov[q] += dt * 0.5 * (s1[q] + n1[q]);
                     }
                 }
-                l[2][c - base] += dt * fz;
             }
         }
     });
@@ -100,12 +121,14 @@ pub fn confinement(
     let (ua, va) = (&p.ambient.u_mps, &p.ambient.v_mps);
     let (u, v, w) = (&s.u, &s.v, &s.w);
     let fluid = &p.geometry.fluid;
-    // Centre velocity (departure from the inflow, both components) of padded cell c in layer pk.
-    let cu = |c: usize, pk: usize| 0.5 * (u[c] + u[c + 1]) - ua[pk];
-    let cv = |c: usize, pk: usize| 0.5 * (v[c] + v[c + sy]) - va[pk];
-    let cw = |c: usize| 0.5 * (w[c] + w[c + sz]);
     let inv2h = 0.5 / h;
-    // eq 26: omega = curl u at centres, central differences.
+    let nx = d.nx;
+    // Row slices: `at(f, c0, o)` is field f from padded cell c0 + o on, nx values.
+    let at = |f, c0, o| crate::grid::line(f, c0, o, nx);
+    let (syi, szi) = (sy as isize, sz as isize);
+    // eq 26: omega = curl u' at centres, central differences, where u' = u - (u_amb, v_amb, 0)
+    // is the departure from the inflow (both components) and a centre value is the mean of the
+    // cell's two faces. Rows as straight lines, so the loops vectorise.
     {
         let [ox, oy, oz] = out;
         let layers = layers_mut(
@@ -117,25 +140,79 @@ pub fn confinement(
                 return;
             }
             let base = pk * sz;
+            let (ua0, uap, uam) = (ua[pk], ua[pk + 1], ua[pk - 1]);
+            let (va0, vap, vam) = (va[pk], va[pk + 1], va[pk - 1]);
+            let cen = |a: f32, b: f32| 0.5 * (a + b);
             for pj in 1..d.ny + 1 {
-                for pi in 1..d.nx + 1 {
-                    let c = base + pj * sy + pi;
-                    let o = if fluid[c] == 1 {
-                        let dwdy = (cw(c + sy) - cw(c - sy)) * inv2h;
-                        let dvdz = (cv(c + sz, pk + 1) - cv(c - sz, pk - 1)) * inv2h;
-                        let dudz = (cu(c + sz, pk + 1) - cu(c - sz, pk - 1)) * inv2h;
-                        let dwdx = (cw(c + 1) - cw(c - 1)) * inv2h;
-                        let dvdx = (cv(c + 1, pk) - cv(c - 1, pk)) * inv2h;
-                        let dudy = (cu(c + sy, pk) - cu(c - sy, pk)) * inv2h;
-                        [dwdy - dvdz, dudz - dwdx, dvdx - dudy]
-                    } else {
-                        [0.0; 3]
-                    };
-                    let i = c - base;
-                    l[0][i] = o[0];
-                    l[1][i] = o[1];
-                    l[2][i] = o[2];
-                    l[3][i] = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
+                let c0 = base + pj * sy + 1;
+                let (wyp, wypz, wym, wymz) = (
+                    at(w, c0, syi),
+                    at(w, c0, syi + szi),
+                    at(w, c0, -syi),
+                    at(w, c0, szi - syi),
+                );
+                let (vzp, vzpy, vzm, vzmy) = (
+                    at(v, c0, szi),
+                    at(v, c0, szi + syi),
+                    at(v, c0, -szi),
+                    at(v, c0, syi - szi),
+                );
+                let (uzp, uzp1, uzm, uzm1) = (
+                    at(u, c0, szi),
+                    at(u, c0, szi + 1),
+                    at(u, c0, -szi),
+                    at(u, c0, 1 - szi),
+                );
+                let (wxp, wxpz, wxm, wxmz) = (
+                    at(w, c0, 1),
+                    at(w, c0, 1 + szi),
+                    at(w, c0, -1),
+                    at(w, c0, szi - 1),
+                );
+                let (vxp, vxpy, vxm, vxmy) = (
+                    at(v, c0, 1),
+                    at(v, c0, 1 + syi),
+                    at(v, c0, -1),
+                    at(v, c0, syi - 1),
+                );
+                let (uyp, uyp1, uym, uym1) = (
+                    at(u, c0, syi),
+                    at(u, c0, syi + 1),
+                    at(u, c0, -syi),
+                    at(u, c0, 1 - syi),
+                );
+                let fl = &fluid[c0..c0 + nx];
+                let r = c0 - base;
+                let [l0, l1, l2, l3] = &mut l[..] else {
+                    unreachable!("four fields")
+                };
+                let (o0, o1, o2, om) = (
+                    &mut l0[r..r + nx],
+                    &mut l1[r..r + nx],
+                    &mut l2[r..r + nx],
+                    &mut l3[r..r + nx],
+                );
+                for q in 0..nx {
+                    let dwdy = (cen(wyp[q], wypz[q]) - cen(wym[q], wymz[q])) * inv2h;
+                    let dvdz =
+                        ((cen(vzp[q], vzpy[q]) - vap) - (cen(vzm[q], vzmy[q]) - vam)) * inv2h;
+                    let dudz =
+                        ((cen(uzp[q], uzp1[q]) - uap) - (cen(uzm[q], uzm1[q]) - uam)) * inv2h;
+                    let dwdx = (cen(wxp[q], wxpz[q]) - cen(wxm[q], wxmz[q])) * inv2h;
+                    let dvdx =
+                        ((cen(vxp[q], vxpy[q]) - va0) - (cen(vxm[q], vxmy[q]) - va0)) * inv2h;
+                    let dudy =
+                        ((cen(uyp[q], uyp1[q]) - ua0) - (cen(uym[q], uym1[q]) - ua0)) * inv2h;
+                    let on = fl[q] == 1;
+                    let o = [
+                        if on { dwdy - dvdz } else { 0.0 },
+                        if on { dudz - dwdx } else { 0.0 },
+                        if on { dvdx - dudy } else { 0.0 },
+                    ];
+                    o0[q] = o[0];
+                    o1[q] = o[1];
+                    o2[q] = o[2];
+                    om[q] = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
                 }
             }
         });
@@ -151,29 +228,36 @@ pub fn confinement(
         }
         let base = pk * sz;
         for pj in 1..d.ny + 1 {
-            for pi in 1..d.nx + 1 {
-                let c = base + pj * sy + pi;
-                let i = c - base;
-                let g = [
-                    mag[c + 1] - mag[c - 1],
-                    mag[c + sy] - mag[c - sy],
-                    mag[c + sz] - mag[c - sz],
-                ];
+            let c0 = base + pj * sy + 1;
+            let (mxp, mxm, myp, mym, mzp, mzm, mc) = (
+                at(mag, c0, 1),
+                at(mag, c0, -1),
+                at(mag, c0, syi),
+                at(mag, c0, -syi),
+                at(mag, c0, szi),
+                at(mag, c0, -szi),
+                at(mag, c0, 0),
+            );
+            let fl = &fluid[c0..c0 + nx];
+            let r = c0 - base;
+            let [l0, l1, l2] = &mut l[..] else {
+                unreachable!("three fields")
+            };
+            let (o0, o1, o2) = (&mut l0[r..r + nx], &mut l1[r..r + nx], &mut l2[r..r + nx]);
+            for q in 0..nx {
+                let g = [mxp[q] - mxm[q], myp[q] - mym[q], mzp[q] - mzm[q]];
                 let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-                let o = [l[0][i], l[1][i], l[2][i]];
-                let f = if gn > 1e-12 * (mag[c] + 1e-12) && fluid[c] == 1 {
-                    let n = [g[0] / gn, g[1] / gn, g[2] / gn];
-                    [
-                        k * (n[1] * o[2] - n[2] * o[1]),
-                        k * (n[2] * o[0] - n[0] * o[2]),
-                        k * (n[0] * o[1] - n[1] * o[0]),
-                    ]
-                } else {
-                    [0.0; 3]
-                };
-                l[0][i] = f[0];
-                l[1][i] = f[1];
-                l[2][i] = f[2];
+                let o = [o0[q], o1[q], o2[q]];
+                let on = gn > 1e-12 * (mc[q] + 1e-12) && fl[q] == 1;
+                let n = [g[0] / gn, g[1] / gn, g[2] / gn];
+                let f = [
+                    k * (n[1] * o[2] - n[2] * o[1]),
+                    k * (n[2] * o[0] - n[0] * o[2]),
+                    k * (n[0] * o[1] - n[1] * o[0]),
+                ];
+                o0[q] = if on { f[0] } else { 0.0 };
+                o1[q] = if on { f[1] } else { 0.0 };
+                o2[q] = if on { f[2] } else { 0.0 };
             }
         }
     });

@@ -208,6 +208,14 @@ impl Vel<'_> {
     }
 }
 
+/// The `n` values of `f` from index `c0 + o` on: one line of a stencil, as a slice, so that
+/// loops over a row need no bounds checks and vectorise.
+#[inline(always)]
+pub fn line(f: &[f32], c0: usize, o: isize, n: usize) -> &[f32] {
+    let a = c0.wrapping_add_signed(o);
+    &f[a..a + n]
+}
+
 /// Split each field into its z-layers and regroup them layer by layer, so one rayon task can
 /// write layer pk of every field: `result[pk][field]`.
 pub fn layers_mut<'a>(fields: Vec<&'a mut [f32]>, sz: usize) -> Vec<Vec<&'a mut [f32]>> {

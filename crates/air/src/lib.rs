@@ -23,7 +23,21 @@
 //!   percent of the fire's gas next to the ground ([`ScalarAdvection`] keeps it selectable);
 //! - the missing reactions 33-35 are the standard ones, applied stepwise ([`chemistry`]);
 //! - eq 38's heating toward k T is capped by the convective heat of the fuel burnt in the step
-//!   ([`FireHeating`]), since eq 38 alone has no energy bound.
+//!   ([`FireHeating`]), since eq 38 alone has no energy bound;
+//! - the inflow may come from any direction, not only along +x: [`Params::set_inflow`] takes a
+//!   speed and a meteorological direction (default 270 degrees, the paper's +x), the sides the
+//!   ambient wind enters through take the profile of eq 46 and the others are open
+//!   ([`boundary`]); it may change at run time for weather streams.
+//!
+//! Speed (the step runs thousands of times on 448 x 448 x 24 cells): every kernel works on
+//! z-layers in parallel (rayon), rows as straight slices so that the inner loops vectorise;
+//! temperature and the seven gases diffuse together in one in-place red-black pass with face
+//! coefficients computed once per step ([`diffusion::diffuse_conservative_fields`]); flux-form
+//! advection computes each row's face fluxes as lines ([`finite_volume::substep`]); the
+//! projection's smoother and operator skip the couplings on rows where they are all 1. Results
+//! are bit-identical for any thread count (no parallel float reductions of undefined order);
+//! `benches/air_step.rs` measures cell-steps per second, the share of a STREAM-triad roofline
+//! and the per-stage split.
 
 pub mod advection;
 pub mod atmosphere;
@@ -47,7 +61,8 @@ pub use atmosphere::{Atmosphere, InflowProfile};
 pub use chemistry::{AirComposition, Chemistry, Species, NS};
 pub use inputs::{CellForce, Inputs};
 pub use params::{
-    Advection, AirConfig, AirError, FireHeating, Formulation, Lateral, Params, ScalarAdvection,
+    Advection, AirConfig, AirError, FireHeating, Formulation, InflowSides, Lateral, Params,
+    ScalarAdvection,
 };
 pub use sampler::{sample, visibility_field, AirSample};
 pub use state::{State, Totals};

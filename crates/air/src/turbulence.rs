@@ -69,12 +69,10 @@ pub fn eddy_viscosity(
             let l2 = (coefficient as f32 * h).powi(2);
             let bg = background_m2_s as f32;
             let (u, v, w) = (&s.u, &s.v, &s.w);
-            let cu = |c: usize| 0.5 * (u[c] + u[c + 1]);
-            let cv = |c: usize| 0.5 * (v[c] + v[c + sy]);
-            let cw = |c: usize| 0.5 * (w[c] + w[c + sz]);
             let inv = 1.0 / h;
             let inv2 = 0.5 / h;
             let fluid = &p.geometry.fluid;
+            let nx = d.nx;
             let maxima: Vec<f32> = nu
                 .par_chunks_mut(sz)
                 .enumerate()
@@ -86,20 +84,39 @@ pub fn eddy_viscosity(
                     let base = pk * sz;
                     let mut m = bg;
                     for pj in 1..d.ny + 1 {
-                        for pi in 1..d.nx + 1 {
-                            let c = base + pj * sy + pi;
-                            if fluid[c] == 0 {
-                                continue;
-                            }
-                            let dudx = (u[c + 1] - u[c]) * inv;
-                            let dvdy = (v[c + sy] - v[c]) * inv;
-                            let dwdz = (w[c + sz] - w[c]) * inv;
-                            let dudy = (cu(c + sy) - cu(c - sy)) * inv2;
-                            let dudz = (cu(c + sz) - cu(c - sz)) * inv2;
-                            let dvdx = (cv(c + 1) - cv(c - 1)) * inv2;
-                            let dvdz = (cv(c + sz) - cv(c - sz)) * inv2;
-                            let dwdx = (cw(c + 1) - cw(c - 1)) * inv2;
-                            let dwdy = (cw(c + sy) - cw(c - sy)) * inv2;
+                        // The row as straight lines (so the loop vectorises): `at(f, o)` is
+                        // field f from padded cell c0 + o on.
+                        let c0 = base + pj * sy + 1;
+                        let at = |f, o| crate::grid::line(f, c0, o, nx);
+                        let (syi, szi) = (sy as isize, sz as isize);
+                        let (u0, u1) = (at(u, 0), at(u, 1));
+                        let (uyp, uyp1, uym, uym1) =
+                            (at(u, syi), at(u, syi + 1), at(u, -syi), at(u, 1 - syi));
+                        let (uzp, uzp1, uzm, uzm1) =
+                            (at(u, szi), at(u, szi + 1), at(u, -szi), at(u, 1 - szi));
+                        let (v0, vy) = (at(v, 0), at(v, syi));
+                        let (vxp, vxpy, vxm, vxmy) =
+                            (at(v, 1), at(v, 1 + syi), at(v, -1), at(v, syi - 1));
+                        let (vzp, vzpy, vzm, vzmy) =
+                            (at(v, szi), at(v, szi + syi), at(v, -szi), at(v, syi - szi));
+                        let (w0, wz) = (at(w, 0), at(w, szi));
+                        let (wxp, wxpz, wxm, wxmz) =
+                            (at(w, 1), at(w, 1 + szi), at(w, -1), at(w, szi - 1));
+                        let (wyp, wypz, wym, wymz) =
+                            (at(w, syi), at(w, syi + szi), at(w, -syi), at(w, szi - syi));
+                        let fl = &fluid[c0..c0 + nx];
+                        let o = &mut l[c0 - base..c0 - base + nx];
+                        for q in 0..nx {
+                            let cu = |a: f32, b: f32| 0.5 * (a + b);
+                            let dudx = (u1[q] - u0[q]) * inv;
+                            let dvdy = (vy[q] - v0[q]) * inv;
+                            let dwdz = (wz[q] - w0[q]) * inv;
+                            let dudy = (cu(uyp[q], uyp1[q]) - cu(uym[q], uym1[q])) * inv2;
+                            let dudz = (cu(uzp[q], uzp1[q]) - cu(uzm[q], uzm1[q])) * inv2;
+                            let dvdx = (cu(vxp[q], vxpy[q]) - cu(vxm[q], vxmy[q])) * inv2;
+                            let dvdz = (cu(vzp[q], vzpy[q]) - cu(vzm[q], vzmy[q])) * inv2;
+                            let dwdx = (cu(wxp[q], wxpz[q]) - cu(wxm[q], wxmz[q])) * inv2;
+                            let dwdy = (cu(wyp[q], wypz[q]) - cu(wym[q], wymz[q])) * inv2;
                             let (sxy, sxz, syz) = (dudy + dvdx, dudz + dwdx, dvdz + dwdy);
                             // 2 S_ij S_ij = 2 (Sxx^2 + Syy^2 + Szz^2) + (dudy + dvdx)^2 + ...
                             let s2 = 2.0 * (dudx * dudx + dvdy * dvdy + dwdz * dwdz)
@@ -107,7 +124,10 @@ pub fn eddy_viscosity(
                                 + sxz * sxz
                                 + syz * syz;
                             let x = bg + l2 * s2.sqrt();
-                            l[c - base] = x;
+                            // Solid cells keep the background.
+                            o[q] = if fl[q] != 0 { x } else { bg };
+                        }
+                        for &x in o.iter() {
                             m = m.max(x);
                         }
                     }
