@@ -64,6 +64,8 @@ pub struct Projection {
     q: Vec<f32>,
     res: Vec<f32>,
     traffic: u64,
+    /// The inflow sides the operator was built for (closed faces).
+    sides: crate::params::InflowSides,
 }
 
 impl Projection {
@@ -75,22 +77,26 @@ impl Projection {
         let y_walls = params.y_walls();
         let fl = |c: usize| fluid[c] == 1;
         let open_y = !y_walls;
+        let sides = params.inflow_sides();
         for pk in 1..=d.nz + 1 {
-            for pj in 1..=d.ny + 1 {
-                for pi in 1..=d.nx + 1 {
+            for pj in 1..d.ny + 2 {
+                for pi in 1..d.nx + 2 {
                     let c = d.pidx(pi, pj, pk);
                     if pj <= d.ny && pk <= d.nz {
-                        // West face: pi = 1 is the inflow (closed), pi = nx + 1 the open east.
+                        // West face: an inflow side's face is closed (its velocity is
+                        // fixed), an open side's couples to the ghost's psi = 0.
                         fine.cw[c] = match pi {
-                            1 => 0.0,
-                            _ if pi == d.nx + 1 => f32::from(u8::from(fl(c - 1))),
+                            1 => f32::from(u8::from(!sides.west && fl(c))),
+                            _ if pi == d.nx + 1 => f32::from(u8::from(!sides.east && fl(c - 1))),
                             _ => f32::from(u8::from(fl(c - 1) && fl(c))),
                         };
                     }
                     if pi <= d.nx && pk <= d.nz {
                         fine.cs[c] = match pj {
-                            1 => f32::from(u8::from(open_y && fl(c))),
-                            _ if pj == d.ny + 1 => f32::from(u8::from(open_y && fl(c - d.sy()))),
+                            1 => f32::from(u8::from(open_y && !sides.south && fl(c))),
+                            _ if pj == d.ny + 1 => {
+                                f32::from(u8::from(open_y && !sides.north && fl(c - d.sy())))
+                            }
                             _ => f32::from(u8::from(fl(c - d.sy()) && fl(c))),
                         };
                     }
@@ -126,7 +132,14 @@ impl Projection {
             q: d.zeros(),
             res: d.zeros(),
             traffic: 0,
+            sides,
         }
+    }
+
+    /// True when the operator was built for the inflow sides `params` has now (see
+    /// `Params::set_inflow`); otherwise the projection must be rebuilt.
+    pub fn matches(&self, params: &Params) -> bool {
+        self.sides == params.inflow_sides()
     }
 
     /// Bytes the last projection's passes had to move (each pass's arrays read and written
@@ -165,8 +178,8 @@ impl Projection {
                     return;
                 }
                 let base = pk * sz;
-                for pj in 1..=d.ny {
-                    for pi in 1..=d.nx {
+                for pj in 1..d.ny + 1 {
+                    for pi in 1..d.nx + 1 {
                         let c = base + pj * sy + pi;
                         if diag[c] > 0.0 {
                             bl[c - base] = -(u[c + 1] - u[c] + v[c + sy] - v[c] + w[c + sz] - w[c]);
@@ -254,8 +267,8 @@ impl Projection {
                 }
                 let base = pk * sz;
                 let mut ok = true;
-                for pj in 1..=d.ny + 1 {
-                    for pi in 1..=d.nx + 1 {
+                for pj in 1..d.ny + 2 {
+                    for pi in 1..d.nx + 2 {
                         let c = base + pj * sy + pi;
                         let i = c - base;
                         if fine.cw[c] > 0.0 {
@@ -345,7 +358,7 @@ impl Level {
         let d = self.d;
         let (sy, sz) = (d.sy(), d.sz());
         for pk in 1..=d.nz {
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let ok = (2..d.nx).all(|pi| {
                     let c = d.pidx(pi, pj, pk);
                     [
@@ -368,8 +381,8 @@ impl Level {
     fn set_diag(&mut self) {
         let d = self.d;
         for pk in 1..=d.nz {
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let c = d.pidx(pi, pj, pk);
                     self.diag[c] = self.cw[c]
                         + self.cw[c + 1]
@@ -401,8 +414,8 @@ impl Level {
         };
         let low_face = |pc: usize, a: usize| ((pc - 1) * ratio[a] + 1).min(nf[a] + 1);
         for pk in 1..=d.nz + 1 {
-            for pj in 1..=d.ny + 1 {
-                for pi in 1..=d.nx + 1 {
+            for pj in 1..d.ny + 2 {
+                for pi in 1..d.nx + 2 {
                     let cc = d.pidx(pi, pj, pk);
                     let (in_x, in_y, in_z) = (pi <= d.nx, pj <= d.ny, pk <= d.nz);
                     if in_y && in_z {
@@ -441,8 +454,8 @@ impl Level {
         // A coarse cell is active if any child is.
         c.set_diag();
         for pk in 1..=d.nz {
-            for pj in 1..=d.ny {
-                for pi in 1..=d.nx {
+            for pj in 1..d.ny + 1 {
+                for pi in 1..d.nx + 1 {
                     let mut any = false;
                     for fk in children(pk, 2) {
                         for fj in children(pj, 1) {
@@ -489,7 +502,7 @@ impl Level {
                     let base = pk * sz;
                     let nx = d.nx;
                     let mut t = vec![0.0f32; nx];
-                    for pj in 1..=d.ny {
+                    for pj in 1..d.ny + 1 {
                         let start = 1 + (1 + pj + pk + colour) % 2;
                         let fast = plain[pk * (d.ny + 2) + pj];
                         let general = |xl: &mut [f32], pi: usize| {
@@ -582,7 +595,7 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
             }
             let base = pk * sz;
             let nx = d.nx;
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let fast = l.plain[pk * (d.ny + 2) + pj] && nx >= 3;
                 let general = |ol: &mut [f32], pi: usize| {
                     let c = base + pj * sy + pi;
@@ -652,9 +665,9 @@ fn restrict(fine: &Level, coarse: &mut Level) {
             }
             let base = pk * d.sz();
             let kr = ((pk - 1) * r[2] + 1)..((pk - 1) * r[2] + 1 + r[2]).min(nf[2] + 1);
-            for pj in 1..=d.ny {
+            for pj in 1..d.ny + 1 {
                 let jr = ((pj - 1) * r[1] + 1)..((pj - 1) * r[1] + 1 + r[1]).min(nf[1] + 1);
-                for pi in 1..=d.nx {
+                for pi in 1..d.nx + 1 {
                     let c = base + pj * d.sy() + pi;
                     if cdiag[c] <= 0.0 {
                         continue;

@@ -14,10 +14,10 @@
 use glam::{DMat3, DVec3};
 
 use crate::atmosphere::isa;
-use crate::body::{body_derivative, rk4, BodyState, Integrable, Loads, MassProps};
+use crate::body::{body_derivative_rotated, rk4, BodyState, Integrable, Loads, MassProps};
 use crate::error::{check_range, AircraftError};
 use crate::fixed_wing::{fw_loads, FwControls, FwEnv, FwParams, FwReport, FwState, MAX_ENGINES};
-use crate::frames::{body_to_enu, enu_to_body, Euler};
+use crate::frames::{body_to_enu, enu_to_body, Euler, Rotation};
 use crate::ground::{contact_loads, Contact, ContactLoads, Friction, Ground};
 use crate::helicopter::{
     heli_loads, DryMass, HeliControls, HeliEnv, HeliParams, HeliReport, HeliState,
@@ -386,6 +386,9 @@ struct Air {
 }
 
 /// Loads from the airframe and the ground at one instant, and the derivative of the states.
+/// (Inlined into each caller, so that the RK4 stages, which keep only the derivative, do not
+/// build and copy the rest.)
+#[inline(always)]
 fn evaluate(
     p: &Params,
     x: &Dyn,
@@ -397,11 +400,13 @@ fn evaluate(
 ) -> (Dyn, Loads, ContactLoads, Report) {
     let b = &x.body;
     let wind_enu = inp.wind.at(b.pos_enu_m, t);
-    let vel_air_body = b.vel_body_mps - enu_to_body(b.att, wind_enu);
+    // One matrix for every vector this attitude turns (the same map as the quaternion's).
+    let att = Rotation::new(b.att);
+    let vel_air_body = b.vel_body_mps - att.enu_to_body(wind_enu);
     let omega = b.rates_body_rps;
     let (mut loads, ext_d, report, steer, brake) = match (&p.airframe, &x.ext, c) {
         (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) => {
-            let hub = b.pos_enu_m + body_to_enu(b.att, h.rotor.hub_body_m - mp.cg_body_m);
+            let hub = b.pos_enu_m + att.body_to_enu(h.rotor.hub_body_m - mp.cg_body_m);
             let env = HeliEnv {
                 vel_air_body,
                 omega_body: omega,
@@ -436,7 +441,7 @@ fn evaluate(
         _ => unreachable!("airframe, state and controls are built together"),
     };
     let aero = loads;
-    let rot = |v: DVec3| body_to_enu(b.att, v);
+    let rot = |v: DVec3| att.body_to_enu(v);
     let high =
         b.pos_enu_m.z - inp.ground.height_at(b.pos_enu_m.x, b.pos_enu_m.y) > air.contact_reach_m;
     let cl = if high {
@@ -456,11 +461,11 @@ fn evaluate(
         )
     };
     if cl.normal_n > 0.0 {
-        loads.force_n += enu_to_body(b.att, cl.force_enu_n);
-        loads.moment_nm += enu_to_body(b.att, cl.moment_enu_nm);
+        loads.force_n += att.enu_to_body(cl.force_enu_n);
+        loads.moment_nm += att.enu_to_body(cl.moment_enu_nm);
     }
     let d = Dyn {
-        body: body_derivative(b, mp, &loads),
+        body: body_derivative_rotated(b, mp, &loads, &att),
         ext: ext_d,
     };
     (d, aero, cl, report)
@@ -484,8 +489,9 @@ fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
     let reach = p
         .contacts()
         .iter()
-        .map(|c| (c.pos_body_m - p.dry().cg_body_m).length())
+        .map(|c| (c.pos_body_m - p.dry().cg_body_m).length_squared())
         .fold(0.0, f64::max)
+        .sqrt()
         + 3.0;
     match &p.airframe {
         Airframe::Helicopter(h) => Air {
@@ -573,10 +579,11 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
 /// Deepest penetration of any contact point below the terrain, m (<= 0: airborne).
 pub fn contact_depth(p: &Params, s: &State, ground: &Ground) -> f64 {
     let b = &s.dy.body;
+    let att = Rotation::new(b.att);
     p.contacts()
         .iter()
         .map(|c| {
-            let q = b.pos_enu_m + body_to_enu(b.att, c.pos_body_m - s.mass.cg_body_m);
+            let q = b.pos_enu_m + att.body_to_enu(c.pos_body_m - s.mass.cg_body_m);
             ground.height_at(q.x, q.y) - q.z
         })
         .fold(f64::NEG_INFINITY, f64::max)

@@ -11,6 +11,13 @@
 //! velocity r dbeta/dt. Lift and drag follow eqs 52-54 ([`crate::aero::element_force`]) and
 //! are summed over elements and blades (eqs 56-59).
 //!
+//! The span integral: eq 48's N equal elements at their midpoints, or N Gauss-Legendre
+//! stations ([`Spanwise`]); the UH-60A default is 4 Gauss stations, which agree with a
+//! 32-element midpoint sum within 0.1 % in thrust and 0.25 % in torque, instant by instant,
+//! from hover to 60 m/s trimmed flight, with cyclic and body rates (the old default of 8
+//! midpoints was 0.2-0.4 % off in thrust; see the tests). The kernel keeps one blade per
+//! vector lane and is compiled for each small station count (issue 4's speed target).
+//!
 //! Decisions the paper leaves open (DESIGN.md 4.3):
 //! - Induced inflow: uniform momentum inflow with a first-order lag, the apparent-mass form of
 //!   Pitt-Peters' uniform mode, m_a dv_i/dt = T - 2 rho A V_T v_i with m_a = (8/3) rho R^3 and
@@ -34,6 +41,7 @@ use std::sync::OnceLock;
 
 use crate::aero::{element_force, Airfoil};
 use crate::error::{check_positive, check_range, AircraftError};
+use crate::fastmath::sin_cos;
 
 /// Most blades a rotor may have.
 pub const MAX_BLADES: usize = 6;
@@ -440,74 +448,15 @@ fn small_sin_cos_series(b: f64) -> (f64, f64) {
 #[inline(always)]
 fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
     let (mut s, mut c) = ([0.0; L], [0.0; L]);
-    let mut big = false;
     for j in 0..L {
         (s[j], c[j]) = small_sin_cos_series(b[j]);
-        big |= b[j].abs() >= 0.3;
     }
-    if big {
+    if b.iter().any(|x| x.abs() >= 0.3) {
         for j in 0..L {
             (s[j], c[j]) = small_sin_cos(b[j]);
         }
     }
     (s, c)
-}
-
-/// (sin, cos) of an angle of moderate size (|x| < 1e5; libm beyond) to a few ulp without a
-/// libm call (the rotor kernel needs one per call): Cody-Waite reduction by pi/2 with fdlibm's
-/// two-part constant, then the Taylor series on [-pi/4, pi/4] through x^17 (sine) and x^18
-/// (cosine), truncation below 1e-19, evaluated by Estrin's scheme (a short dependency chain).
-#[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() >= 1e5 {
-        return x.sin_cos();
-    }
-    // pi/2 = PIO2_1 + PIO2_1T, PIO2_1 with 33 significant bits so q PIO2_1 is exact.
-    const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
-    const PIO2_1T: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
-    // (-1)^k / (2k+1)! and (-1)^k / (2k)! (the factorials are exact in f64 up to 18!).
-    const S: [f64; 9] = [
-        1.0,
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-        -1.0 / 1_307_674_368_000.0,
-        1.0 / 355_687_428_096_000.0,
-    ];
-    const C: [f64; 10] = [
-        1.0,
-        -1.0 / 2.0,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-        1.0 / 20_922_789_888_000.0,
-        -1.0 / 6_402_373_705_728_000.0,
-    ];
-    // Round to the nearest quadrant by truncation (no libm call on baseline x86-64).
-    let q = (x * std::f64::consts::FRAC_2_PI + 0.5f64.copysign(x)) as i64;
-    let qf = q as f64;
-    let r = (x - qf * PIO2_1) - qf * PIO2_1T;
-    let y = r * r;
-    let (y2, y4) = (y * y, y * y * (y * y));
-    let y8 = y4 * y4;
-    let s03 = (S[0] + S[1] * y) + (S[2] + S[3] * y) * y2;
-    let s47 = (S[4] + S[5] * y) + (S[6] + S[7] * y) * y2;
-    let s = r * ((s03 + s47 * y4) + S[8] * y8);
-    let c03 = (C[0] + C[1] * y) + (C[2] + C[3] * y) * y2;
-    let c47 = (C[4] + C[5] * y) + (C[6] + C[7] * y) * y2;
-    let c = (c03 + c47 * y4) + (C[8] + C[9] * y) * y8;
-    match q & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
 }
 
 /// Eqs 48-59: blade-element loads, flap accelerations and inflow rate.
@@ -552,7 +501,9 @@ pub fn rotor_loads(
 /// The body of [`rotor_loads`] for `N` stations (N = MAX_ELEMENTS: up to N, `p.elements` of
 /// them) and `L` >= `p.blades` lanes, one per blade: every per-blade quantity is an `[f64; L]`
 /// and every loop over blades is a loop over lanes, which the compiler turns into vector code.
-#[inline]
+/// (Each instance is compiled on its own: inlined together they made one function so large
+/// that the optimiser's choices for the hot instance varied with unrelated edits.)
+#[inline(never)]
 fn blade_element_loads<const N: usize, const L: usize>(
     p: &RotorParams,
     s: &RotorState,
@@ -602,22 +553,23 @@ fn blade_element_loads<const N: usize, const L: usize>(
         qw[i] *= half_rho_c;
         pitch[i] = sw.collective_rad + (twist_per_m * radii[i] - 0.75 * p.twist_rad);
     }
-    // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing; lanes
-    // past the last blade carry no load (weight 0).
+    // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing. Lanes
+    // past the last blade keep zero coefficients (their elements come out masked) and are
+    // never summed.
     let (sd, cd) = blade_spacing(p.blades);
     let (mut sp, mut cp) = ([0.0; L], [0.0; L]);
-    let mut live = [0.0; L];
     (sp[0], cp[0]) = sin_cos(s.azimuth_rad);
-    live[0] = 1.0;
     for j in 1..nb {
         sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
         cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
-        live[j] = 1.0;
     }
+    // (Lane loops rather than slice copies of run-time length, which become memcpy calls.)
     let mut beta = [0.0; L];
     let mut beta_dot = [0.0; L];
-    beta[..nb].copy_from_slice(&s.flap_rad[..nb]);
-    beta_dot[..nb].copy_from_slice(&s.flap_rate_rps[..nb]);
+    for j in 0..L.min(MAX_BLADES) {
+        beta[j] = if j < nb { s.flap_rad[j] } else { 0.0 };
+        beta_dot[j] = if j < nb { s.flap_rate_rps[j] } else { 0.0 };
+    }
     let (sb, cb) = small_sin_cos_lanes(&beta);
     // Blade frame per lane: e_r = (-cos psi, sin psi, 0) outward, e_t = (sin psi, cos psi, 0)
     // along the motion, e_s = e_r cos(beta) - z sin(beta) along the flapped blade,
@@ -638,56 +590,84 @@ fn blade_element_loads<const N: usize, const L: usize>(
     // Branch-free pass over every station of every blade for attached flow with
     // |U_P| < U_T / 2; the sums of eqs 56-59 per blade: normal and tangential force, and
     // their moments about the hub (flap and lag).
+    let (drag0, drag1, drag2) = (
+        cd0 + k_i * cl0 * cl0,
+        2.0 * k_i * cl0 * a_l,
+        cd2 + k_i * a_l * a_l,
+    );
+    // One element with attached flow and |U_P| < U_T / 2, without branches: (1 if it is such
+    // an element else 0, F_n, F_t), the forces zero when it is not.
+    let attached = |ut: f64, up: f64, theta: f64, q_prime: f64| {
+        let u = (ut * ut + up * up).sqrt();
+        // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the half
+        // angle is below 0.237 and five series terms give phi to 2.3e-8 rad. (The denominator
+        // floor only keeps masked-out reverse-flow elements finite.)
+        let h = up / (u + ut).max(1e-9);
+        let h2 = h * h;
+        let h4 = h2 * h2;
+        let series =
+            (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
+        let phi = 2.0 * h * series;
+        let alpha = theta - phi;
+        let cl = cl0 + a_l * alpha;
+        // c_d0 + c_d2 alpha^2 + K c_l^2 as a quadratic in alpha.
+        let cdr = drag0 + alpha * (drag1 + alpha * drag2);
+        let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
+        let m = if good { 1.0 } else { 0.0 };
+        let kq = m * q_prime * u;
+        (m, kq * (cl * ut - cdr * up), -kq * (cl * up + cdr * ut))
+    };
     let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
-    let mut ok = [[0.0; L]; N];
-    let mut n_bad = [0.0; L];
-    for i in 0..n {
-        let r = radii[i];
-        for j in 0..L {
-            let ut = a_t[j] + r * b_t[j];
-            let up = a_p[j] + r * b_p[j];
-            let u = (ut * ut + up * up).sqrt();
-            // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the
-            // half angle is below 0.237 and five series terms give phi to 2.3e-8 rad. (The
-            // denominator floor only keeps masked-out reverse-flow elements finite.)
-            let h = up / (u + ut).max(1e-9);
-            let h2 = h * h;
-            let h4 = h2 * h2;
-            let series =
-                (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
-            let phi = 2.0 * h * series;
-            let alpha = pitch[i] + cyc[j] - phi;
-            let cl = cl0 + a_l * alpha;
-            let cdr = cd0 + cd2 * alpha * alpha + k_i * cl * cl;
-            let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
-            let m = if good { live[j] } else { 0.0 };
-            let k = m * qw[i] * u;
-            let dfn = k * (cl * ut - cdr * up);
-            let dft = -k * (cl * up + cdr * ut);
-            f_n[j] += dfn;
-            f_t[j] += dft;
-            m_flap[j] += r * dfn;
-            m_lag[j] += r * dft;
-            ok[i][j] = if good { 1.0 } else { 0.0 };
-            n_bad[j] += live[j] - m;
+    let mut n_good = [0.0; L];
+    // Two lanes at a time (one SSE2 vector; L is even), so that the pair's coefficients and
+    // sums stay in registers through the stations.
+    for c in 0..L / 2 {
+        let c = 2 * c;
+        let pair = |x: &[f64; L]| [x[c], x[c + 1]];
+        let (at, bt, ap, bp, cy) = (pair(&a_t), pair(&b_t), pair(&a_p), pair(&b_p), pair(&cyc));
+        let (mut sn, mut st, mut sf, mut sl, mut sgood) =
+            ([0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]);
+        for i in 0..n {
+            let r = radii[i];
+            for k in 0..2 {
+                let (m, dfn, dft) = attached(
+                    at[k] + r * bt[k],
+                    ap[k] + r * bp[k],
+                    pitch[i] + cy[k],
+                    qw[i],
+                );
+                sn[k] += dfn;
+                st[k] += dft;
+                sf[k] += r * dfn;
+                sl[k] += r * dft;
+                sgood[k] += m;
+            }
+        }
+        #[allow(
+            clippy::manual_memcpy,
+            reason = "slice copies or array destructuring here cost the vector code 10-12 % more instructions"
+        )]
+        for k in 0..2 {
+            f_n[c + k] = sn[k];
+            f_t[c + k] = st[k];
+            m_flap[c + k] = sf[k];
+            m_lag[c + k] = sl[k];
+            n_good[c + k] = sgood[k];
         }
     }
-    // The rest (reverse flow, stall) by the general element kernel.
+    // The rest (reverse flow, stall) by the general element kernel; which elements those are
+    // is found again by the same arithmetic (`n_good` counts the others).
     for j in 0..nb {
-        if n_bad[j] == 0.0 {
+        if n_good[j] == n as f64 {
             continue;
         }
-        for i in (0..n).filter(|&i| ok[i][j] == 0.0) {
+        for i in 0..n {
             let r = radii[i];
-            let (fi, ti) = element_force(
-                foil,
-                a_t[j] + r * b_t[j],
-                a_p[j] + r * b_p[j],
-                pitch[i] + cyc[j],
-                qw[i],
-                0.0,
-                0.0,
-            );
+            let (ut, up) = (a_t[j] + r * b_t[j], a_p[j] + r * b_p[j]);
+            if attached(ut, up, pitch[i] + cyc[j], qw[i]).0 != 0.0 {
+                continue;
+            }
+            let (fi, ti) = element_force(foil, ut, up, pitch[i] + cyc[j], qw[i], 0.0, 0.0);
             f_n[j] += fi;
             f_t[j] += ti;
             m_flap[j] += r * fi;
@@ -721,7 +701,9 @@ fn blade_element_loads<const N: usize, const L: usize>(
         out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
         out.aero_torque_nm += q[j];
     }
-    out.flap_acc[..nb].copy_from_slice(&acc[..nb]);
+    for (j, (o, a)) in out.flap_acc.iter_mut().zip(acc).enumerate() {
+        *o = if j < nb { a } else { 0.0 };
+    }
     out.thrust_n = -out.force_hub_n.z;
     out.power_w = -out.aero_torque_nm * omega;
     out.inflow_rate = inflow_rate(p, s, env, out.thrust_n);
@@ -1376,34 +1358,6 @@ mod tests {
             assert!(st.radius_m[..5]
                 .iter()
                 .all(|&r| r > p.root_cutout_m && r < p.radius_m));
-        }
-    }
-
-    #[test]
-    fn fast_sin_cos_matches_libm() {
-        let mut worst: f64 = 0.0;
-        for i in -200_000..=200_000 {
-            let x = i as f64 * 1.37e-3 + 1e-7 * (i % 7) as f64;
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            worst = worst.max((s - s0).abs()).max((c - c0).abs());
-        }
-        assert!(worst < 1e-15, "{worst}");
-        for x in [
-            0.0,
-            std::f64::consts::FRAC_PI_4,
-            TAU,
-            1e4,
-            -3e4,
-            2e5,
-            f64::NAN,
-        ] {
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            assert!(
-                (s - s0).abs() < 1e-14 && (c - c0).abs() < 1e-14 || (x.is_nan() && s.is_nan()),
-                "{x}"
-            );
         }
     }
 
