@@ -211,7 +211,7 @@ impl Projection {
             let mut z = std::mem::take(&mut self.z);
             let mut pdir = std::mem::take(&mut self.p);
             let mut q = std::mem::take(&mut self.q);
-            self.precondition(&r, &mut z);
+            self.precondition(&mut r, &mut z);
             pdir.copy_from_slice(&z);
             let mut rz = dot(d, &r, &z);
             for it in 1..=max_it {
@@ -239,7 +239,7 @@ impl Projection {
                     report.converged = true;
                     break;
                 }
-                self.precondition(&r, &mut z);
+                self.precondition(&mut r, &mut z);
                 self.count(0, 2);
                 let rz_new = dot(d, &r, &z);
                 let beta = (rz_new / rz) as f32;
@@ -294,18 +294,21 @@ impl Projection {
     }
 
     /// z = M r: one symmetric V-cycle from zero.
-    fn precondition(&mut self, r: &[f32], z: &mut [f32]) {
-        self.count(0, 4);
-        self.levels[0].b.copy_from_slice(r);
+    fn precondition(&mut self, r: &mut Vec<f32>, z: &mut Vec<f32>) {
+        // The fine level solves with r as its right-hand side and leaves its solution in z:
+        // swapped in and out rather than copied (the V-cycle reads the fine b and zeroes the
+        // fine x before using it).
+        std::mem::swap(&mut self.levels[0].b, r);
         self.vcycle(0);
-        z.copy_from_slice(&self.levels[0].x);
+        std::mem::swap(&mut self.levels[0].b, r);
+        std::mem::swap(&mut self.levels[0].x, z);
     }
 
     fn vcycle(&mut self, l: usize) {
         const PRE: usize = 2;
         let last = l + 1 == self.levels.len();
         let sweeps = if last { 120 } else { 4 * PRE };
-        self.count(l, 1 + 7 * sweeps + if last { 0 } else { 9 + 1 + 3 });
+        self.count(l, 1 + 7 * sweeps + if last { 0 } else { 7 + 1 + 3 });
         let lev = &mut self.levels[l];
         let ml = min_len(lev.d);
         lev.x.par_iter_mut().with_min_len(ml).for_each(|x| *x = 0.0);
@@ -561,11 +564,7 @@ impl Level {
 
     fn residual(&mut self) {
         let mut r = std::mem::take(&mut self.r);
-        apply(self, &self.x, &mut r);
-        r.par_iter_mut()
-            .with_min_len(min_len(self.d))
-            .zip(self.b.par_iter())
-            .for_each(|(ri, &bi)| *ri = bi - *ri);
+        apply_impl(self, &self.x, Some(&self.b), &mut r);
         self.r = r;
     }
 }
@@ -582,6 +581,11 @@ fn min_len(d: Dims3) -> usize {
 
 /// out = A x on a level (ghosts of `out` are zero).
 fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
+    apply_impl(l, x, None, out);
+}
+
+/// out = A x, or with `minus_from` = b, out = b - A x (the residual), layer by layer.
+fn apply_impl(l: &Level, x: &[f32], minus_from: Option<&[f32]>, out: &mut [f32]) {
     let d = l.d;
     let (sy, sz) = (d.sy(), d.sz());
     let (cw, cs, cb, diag) = (&l.cw, &l.cs, &l.cb, &l.diag);
@@ -590,10 +594,13 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
         .enumerate()
         .for_each(|(pk, ol)| {
             ol.fill(0.0);
+            let base = pk * sz;
             if pk < 1 || pk > d.nz {
+                if let Some(b) = minus_from {
+                    ol.copy_from_slice(&b[base..base + sz]);
+                }
                 return;
             }
-            let base = pk * sz;
             let nx = d.nx;
             for pj in 1..d.ny + 1 {
                 let fast = l.plain[pk * (d.ny + 2) + pj] && nx >= 3;
@@ -626,6 +633,11 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
                     for pi in 1..=nx {
                         general(ol, pi);
                     }
+                }
+            }
+            if let Some(b) = minus_from {
+                for (o, &bi) in ol.iter_mut().zip(&b[base..base + sz]) {
+                    *o = bi - *o;
                 }
             }
         });
