@@ -590,17 +590,19 @@ pub fn diffuse_conservative_fields(
                     }
                     let base = pk * sz;
                     let mut t = vec![0.0f32; nx];
-                    for pj in 1..d.ny + 1 {
-                        // The first cell of the row with this colour, as an offset from pi = 1.
-                        let first = (1 + pj + pk + colour) % 2;
-                        let r = pj * sy + 1;
-                        let c0 = base + r;
-                        let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
-                        let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
-                        let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
-                        let rdr = &rd[c0..c0 + nx];
-                        for (f, x) in l.iter_mut().enumerate() {
-                            let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+                    // Field by field, then row by row: few memory streams at a time.
+                    for (f, x) in l.iter_mut().enumerate() {
+                        let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+                        for pj in 1..d.ny + 1 {
+                            // The first cell of the row with this colour, as an offset from
+                            // pi = 1.
+                            let first = (1 + pj + pk + colour) % 2;
+                            let r = pj * sy + 1;
+                            let c0 = base + r;
+                            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+                            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+                            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+                            let rdr = &rd[c0..c0 + nx];
                             {
                                 // The whole row from the old values (a cell of this colour
                                 // reads only the other colour), then this colour written back.
@@ -640,15 +642,15 @@ pub fn diffuse_conservative_fields(
             return;
         }
         let base = pk * sz;
-        for pj in 1..d.ny + 1 {
-            let r = pj * sy + 1;
-            let c0 = base + r;
-            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
-            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
-            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
-            for (f, o) in l.iter_mut().enumerate() {
-                let x = xs[f];
-                let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+        for (f, o) in l.iter_mut().enumerate() {
+            let x = xs[f];
+            let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+            for pj in 1..d.ny + 1 {
+                let r = pj * sy + 1;
+                let c0 = base + r;
+                let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+                let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+                let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
                 let xc = &x[c0..c0 + nx];
                 let (xw, xe) = (&x[c0 - 1..c0 - 1 + nx], &x[c0 + 1..c0 + 1 + nx]);
                 let (xs_, xn) = (&x[c0 - sy..c0 - sy + nx], &x[c0 + sy..c0 + sy + nx]);
