@@ -160,16 +160,7 @@ pub fn check(s: &Scenario, file: &str) -> Result<(), SimError> {
             ));
         }
         check_range(file, "atmosphere.air_dt_s", a.air_dt_s, 0.1, 30.0)?;
-        if let Some(wd) = &s.wind {
-            if wd.speed_10m_mps > 0.0 && ((wd.from_deg - 270.0).rem_euclid(360.0)).abs() > 1e-6 {
-                return Err(SimError::config(
-                    file,
-                    "wind.from_deg",
-                    wd.from_deg,
-                    "270 (from the west) with [atmosphere]: the air model's inflow runs along +x",
-                ));
-            }
-        }
+
     }
     for (n, ac) in s.aircraft.iter().enumerate() {
         let f = |x: &str| format!("aircraft[{n}].{x}");
@@ -278,6 +269,8 @@ pub struct AirWorld {
     cfg: air::AirConfig,
     /// Unit vector the inflow blows toward (east, north).
     wind_to: (f64, f64),
+    /// Direction the inflow blows from, degrees clockwise from north.
+    from_deg: f64,
 }
 
 impl AirWorld {
@@ -315,7 +308,7 @@ impl AirWorld {
             d.nx,
             d.ny,
         );
-        let params = window_params(&cfg, f, window, file)?;
+        let params = window_params(&cfg, f, window, from_deg, file)?;
         let state = air::State::ambient(&params);
         let scratch = air::Scratch::new(&params);
         Ok(Self {
@@ -331,6 +324,7 @@ impl AirWorld {
             force_outside_ns: 0.0,
             cfg,
             wind_to,
+            from_deg,
         })
     }
 
@@ -355,7 +349,7 @@ impl AirWorld {
         if w == self.window {
             return Ok(());
         }
-        let params = window_params(&self.cfg, f, w, file)?;
+        let params = window_params(&self.cfg, f, w, self.from_deg, file)?;
         let mut state = air::State::ambient(&params);
         air_window::embed(
             &self.state,
@@ -400,23 +394,36 @@ impl AirWorld {
     /// The undisturbed inflow at `z_rel_m` above the air floor, m/s (ENU): the inflow profile
     /// of the ambient state, interpolated between layer centres.
     pub fn ambient_wind(&self, z_rel_m: f64) -> [f64; 3] {
-        let amb = &self.params.ambient.u_mps;
+        let amb = &self.params.ambient;
         let nz = self.params.dims.nz;
         let fk = (z_rel_m / self.params.cell_m() + 0.5).clamp(1.0, nz as f64);
         let k = (fk.floor() as usize).min(nz - 1).max(1);
         let t = (fk - k as f64).clamp(0.0, 1.0);
-        let u = amb[k] as f64 * (1.0 - t) + amb[k + 1] as f64 * t;
-        // The ambient profile is the speed along the inflow direction.
-        let s = u.abs();
-        [s * self.wind_to.0, s * self.wind_to.1, 0.0]
+        let lerp = |f: &[f32]| f[k] as f64 * (1.0 - t) + f[k + 1] as f64 * t;
+        [lerp(&amb.u_mps), lerp(&amb.v_mps), 0.0]
+    }
+
+    /// Change the inflow (a weather stream): speed at the profile's reference height, m/s, and
+    /// the direction it blows from, degrees clockwise from north.
+    pub fn set_inflow(&mut self, speed_mps: f64, from_deg: f64, file: &str) -> Result<(), SimError> {
+        self.params
+            .set_inflow(speed_mps, from_deg)
+            .map_err(|e| SimError::config(file, "weather", "wind", e.to_string()))?;
+        self.cfg.inflow_speed_mps = speed_mps;
+        self.from_deg = from_deg;
+        let to = (from_deg + 180.0).to_radians();
+        self.wind_to = (to.sin(), to.cos());
+        Ok(())
     }
 }
 
-/// Air parameters over window `w` of the fire grid: the window's terrain as solid cells.
+/// Air parameters over window `w` of the fire grid: the window's terrain as solid cells, the
+/// inflow from `from_deg`.
 fn window_params(
     cfg: &air::AirConfig,
     f: &FireWorld,
     w: Window,
+    from_deg: f64,
     file: &str,
 ) -> Result<air::Params, SimError> {
     let d = f.fuel.dims;
@@ -431,8 +438,11 @@ fn window_params(
         ny: w.ny,
         ..cfg.clone()
     };
-    air::Params::new(cfg, Some(&terrain))
-        .map_err(|e| SimError::config(file, "atmosphere", "[atmosphere]", e.to_string()))
+    let speed = cfg.inflow_speed_mps;
+    let err = |e: air::AirError| SimError::config(file, "atmosphere", "[atmosphere]", e.to_string());
+    let mut p = air::Params::new(cfg, Some(&terrain)).map_err(err)?;
+    p.set_inflow(speed, from_deg).map_err(err)?;
+    Ok(p)
 }
 
 /// Fire -> air: the temperature of every cell of the air's window that burnt during the

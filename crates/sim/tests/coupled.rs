@@ -210,15 +210,19 @@ fn bad_coupled_scenarios_are_refused_with_the_field_named() {
             .to_string();
         assert!(e.contains("t.toml") && e.contains(want), "{to}: {e}");
     }
-    // The air model's inflow runs along +x: other wind directions are refused with [atmosphere].
+    // Any wind direction drives the air model's inflow.
     let text = BASE
         .replacen("from_deg = 270.0", "from_deg = 200.0", 1)
         .replacen("[run]", "[atmosphere]\nnz = 8\n[run]", 1);
-    let e = Scenario::from_toml(&text, "t.toml")
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(e.contains("wind.from_deg"), "{e}");
+    let s = Scenario::from_toml(&text, "t.toml").unwrap();
+    let w = World::new(&s, "t.toml").unwrap();
+    let a = w.air.as_ref().unwrap();
+    let v = a.ambient_wind(10.0);
+    let to = 20f64.to_radians(); // from 200 deg: toward 20 deg east of north
+    assert!(
+        (v[0] / v[1] - to.tan()).abs() < 1e-3 && v[1] > 0.0,
+        "inflow toward 20 deg: {v:?}"
+    );
     // A water source under the terrain (the flat ground lies at 1500 m).
     for (z, why) in [(1480.0, "under the terrain"), (1520.0, "above the ground")] {
         let text = BASE.replacen(
