@@ -689,7 +689,10 @@ pub fn rothermel(m: &SurfaceModel, w: &Moistures) -> Option<Rothermel> {
         mx_dead
     };
     let damp = |mf: f64, mx: f64| {
-        let r = (mf / mx).min(1.0);
+        let r = mf / mx;
+        if r >= 1.0 {
+            return 0.0;
+        }
         (1.0 - 2.59 * r + 5.11 * r * r - 3.52 * r * r * r).max(0.0)
     };
     let eta_s = (0.174 * S_E.powf(-0.19)).min(1.0);
@@ -701,7 +704,7 @@ pub fn rothermel(m: &SurfaceModel, w: &Moistures) -> Option<Rothermel> {
         * eta_s
         * (cd.net_load * cd.heat * damp(cd.moisture, mx_dead)
             + cl.net_load * cl.heat * damp(cl.moisture, mx_live));
-    if i_r <= 0.0 {
+    if i_r <= 0.0 || !i_r.is_finite() {
         return None;
     }
     let xi = ((0.792 + 0.681 * sigma.sqrt()) * (beta + 0.1)).exp() / (192.0 + 0.2595 * sigma);
@@ -841,7 +844,7 @@ pub fn surface_calibration(
     }
     let target = roth.r0_mps;
     let ros = |h: f64| fire_model_ros0(params, cell_m, h, bed.load_kg_m2, bed.moisture);
-    let (mut lo, mut hi) = (1e-3, 1e-3);
+    let (mut lo, mut hi) = (0.0, 1e-3);
     while ros(hi) < target {
         lo = hi;
         hi *= 2.0;
@@ -1026,5 +1029,51 @@ mod tests {
         let ros = r.ros_mps(waf * 5.0 * 0.447_04, 0.30);
         let ch_h = ros / 20.1168 * 3600.0;
         assert!((ch_h - 8.876216).abs() < 1e-5, "{ch_h} ch/h");
+    }
+    #[test]
+    fn rothermel_refuses_a_bed_past_extinction_and_the_fit_matches_r0() {
+        let Some(FuelClass::Burnable(gr2)) = lookup(FuelCodes::Sb40, 102) else {
+            panic!("GR2 is burnable");
+        };
+        let at = |m1: f64| Moistures {
+            m1,
+            m10: m1 + 0.01,
+            m100: m1 + 0.02,
+            herb: 0.3,
+            woody: 0.6,
+            foliar: 1.0,
+        };
+        // Fully cured GR2 at 20 % dead moisture, above its 15 % extinction moisture: no fire.
+        assert!(rothermel(&gr2, &at(0.20)).is_none());
+        assert!(surface_calibration(&gr2, &at(0.20), 60.0, &Default::default()).is_none());
+        // Wetter fuel spreads slower; the fit lands on R_0 on every cell size.
+        let (dry, wet) = (
+            rothermel(&gr2, &at(0.04)).unwrap(),
+            rothermel(&gr2, &at(0.10)).unwrap(),
+        );
+        assert!(
+            wet.r0_mps < 0.7 * dry.r0_mps,
+            "{} {}",
+            wet.r0_mps,
+            dry.r0_mps
+        );
+        let p = airattack_fire::FireParams::default();
+        for a in [10.0, 30.0, 60.0, 120.0] {
+            let f = surface_calibration(&gr2, &at(0.06), a, &p).unwrap();
+            assert!(
+                (f.ros0_mps / f.rothermel.r0_mps - 1.0).abs() < 1e-6,
+                "{a}: {f:?}"
+            );
+            assert!(f.load_scale > 0.7 && f.load_scale < 1.42, "{a}: {f:?}");
+            let bed = cell_bed(&gr2, &Canopy::default(), &at(0.06));
+            let r = fire_model_ros0(
+                &p,
+                a,
+                f.thickness_m,
+                bed.load_kg_m2 * f.load_scale,
+                bed.moisture,
+            );
+            assert!((r / f.rothermel.r0_mps - 1.0).abs() < 1e-4, "{a}: {r}");
+        }
     }
 }

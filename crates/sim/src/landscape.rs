@@ -7,8 +7,9 @@
 //! CBD in 100 x kg/m^3, with `*_scale` factors to change that).
 //!
 //! Resampling: the centre of every domain cell (i, j), at east = (i + 0.5) a - nx a / 2,
-//! north = (j + 0.5) a - ny a / 2 about the `[domain]` centre, is placed on the Earth by the transverse
-//! Mercator about the domain centre (scale 1, WGS84: the CRS the run's GeoTIFFs declare), then
+//! north = (j + 0.5) a - ny a / 2 about the `[domain]` centre, is placed on the Earth by the
+//! transverse Mercator about the domain centre (scale 1, WGS84: the CRS the run's GeoTIFFs
+//! declare), then
 //! projected into each raster's CRS ([`airattack_io::proj`]). Elevation is bilinear between raster
 //! cell centres (nodata corners left out). Fuel codes take the nearest raster cell, and so do the
 //! canopy layers: LANDFIRE's canopy values are class midpoints of the pixel's stand (CH 17.5 or
