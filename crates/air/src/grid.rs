@@ -53,11 +53,21 @@ impl Range3 {
 /// Continuous padded index, lower corner and weight along one axis, clamped into the array.
 #[inline(always)]
 fn axis(x: f32, off: f32, n: usize) -> (usize, f32) {
-    let q = (x - off).clamp(0.0, (n + 1) as f32);
-    // q lies in [0, n + 1] (or is NaN, which gives 0), so the 32-bit conversion is exact and
-    // cheaper than the saturating one to usize.
-    let i0 = (q as i32 as usize).min(n);
-    (i0, q - i0 as f32)
+    // As `clamp(0, n + 1)` (a NaN stays NaN) without its check that the bounds are ordered,
+    // and in 32-bit integers (the grid has fewer than 2^31 cells along an axis), whose
+    // conversions to and from f32 are single instructions.
+    let n = n as i32;
+    let hi = (n + 1) as f32;
+    let q = x - off;
+    let q = if q < 0.0 {
+        0.0
+    } else if q > hi {
+        hi
+    } else {
+        q
+    };
+    let i0 = (q as i32).min(n);
+    (i0 as usize, q - i0 as f32)
 }
 
 /// The eight values of the trilinear stencil with lower corner `c`, as four x-pairs.
