@@ -240,6 +240,8 @@ fn rk4_order() -> CaseOutcome {
     let order2 = (e2 / e3).log2();
     let h_ref = heli_doublet(0.0025);
     let h_prod = heli_doublet(0.01);
+    // The coupled framework's tick (crates/sim, 0.02 s): reported, not the production step.
+    let h_tick = heli_doublet(0.02);
     let f_ref = fw_pulse(0.0025);
     let f_prod = fw_pulse(0.01);
     CaseOutcome {
@@ -248,10 +250,13 @@ fn rk4_order() -> CaseOutcome {
             Check::abs("observed order, dt 0.1 -> 0.05 s", 4.0, order2, 0.3),
             Check::rel("helicopter roll 3 s after a cyclic doublet, dt 0.01 vs 0.0025 s (deg)", h_ref, h_prod, 0.01),
             Check::rel("airtanker pitch 4 s after an elevator pulse, dt 0.01 vs 0.0025 s (deg)", f_ref, f_prod, 0.01),
+            Check::report("helicopter roll after the doublet at dt 0.02 s (the coupled tick) (deg)", h_ref, h_tick),
         ],
         note: "Order from successive halvings of the step on the tumbling brick (no aerodynamics). The production \
                step of both aircraft is 0.01 s; their responses to a control pulse are compared with dt = 0.0025 s \
-               (the rotor turns 15 deg per production step)."
+               (the rotor turns 15 deg per production step). At 0.02 s (31 deg per step, the blade passage at 2.2 rad per \
+               step, near RK4's limit) the doublet's roll is about 1.2 % off, past VALIDATION.md's 1 %; at 0.0125 s \
+               it is 0.14 % off."
             .into(),
     }
 }
