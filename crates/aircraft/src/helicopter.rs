@@ -395,6 +395,7 @@ fn tail_rotor(
 
 /// Sum the helicopter's loads (eqs 61-62, gravity and ground excluded) and return the
 /// derivative of its own state.
+#[inline]
 pub fn heli_loads(
     p: &HeliParams,
     s: &HeliState,
