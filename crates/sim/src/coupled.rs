@@ -160,7 +160,6 @@ pub fn check(s: &Scenario, file: &str) -> Result<(), SimError> {
             ));
         }
         check_range(file, "atmosphere.air_dt_s", a.air_dt_s, 0.1, 30.0)?;
-
     }
     for (n, ac) in s.aircraft.iter().enumerate() {
         let f = |x: &str| format!("aircraft[{n}].{x}");
@@ -226,8 +225,9 @@ pub struct Schedule {
     pub air_every: u64,
 }
 
-/// Aircraft step, s: the production step of the 6-DOF models (RK4).
-pub const AIRCRAFT_DT_S: f64 = 0.02;
+/// Aircraft step, s: the production step of the 6-DOF models (RK4), the flight scenarios' 0.01 s:
+/// at 0.02 s the helicopter doublet check lands 1.18 % off dt -> 0, past VALIDATION.md's 1 %.
+pub const AIRCRAFT_DT_S: f64 = 0.01;
 
 impl Schedule {
     /// The schedule for fire step `fire_dt_s` and air step `air_dt_s` (rounded to whole ticks).
@@ -405,7 +405,12 @@ impl AirWorld {
 
     /// Change the inflow (a weather stream): speed at the profile's reference height, m/s, and
     /// the direction it blows from, degrees clockwise from north.
-    pub fn set_inflow(&mut self, speed_mps: f64, from_deg: f64, file: &str) -> Result<(), SimError> {
+    pub fn set_inflow(
+        &mut self,
+        speed_mps: f64,
+        from_deg: f64,
+        file: &str,
+    ) -> Result<(), SimError> {
         self.params
             .set_inflow(speed_mps, from_deg)
             .map_err(|e| SimError::config(file, "weather", "wind", e.to_string()))?;
@@ -439,7 +444,8 @@ fn window_params(
         ..cfg.clone()
     };
     let speed = cfg.inflow_speed_mps;
-    let err = |e: air::AirError| SimError::config(file, "atmosphere", "[atmosphere]", e.to_string());
+    let err =
+        |e: air::AirError| SimError::config(file, "atmosphere", "[atmosphere]", e.to_string());
     let mut p = air::Params::new(cfg, Some(&terrain)).map_err(err)?;
     p.set_inflow(speed, from_deg).map_err(err)?;
     Ok(p)
@@ -475,26 +481,20 @@ pub fn fire_to_air(fire: &FireWorld, consumed_kg_m2: &[f32], a: &mut AirWorld) {
     }
 }
 
-/// Air -> fire: the fuel-bed wind of each cell in the air's window, `adjust` times the
-/// horizontal wind at the centre of the lowest fluid cell above it (10 m above a flat floor
-/// for 20-m cells, the 10-m wind the fire model's wind adjustment refers to). Cells outside the
-/// window keep the prescribed wind: the undisturbed inflow.
-pub fn air_to_fire(
-    a: &AirWorld,
-    fire_dims: airattack_core::Dims2,
-    adjust: f32,
-    wind_u: &mut [f32],
-    wind_v: &mut [f32],
-) {
+/// Air -> fire: the fuel-bed wind of each cell in the air's window, from the horizontal wind
+/// at the centre of the lowest fluid cell above it (10 m above a flat floor for 20-m cells, the
+/// 10-m wind the fire model's wind adjustment refers to) through [`FireWorld::set_wind_10m`]
+/// (the wind adjustment, or a landscape's surface-fuel wind law). Cells outside the window keep
+/// the prescribed wind: the undisturbed inflow.
+pub fn air_to_fire(a: &AirWorld, fire: &mut FireWorld) {
     let d = a.params.dims;
+    let fd = fire.fuel.dims;
     let w = a.window;
     for j in 0..d.ny {
         for i in 0..d.nx {
             let gk = a.params.geometry.ground_k[j * d.nx + i] as usize;
             let (u, v, _) = air::state::centre_velocity(&a.state, d, d.idx(i, j, gk));
-            let k = fire_dims.idx(w.i0 + i, w.j0 + j);
-            wind_u[k] = adjust * u;
-            wind_v[k] = adjust * v;
+            fire.set_wind_10m(fd.idx(w.i0 + i, w.j0 + j), u, v);
         }
     }
 }
@@ -1405,13 +1405,7 @@ impl World {
                 }
                 air::step(&mut a.state, &a.params, &a.inputs, &mut a.scratch, dt)
                     .map_err(|e| SimError::Model(format!("air: {e}")))?;
-                air_to_fire(
-                    a,
-                    fd,
-                    self.fire.params.wind_adjustment,
-                    &mut self.fire.wind_u,
-                    &mut self.fire.wind_v,
-                );
+                air_to_fire(a, &mut self.fire);
                 for so in &mut self.sorties {
                     so.flight.wind = match self.aircraft_wind {
                         AircraftWind::Coupled => Wind::Field(air_to_aircraft(a, fd, so.position())),

@@ -295,9 +295,10 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
                 drop: false,
             }],
         };
-        let mut f = Flight::new(p, s, plan, wind, ground, 0.02).unwrap();
+        let dt = airattack_sim::coupled::AIRCRAFT_DT_S;
+        let mut f = Flight::new(p, s, plan, wind, ground, dt).unwrap();
         let (mut peak, mut last) = (0.0f64, 0.0);
-        for _ in 0..(90.0 / 0.02) as usize {
+        for _ in 0..(90.0 / dt) as usize {
             f.step().unwrap();
             let dz = f.state.dy.body.pos_enu_m.z - hold.z;
             peak = peak.max(dz);
