@@ -1310,12 +1310,12 @@ impl World {
         for n in 0..self.sorties.len() {
             self.sorties[n].manage(t, &self.fire, self.extent.centroid, self.origin);
             let so = &mut self.sorties[n];
+            let agl = so.flight.state.dy.body.pos_enu_m.z
+                - so.flight.ground.height_at(so.position().x, so.position().y);
             if matches!(so.phase, Phase::Ready | Phase::Done)
-                && so.flight.state.dy.body.pos_enu_m.z
-                    - so.flight.ground.height_at(so.position().x, so.position().y)
-                    < 1.0
+                && agl < so.flight.params.gear_height_m() + 1.0
             {
-                // Parked at the source: nothing to integrate.
+                // Parked at the source (on its gear): nothing to integrate.
                 so.flight.state.t_s = t_next;
                 continue;
             }
