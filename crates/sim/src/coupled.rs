@@ -1223,6 +1223,8 @@ pub struct World {
     /// The prescribed 10-m wind (ENU, m/s) for aircraft when there is no air model.
     prescribed_wind: DVec3,
     file: String,
+    /// The scenario, kept when it has a `[weather]` stream to apply (`weather::apply` reads it).
+    weather: Option<Arc<Scenario>>,
 }
 
 impl World {
@@ -1269,6 +1271,7 @@ impl World {
             wall: ModelWall::default(),
             prescribed_wind: DVec3::new(speed * to.sin(), speed * to.cos(), 0.0),
             file: file.to_string(),
+            weather: s.weather.is_some().then(|| Arc::new(s.clone())),
         })
     }
 
@@ -1354,6 +1357,11 @@ impl World {
             let w0 = std::time::Instant::now();
             let dt = sch.tick_s * sch.fire_every as f64;
             self.fire.light_due(t_next, &self.file)?;
+            if let Some(sc) = &self.weather {
+                // Wind (outside the air's window, or everywhere without air) and dead fuel
+                // moisture from the weather stream.
+                crate::weather::apply(&mut self.fire, sc, &self.file, t)?;
+            }
             let water = self
                 .water_pending
                 .iter()
@@ -1393,6 +1401,25 @@ impl World {
                 let dt = sch.tick_s * sch.air_every as f64;
                 let fd = self.fire.fuel.dims;
                 a.fit(&self.fire, self.extent.bbox, &self.file)?;
+                if let Some(drv) = &self.fire.weather {
+                    // The weather stream's wind at the window's centre drives the inflow.
+                    let fd = self.fire.fuel.dims;
+                    let w = a.window;
+                    let c = (w.j0 + w.ny / 2) * fd.nx + w.i0 + w.nx / 2;
+                    let (u, v) = drv.wind_10m(c, t_next);
+                    let speed = ((u * u + v * v) as f64).sqrt();
+                    let from = (-(u as f64))
+                        .atan2(-(v as f64))
+                        .to_degrees()
+                        .rem_euclid(360.0);
+                    let (s0, f0) = (
+                        a.params.config().inflow_speed_mps,
+                        a.params.inflow_from_deg(),
+                    );
+                    if (speed - s0).abs() > 1e-3 || (from - f0).abs() > 1e-3 {
+                        a.set_inflow(speed, from, &self.file)?;
+                    }
+                }
                 fire_to_air(&self.fire, &self.consumed_pending, a);
                 self.consumed_pending.fill(0.0);
                 a.inputs.forces.clear();

@@ -100,7 +100,11 @@ fn drops_happen_near_their_times_and_conserve_water_from_tank_to_ground() {
 fn the_no_drop_twin_shares_the_past_and_burns_at_least_as_much() {
     // Slow, low runs lay concentrated lines (about 4 L/m^2) on a young fire.
     let text = BASE
-        .replacen("drop_times_s = [1100.0, 1700.0]", "drop_times_s = [800.0, 1400.0]", 1)
+        .replacen(
+            "drop_times_s = [1100.0, 1700.0]",
+            "drop_times_s = [800.0, 1400.0]",
+            1,
+        )
         .replacen("drop_speed_mps = 10.0", "drop_speed_mps = 6.0", 1);
     let mut w = world(&text);
     run(&mut w, 300.0);

@@ -398,3 +398,48 @@ fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A weather stream drives a coupled run: the air's inflow turns with the stream's wind, and
+/// fire cells outside the air's window take the stream's wind.
+#[test]
+fn weather_stream_turns_the_air_inflow_in_a_coupled_run() {
+    let d = std::env::temp_dir().join(format!("airattack-cwx-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(
+        d.join("wx.csv"),
+        "time_s,wind_speed_10m_mps,wind_from_deg\n0,4,270\n600,6,180\n",
+    )
+    .unwrap();
+    let text = fire_with_air(64, 64, 4.0, "mode = \"fire\"", 600.0).replace(
+        "[wind]\nspeed_10m_mps = 4.0\nfrom_deg = 270.0\n",
+        "[weather]\ncsv = \"wx.csv\"\nupdate_interval_s = 60\n",
+    );
+    std::fs::write(d.join("s.toml"), &text).unwrap();
+    let path = d.join("s.toml");
+    let s = Scenario::load(path.to_str().unwrap()).unwrap();
+    let mut w = World::new(&s, "s.toml").unwrap();
+    run(&mut w, 600.0);
+    let a = w.air.as_ref().unwrap();
+    println!(
+        "inflow at the end: {:.2} m/s from {:.1} deg",
+        a.params.config().inflow_speed_mps,
+        a.params.inflow_from_deg()
+    );
+    assert!(
+        (a.params.inflow_from_deg() - 180.0).abs() < 10.0,
+        "the inflow turned to the south wind: {}",
+        a.params.inflow_from_deg()
+    );
+    // A fire cell outside the window: the stream's 10-m wind times the wind adjustment.
+    let fd = w.fire.fuel.dims;
+    let cell = (0..fd.ny)
+        .flat_map(|j| (0..fd.nx).map(move |i| (i, j)))
+        .find(|&(i, j)| !a.window.has(i, j));
+    if let Some((i, j)) = cell {
+        let k = fd.idx(i, j);
+        let (u, v) = (w.fire.wind_u[k], w.fire.wind_v[k]);
+        println!("fuel-bed wind outside the window: ({u:.2}, {v:.2}) m/s");
+        assert!(v > 3.0 && u.abs() < 1.0, "from the south: ({u}, {v})");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
