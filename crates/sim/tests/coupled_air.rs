@@ -443,3 +443,51 @@ fn weather_stream_turns_the_air_inflow_in_a_coupled_run() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Determinism with the air model (and its window growing): the same fire, air and track with
+/// one and two threads.
+#[test]
+fn coupled_air_runs_are_identical_with_one_and_two_threads() {
+    let text = fire_with_air(
+        64,
+        48,
+        4.0,
+        "mode = \"fire\"\nupwind_m = 100.0\ncrosswind_m = 100.0\ndownwind_m = 200.0",
+        600.0,
+    )
+    .replace(
+        "[run]\n",
+        "[[aircraft]]\nname = \"h\"\nairframe = \"helicopter\"\nwater_source_x_m = 200.0\n\
+             water_source_y_m = 100.0\ndrop_times_s = [500.0]\ndrop_agl_m = 30.0\n\
+             drop_speed_mps = 10.0\ncruise_agl_m = 60.0\n[run]\n",
+    );
+    let go = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| {
+                let mut w = world(&text);
+                run(&mut w, 600.0);
+                let a = w.air.as_ref().unwrap();
+                (
+                    w.fire.state.clone(),
+                    a.state.u.clone(),
+                    a.state.theta.clone(),
+                    a.window,
+                    w.sorties[0]
+                        .track
+                        .iter()
+                        .map(|t| t.pos_enu_m.to_array())
+                        .collect::<Vec<_>>(),
+                )
+            })
+    };
+    let (a, b) = (go(1), go(2));
+    assert!(
+        a.3.cells() < 64 * 48,
+        "the window is smaller than the grid: {:?}",
+        a.3
+    );
+    assert!(a == b, "1 and 2 threads differ");
+}
