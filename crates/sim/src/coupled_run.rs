@@ -21,13 +21,21 @@ use std::time::Instant;
 pub const BRANCH_LEAD_S: f64 = 900.0;
 
 /// One twin being run, with its outputs gathered on the way.
-struct Twin {
-    label: &'static str,
-    world: World,
-    maps: Vec<String>,
+pub(crate) struct Twin {
+    pub(crate) label: &'static str,
+    pub(crate) world: World,
+    pub(crate) maps: Vec<String>,
 }
 
-fn km(p: (f64, f64)) -> (f64, f64) {
+/// The first scheduled drop of any aircraft, s (None without drops).
+pub(crate) fn first_drop_s(s: &Scenario) -> Option<f64> {
+    s.aircraft
+        .iter()
+        .filter_map(|a| a.drop_times_s.first().copied())
+        .reduce(f64::min)
+}
+
+pub(crate) fn km(p: (f64, f64)) -> (f64, f64) {
     (p.0 / 1000.0, p.1 / 1000.0)
 }
 
@@ -79,9 +87,10 @@ fn draw_map(out: &Path, name: &str, title: &str, w: &World) -> Result<(), SimErr
     Ok(())
 }
 
-/// Run `twin` until `t_end`, sampling every `series_dt` and drawing maps at `map_times`.
+/// Run `twin` until `t_end`, sampling every `series_dt`, drawing maps at `map_times` and
+/// reporting progress as `done + share * fraction` (shared by both coupled drivers).
 #[allow(clippy::too_many_arguments)] // reason: the run loop's outputs and progress share, passed as they are
-fn run_until(
+pub(crate) fn run_until(
     twin: &mut Twin,
     t_end: f64,
     series_dt: f64,
@@ -139,19 +148,11 @@ pub fn run_coupled(
         return crate::wind_compare::run_wind_comparison(s, file, out, progress);
     }
     let world = World::new(s, file)?;
-    let first_drop = s
-        .aircraft
-        .iter()
-        .filter_map(|a| a.drop_times_s.first().copied())
-        .fold(f64::INFINITY, f64::min);
-    let t_branch = if first_drop.is_finite() {
-        (first_drop - BRANCH_LEAD_S).max(0.0)
-    } else {
-        r.duration_s
-    };
+    let first_drop = first_drop_s(s);
+    let t_branch = first_drop.map_or(r.duration_s, |t| (t - BRANCH_LEAD_S).max(0.0));
     let mut maps: Vec<f64> = r.map_times_s.clone();
     maps.sort_by(f64::total_cmp);
-    let has_twin = first_drop.is_finite();
+    let has_twin = first_drop.is_some();
     let total = t_branch + (r.duration_s - t_branch) * if has_twin { 2.0 } else { 1.0 };
     let mut shared = Twin {
         label: "drops",

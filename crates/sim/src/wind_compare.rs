@@ -8,7 +8,7 @@
 //! air model. Both drop, so their fires differ only through where the water lands.
 
 use crate::coupled::{AircraftWind, Sortie, World};
-use crate::coupled_run::{write_track_csv, BRANCH_LEAD_S};
+use crate::coupled_run::{first_drop_s, km, run_until, write_track_csv, Twin, BRANCH_LEAD_S};
 use crate::error::SimError;
 use crate::scenario::Scenario;
 use airattack_aircraft::model::{Controls, Telemetry};
@@ -111,26 +111,6 @@ fn wind_felt(track: &[Telemetry], t_from_s: f64) -> (f64, f64, f64) {
     (mean, max, max_up)
 }
 
-fn run_to(
-    w: &mut World,
-    until: f64,
-    series_dt: f64,
-    progress: &mut dyn FnMut(f64),
-    f0: f64,
-    df: f64,
-) -> Result<(), SimError> {
-    let t0 = w.t_s();
-    let every = ((series_dt / w.schedule.tick_s).round() as u64).max(1);
-    while w.t_s() < until - 1e-9 {
-        if w.tick % every == 0 {
-            w.sample();
-            progress(f0 + df * (w.t_s() - t0) / (until - t0).max(1e-9));
-        }
-        w.tick()?;
-    }
-    Ok(())
-}
-
 /// Run the comparison and write its outputs into `out`.
 pub fn run_wind_comparison(
     s: &Scenario,
@@ -143,42 +123,60 @@ pub fn run_wind_comparison(
         .run
         .clone()
         .ok_or_else(|| SimError::config(file, "run", "(missing)", "required"))?;
-    let mut coupled = World::new(s, file)?;
-    let first_drop = s
-        .aircraft
-        .iter()
-        .filter_map(|a| a.drop_times_s.first().copied())
-        .fold(f64::INFINITY, f64::min);
-    let t_branch = (first_drop - BRANCH_LEAD_S).clamp(0.0, r.duration_s);
+    let mut coupled = Twin {
+        label: "time_varying_wind",
+        world: World::new(s, file)?,
+        maps: Vec::new(),
+    };
+    let t_branch = first_drop_s(s)
+        .map_or(0.0, |t| t - BRANCH_LEAD_S)
+        .clamp(0.0, r.duration_s);
     let total = t_branch + 2.0 * (r.duration_s - t_branch);
     let f_shared = t_branch / total.max(1e-9);
-    run_to(
+    let dt = r.series_dt_s;
+    run_until(
         &mut coupled,
         t_branch,
-        r.series_dt_s,
+        dt,
+        &[],
+        out,
+        &s.name,
         progress,
         0.0,
         f_shared,
     )?;
-    let mut constant = coupled.clone();
-    constant.aircraft_wind = AircraftWind::Boundary;
+    let mut constant = Twin {
+        label: "constant_wind",
+        world: coupled.world.clone(),
+        maps: Vec::new(),
+    };
+    constant.world.aircraft_wind = AircraftWind::Boundary;
     let f_twin = (1.0 - f_shared) / 2.0;
-    run_to(
+    let end = r.duration_s;
+    run_until(
         &mut coupled,
-        r.duration_s,
-        r.series_dt_s,
+        end,
+        dt,
+        &[],
+        out,
+        &s.name,
         progress,
         f_shared,
         f_twin,
     )?;
-    run_to(
+    let (f_c, name) = (f_shared + f_twin, &s.name);
+    run_until(
         &mut constant,
-        r.duration_s,
-        r.series_dt_s,
+        end,
+        dt,
+        &[],
+        out,
+        name,
         progress,
-        f_shared + f_twin,
+        f_c,
         f_twin,
     )?;
+    let (mut coupled, mut constant) = (coupled.world, constant.world);
     coupled.sample();
     constant.sample();
     progress(1.0);
@@ -190,10 +188,6 @@ pub fn run_wind_comparison(
         t_branch,
         wall.elapsed().as_secs_f64(),
     )
-}
-
-fn km(p: (f64, f64)) -> (f64, f64) {
-    (p.0 / 1000.0, p.1 / 1000.0)
 }
 
 fn write_outputs(

@@ -112,6 +112,8 @@ fn air_window_matches_the_whole_domain() {
         "fuel-bed wind difference over the window {:?}: rms {rms:.3} m/s, largest {worst:.3} m/s at {at:?}",
         wa.window
     );
+    // The plume's eddies are not reproduced eddy for eddy once the boundary moves (largest
+    // differences sit inside the plume); 1 m/s RMS is a quarter of the 4 m/s inflow.
     assert!(rms < 1.0, "fuel-bed wind rms difference {rms} m/s");
 }
 
