@@ -5,7 +5,8 @@
 //! must move (each pass's arrays read and written once, counted by `Scratch::traffic_bytes`)
 //! divided by the step time, over a STREAM-triad bandwidth (a[i] = b[i] + s c[i], 3 arrays of
 //! 2^25 f32, rayon over all threads, best of 5) measured in the same run, then the mean wall
-//! time of each stage of the step (`StepReport::phase_s`).
+//! time, bytes and roofline fraction of each stage of the step (`StepReport::phase_s`,
+//! `StepReport::phase_bytes`).
 
 #![allow(missing_docs)] // reason: criterion's macros generate undocumented items.
 
@@ -76,12 +77,16 @@ fn bench(c: &mut Criterion) {
     let mut bytes = 0u64;
     let mut iters = 0;
     let mut phases = [0.0f64; 9];
+    let mut phase_bytes = [0.0f64; 9];
     for _ in 0..n {
         let r = step(&mut s, &p, &inp, &mut sc, dt).expect("step");
         bytes += sc.traffic_bytes;
         iters += r.projection.iterations;
         for (a, b) in phases.iter_mut().zip(r.phase_s) {
             *a += b / n as f64;
+        }
+        for (a, b) in phase_bytes.iter_mut().zip(r.phase_bytes) {
+            *a += b as f64 / n as f64;
         }
     }
     let secs = t.elapsed().as_secs_f64() / n as f64;
@@ -99,9 +104,21 @@ fn bench(c: &mut Criterion) {
         iters as f64 / n as f64
     );
     let total: f64 = phases.iter().sum();
-    println!("air_step per-stage split (mean of {n} steps):");
-    for (name, t) in airattack_air::step::PHASES.iter().zip(phases) {
-        println!("  {name:<18} {t:>7.3} s  {:>5.1} %", 100.0 * t / total);
+    println!(
+        "air_step per-stage split (mean of {n} steps): time, share of the step, bytes moved, \
+         fraction of the roofline"
+    );
+    for ((name, t), b) in airattack_air::step::PHASES
+        .iter()
+        .zip(phases)
+        .zip(phase_bytes)
+    {
+        println!(
+            "  {name:<18} {t:>7.3} s  {:>5.1} %  {:>6.2} GB  {:>5.1} %",
+            100.0 * t / total,
+            b / 1e9,
+            100.0 * b / t.max(1e-12) / bw
+        );
     }
     let mut g = c.benchmark_group("air");
     g.sample_size(10);

@@ -6,8 +6,16 @@
 //! semi-Lagrangian result forward again, takes half the round-trip error off, and clamps the
 //! result to the eight values the forward step interpolated from, so no new extrema appear.
 //! Several fields at the same stagger share one trace.
+//!
+//! The kernels work a row of samples at a time: the velocity at the samples, the departure
+//! points and their trilinear stencils are computed for the whole row over plain slices, and
+//! the lanes whose stencils sit at the same offset from their own sample (in a smooth flow,
+//! whole rows) are interpolated as one loop over contiguous corners. The compiler vectorises
+//! those loops (no gathers); the arithmetic is the per-sample form's, operation for operation,
+//! so the results are the same bits (tested against [`Vel::trace_from`] and
+//! [`crate::grid::interp`]).
 
-use crate::grid::{interp, interp_minmax, layers_mut, Range3, Vel, CENTRE, U_FACE, V_FACE, W_FACE};
+use crate::grid::{layers_mut, Range3, Vel, CENTRE, EULER_COURANT, U_FACE, V_FACE, W_FACE};
 
 /// The staggers, indexed by the kernels' const parameter (so each stagger's velocity-at-sample
 /// code is compiled without run-time comparisons).
@@ -85,10 +93,11 @@ fn sl_impl<const S: usize>(
         }
     }
     let layers = layers_mut(all, sz);
+    let (pi0, m) = (range.lo[0], range.hi[0] + 1 - range.lo[0]);
     layers
         .into_par_iter()
         .enumerate()
-        .map(|(pk, mut out)| {
+        .map_init(RowWork::default, |wk, (pk, mut out)| {
             let base = pk * sz;
             let inside = range.has_z(pk);
             for f in 0..nf {
@@ -103,23 +112,26 @@ fn sl_impl<const S: usize>(
                 return true;
             }
             let mut ok = true;
+            let (dsts, bnds) = out.split_at_mut(nf);
             for pj in range.lo[1]..range.hi[1] + 1 {
-                for pi in range.lo[0]..range.hi[0] + 1 {
-                    let x = [pi as f32 + off[0], pj as f32 + off[1], pk as f32 + off[2]];
-                    let i = pj * sy + pi;
-                    let xd = vel.trace_from(d, x, vel.at_sample(d, off, base + i), s);
-                    for f in 0..nf {
-                        let v = if with_bounds {
-                            let (v, lo, hi) = interp_minmax(src[f], d, off, xd);
-                            out[nf + 2 * f][i] = lo;
-                            out[nf + 2 * f + 1][i] = hi;
-                            v
-                        } else {
-                            interp(src[f], d, off, xd)
-                        };
-                        ok &= v.is_finite();
-                        out[f][i] = v;
-                    }
+                let o = pj * sy + pi0;
+                let c0 = base + o;
+                wk.trace::<S>(d, vel, s, [pi0, pj, pk], m);
+                wk.st.build(d, off, &wk.dep, [pi0, pj, pk], m);
+                for f in 0..nf {
+                    let dst = &mut dsts[f][o..o + m];
+                    ok &= if with_bounds {
+                        let (lo, hi) = bnds[2 * f..2 * f + 2].split_at_mut(1);
+                        wk.st.apply_minmax(
+                            src[f],
+                            c0,
+                            dst,
+                            &mut lo[0][o..o + m],
+                            &mut hi[0][o..o + m],
+                        )
+                    } else {
+                        wk.st.apply(src[f], c0, dst)
+                    };
                 }
             }
             ok
@@ -163,10 +175,11 @@ fn mc_impl<const S: usize>(
     let off = STAGGERS[S];
     let (sy, sz) = (d.sy(), d.sz());
     let layers = layers_mut(dst, sz);
+    let (pi0, m) = (range.lo[0], range.hi[0] + 1 - range.lo[0]);
     layers
         .into_par_iter()
         .enumerate()
-        .map(|(pk, mut out)| {
+        .map_init(RowWork::default, |wk, (pk, mut out)| {
             let base = pk * sz;
             let inside = range.has_z(pk);
             for (f, o) in out.iter_mut().enumerate() {
@@ -177,30 +190,412 @@ fn mc_impl<const S: usize>(
             }
             let mut ok = true;
             for pj in range.lo[1]..range.hi[1] + 1 {
-                for pi in range.lo[0]..range.hi[0] + 1 {
-                    let x = [pi as f32 + off[0], pj as f32 + off[1], pk as f32 + off[2]];
-                    let c = base + pj * sy + pi;
-                    let xf = vel.trace_from(d, x, vel.at_sample(d, off, c), -s);
-                    for (f, o) in out.iter_mut().enumerate() {
-                        let back = interp(hat[f], d, off, xf);
-                        let (lo, hi) = (bounds[f].0[c], bounds[f].1[c]);
-                        let x = hat[f][c] + 0.5 * (src[f][c] - back);
-                        // Clamp by comparisons: never panics, a NaN stays NaN (and is reported).
-                        let v = if x < lo {
-                            lo
-                        } else if x > hi {
-                            hi
-                        } else {
-                            x
-                        };
-                        ok &= v.is_finite();
-                        o[c - base] = v;
-                    }
+                let o = pj * sy + pi0;
+                let c0 = base + o;
+                wk.trace::<S>(d, vel, -s, [pi0, pj, pk], m);
+                wk.st.build(d, off, &wk.dep, [pi0, pj, pk], m);
+                for (f, out) in out.iter_mut().enumerate() {
+                    let back = &mut wk.back[..m];
+                    wk.st.apply(hat[f], c0, back);
+                    ok &= correct(
+                        &hat[f][c0..c0 + m],
+                        &src[f][c0..c0 + m],
+                        back,
+                        &bounds[f].0[c0..c0 + m],
+                        &bounds[f].1[c0..c0 + m],
+                        &mut out[o..o + m],
+                    );
                 }
             }
             ok
         })
         .reduce(|| true, |a, b| a && b)
+}
+
+/// The MacCormack update of one row: hat + (src - back) / 2, clamped to [lo, hi] by
+/// comparisons (never panics; a NaN stays NaN and is reported). True if all are finite.
+fn correct(
+    hat: &[f32],
+    src: &[f32],
+    back: &[f32],
+    lo: &[f32],
+    hi: &[f32],
+    out: &mut [f32],
+) -> bool {
+    let m = out.len();
+    let (hat, src, back, lo, hi) = (&hat[..m], &src[..m], &back[..m], &lo[..m], &hi[..m]);
+    let mut ok = true;
+    for l in 0..m {
+        let x = hat[l] + 0.5 * (src[l] - back[l]);
+        let v = if x < lo[l] {
+            lo[l]
+        } else if x > hi[l] {
+            hi[l]
+        } else {
+            x
+        };
+        ok &= v.is_finite();
+        out[l] = v;
+    }
+    ok
+}
+
+/// Work arrays of one row of samples (one per rayon worker).
+#[derive(Default)]
+struct RowWork {
+    /// Velocity at the samples, m/s.
+    v0: [Vec<f32>; 3],
+    /// Midpoints of the traces that take the midpoint rule (cell units).
+    mid: [Vec<f32>; 3],
+    /// Velocity at the midpoints, m/s.
+    v1: [Vec<f32>; 3],
+    /// Departure points (cell units).
+    dep: [Vec<f32>; 3],
+    /// Trace of a field interpolated at the departure points.
+    back: Vec<f32>,
+    /// Stencils of the departure points.
+    st: RowStencil,
+    /// Stencils of the midpoints.
+    mst: RowStencil,
+}
+
+impl RowWork {
+    /// Departure points of the `m` samples of stagger `S` from padded `p0` along x: as
+    /// [`Vel::trace_from`] lane by lane (the same arithmetic, so the same bits), with the
+    /// velocity at the samples and at the midpoints taken a row at a time.
+    fn trace<const S: usize>(&mut self, d: Dims3, vel: Vel, s: f32, p0: [usize; 3], m: usize) {
+        let off = STAGGERS[S];
+        let c0 = p0[2] * d.sz() + p0[1] * d.sy() + p0[0];
+        for v in self
+            .v0
+            .iter_mut()
+            .chain(&mut self.mid)
+            .chain(&mut self.v1)
+            .chain(&mut self.dep)
+            .chain(std::iter::once(&mut self.back))
+        {
+            v.resize(m, 0.0);
+        }
+        velocity_at_samples::<S>(d, vel, c0, &mut self.v0, m);
+        let [v0x, v0y, v0z] = &self.v0;
+        let (v0x, v0y, v0z) = (&v0x[..m], &v0y[..m], &v0z[..m]);
+        let big = |a: f32, b: f32| if a > b { a } else { b };
+        let (y, z) = (p0[1] as f32 + off[1], p0[2] as f32 + off[2]);
+        let [dx, dy, dz] = &mut self.dep;
+        let (dx, dy, dz) = (&mut dx[..m], &mut dy[..m], &mut dz[..m]);
+        let mut any_mid = false;
+        for l in 0..m {
+            let x = (p0[0] as i32 + l as i32) as f32 + off[0];
+            dx[l] = x - s * v0x[l];
+            dy[l] = y - s * v0y[l];
+            dz[l] = z - s * v0z[l];
+            let c = s.abs() * big(big(v0x[l].abs(), v0y[l].abs()), v0z[l].abs());
+            any_mid |= c >= EULER_COURANT;
+        }
+        if !any_mid {
+            return;
+        }
+        // Some lanes take the midpoint rule: the velocity at every lane's midpoint, then the
+        // departure point again where the Courant number asks for it.
+        {
+            let [mx, my, mz] = &mut self.mid;
+            let (mx, my, mz) = (&mut mx[..m], &mut my[..m], &mut mz[..m]);
+            for l in 0..m {
+                let x = (p0[0] as i32 + l as i32) as f32 + off[0];
+                mx[l] = x - 0.5 * s * v0x[l];
+                my[l] = y - 0.5 * s * v0y[l];
+                mz[l] = z - 0.5 * s * v0z[l];
+            }
+        }
+        let comps: [(&[f32], [f32; 3], bool); 3] = [
+            (vel.u, U_FACE, true),
+            (vel.v, V_FACE, vel.has_v),
+            (vel.w, W_FACE, true),
+        ];
+        for (a, (f, foff, on)) in comps.into_iter().enumerate() {
+            let out = &mut self.v1[a][..m];
+            if on {
+                self.mst.build(d, foff, &self.mid, p0, m);
+                self.mst.apply(f, c0, out);
+            } else {
+                out.fill(0.0);
+            }
+        }
+        let [v1x, v1y, v1z] = &self.v1;
+        for l in 0..m {
+            let c = s.abs() * big(big(v0x[l].abs(), v0y[l].abs()), v0z[l].abs());
+            if c >= EULER_COURANT {
+                let x = (p0[0] as i32 + l as i32) as f32 + off[0];
+                dx[l] = x - s * v1x[l];
+                dy[l] = y - s * v1y[l];
+                dz[l] = z - s * v1z[l];
+            }
+        }
+    }
+}
+
+/// [`Vel::at_sample`] for the `m` samples of stagger `S` from padded index `c0` on, a row at
+/// a time over slices (the same sums in the same order, so the same bits).
+fn velocity_at_samples<const S: usize>(
+    d: Dims3,
+    vel: Vel,
+    c0: usize,
+    out: &mut [Vec<f32>; 3],
+    m: usize,
+) {
+    let (sy, sz) = (d.sy(), d.sz());
+    let [ox, oy, oz] = out;
+    let (ox, oy, oz) = (&mut ox[..m], &mut oy[..m], &mut oz[..m]);
+    // The mean of the four faces around an edge, as `Vel::at_sample`'s `q`.
+    let quad = |f: &[f32], a: usize, b: usize, o: &mut [f32]| {
+        let (f0, f1) = (&f[c0 - a..c0 - a + m], &f[c0 - a + b..c0 - a + b + m]);
+        let (f2, f3) = (&f[c0..c0 + m], &f[c0 + b..c0 + b + m]);
+        for l in 0..m {
+            o[l] = 0.25 * (f0[l] + f1[l] + f2[l] + f3[l]);
+        }
+    };
+    let pair = |f: &[f32], b: usize, o: &mut [f32]| {
+        let (f0, f1) = (&f[c0..c0 + m], &f[c0 + b..c0 + b + m]);
+        for l in 0..m {
+            o[l] = 0.5 * (f0[l] + f1[l]);
+        }
+    };
+    let own = |f: &[f32], o: &mut [f32]| o.copy_from_slice(&f[c0..c0 + m]);
+    let hv = vel.has_v;
+    match S {
+        1 => {
+            own(vel.u, ox);
+            if hv {
+                quad(vel.v, 1, sy, oy)
+            } else {
+                oy.fill(0.0)
+            }
+            quad(vel.w, 1, sz, oz);
+        }
+        2 => {
+            quad(vel.u, sy, 1, ox);
+            if hv {
+                own(vel.v, oy)
+            } else {
+                oy.fill(0.0)
+            }
+            quad(vel.w, sy, sz, oz);
+        }
+        3 => {
+            quad(vel.u, sz, 1, ox);
+            if hv {
+                quad(vel.v, sz, sy, oy)
+            } else {
+                oy.fill(0.0)
+            }
+            own(vel.w, oz);
+        }
+        _ => {
+            pair(vel.u, 1, ox);
+            if hv {
+                pair(vel.v, sy, oy)
+            } else {
+                oy.fill(0.0)
+            }
+            pair(vel.w, sz, oz);
+        }
+    }
+}
+
+/// Trilinear stencils of a row of points: per lane the weights along each axis and the offset
+/// of the stencil's lower corner from the lane's own sample, and the runs of lanes that share
+/// that offset. A run's corners are contiguous in memory, so its interpolation is a loop over
+/// slices that the compiler vectorises (no gathers); a smooth flow moves whole rows by the
+/// same whole number of cells, so the runs are long.
+#[derive(Default)]
+struct RowStencil {
+    t: [Vec<f32>; 3],
+    rel: Vec<i32>,
+    /// Lanes [a, b) whose lower corner is at their own sample + offset.
+    runs: Vec<(usize, usize, isize)>,
+    /// Strides of the grid: rows (y) and layers (z).
+    sy: usize,
+    sz: usize,
+}
+
+impl RowStencil {
+    /// Resolve the points `pos` (cell units, lane l's own sample at padded `p0` + l along x)
+    /// for a field at offset `off`, as [`crate::grid::interp`] does (clamped into the array;
+    /// [`axis_row`]).
+    fn build(&mut self, d: Dims3, off: [f32; 3], pos: &[Vec<f32>; 3], p0: [usize; 3], m: usize) {
+        (self.sy, self.sz) = (d.sy(), d.sz());
+        let (sy, sz) = (d.sy() as i32, d.sz() as i32);
+        for v in self.t.iter_mut() {
+            v.resize(m, 0.0);
+        }
+        self.rel.resize(m, 0);
+        let [tx, ty, tz] = &mut self.t;
+        let (tx, ty, tz, rel) = (&mut tx[..m], &mut ty[..m], &mut tz[..m], &mut self.rel[..m]);
+        let (px, py, pz) = (&pos[0][..m], &pos[1][..m], &pos[2][..m]);
+        let (pj, pk) = (p0[1] as i32, p0[2] as i32);
+        let (nx, ny, nz) = (d.nx as f32, d.ny as f32, d.nz as f32);
+        for l in 0..m {
+            let (i0, wx) = axis_row(px[l], off[0], nx);
+            let (j0, wy) = axis_row(py[l], off[1], ny);
+            let (k0, wz) = axis_row(pz[l], off[2], nz);
+            tx[l] = wx;
+            ty[l] = wy;
+            tz[l] = wz;
+            let pi = p0[0] as i32 + l as i32;
+            rel[l] = (i0 - pi) + (j0 - pj) * sy + (k0 - pk) * sz;
+        }
+        self.runs.clear();
+        let mut a = 0;
+        for l in 1..=m {
+            if l == m || rel[l] != rel[a] {
+                self.runs.push((a, l, rel[a] as isize));
+                a = l;
+            }
+        }
+    }
+
+    /// Interpolate `f` at the points into `out` (lane l's own sample at padded index c0 + l).
+    /// True if every value is finite.
+    fn apply(&self, f: &[f32], c0: usize, out: &mut [f32]) -> bool {
+        let mut ok = true;
+        for &(a, b, rel) in &self.runs {
+            let c = (c0 + a).wrapping_add_signed(rel);
+            let t = [&self.t[0][a..b], &self.t[1][a..b], &self.t[2][a..b]];
+            ok &= interp_run(self.corners(f, c, b - a), t, &mut out[a..b]);
+        }
+        ok
+    }
+
+    /// As [`RowStencil::apply`], also writing the least and greatest of each value's eight
+    /// corners into `lo` and `hi`.
+    fn apply_minmax(
+        &self,
+        f: &[f32],
+        c0: usize,
+        out: &mut [f32],
+        lo: &mut [f32],
+        hi: &mut [f32],
+    ) -> bool {
+        let mut ok = true;
+        for &(a, b, rel) in &self.runs {
+            let c = (c0 + a).wrapping_add_signed(rel);
+            let t = [&self.t[0][a..b], &self.t[1][a..b], &self.t[2][a..b]];
+            let r = self.corners(f, c, b - a);
+            ok &= interp_run_minmax(r, t, &mut out[a..b], &mut lo[a..b], &mut hi[a..b]);
+        }
+        ok
+    }
+
+    /// The four x-rows (m + 1 values each) of the stencils of a run of m lanes whose first
+    /// lower corner is at `c`: (j, k), (j + 1, k), (j, k + 1), (j + 1, k + 1).
+    #[inline(always)]
+    fn corners<'a>(&self, f: &'a [f32], c: usize, m: usize) -> [&'a [f32]; 4] {
+        let (sy, sz) = (self.sy, self.sz);
+        [
+            &f[c..c + m + 1],
+            &f[c + sy..c + sy + m + 1],
+            &f[c + sz..c + sz + m + 1],
+            &f[c + sz + sy..c + sz + sy + m + 1],
+        ]
+    }
+}
+
+/// [`crate::grid::axis`] in float arithmetic only, so a row of it vectorises (a float's `as i32`, for its
+/// saturation, does not): the position clamped into [0, n + 1], its lower corner min(floor, n)
+/// and the weight, the same values as [`crate::grid::axis`] gives for every finite position. A NaN gives
+/// corner n and a NaN weight (so an in-bounds stencil and a NaN result, which is reported).
+/// Needs n < 2^22 (the grid has at most 4096 cells along an axis).
+#[inline(always)]
+fn axis_row(x: f32, off: f32, n: f32) -> (i32, f32) {
+    /// 2^23: adding and subtracting it rounds a float in [0, 2^22] to the nearest integer.
+    const M: f32 = 8_388_608.0;
+    let hi = n + 1.0;
+    let q = x - off;
+    let q = if q < 0.0 {
+        0.0
+    } else if q > hi {
+        hi
+    } else {
+        q
+    };
+    let r = (q + M) - M;
+    let fl = if r > q { r - 1.0 } else { r };
+    let i0 = if fl < n { fl } else { n };
+    // The bits of 2^23 + k are those of 2^23 plus k for a whole k below 2^23.
+    let k = (i0 + M).to_bits() as i32 - M.to_bits() as i32;
+    (k, q - i0)
+}
+
+#[inline(always)]
+fn lerp(a: f32, b: f32, t: f32) -> f32 {
+    a + t * (b - a)
+}
+
+/// Trilinear interpolation of a run: lane l from corners r[q][l], r[q][l + 1] with weights
+/// t[.][l], in [`crate::grid::interp`]'s order of operations (so the same bits). True if
+/// every value is finite.
+#[inline(always)]
+fn interp_run(r: [&[f32]; 4], t: [&[f32]; 3], out: &mut [f32]) -> bool {
+    let m = out.len();
+    let (tx, ty, tz) = (&t[0][..m], &t[1][..m], &t[2][..m]);
+    let (a0, a1) = (&r[0][..m], &r[0][1..m + 1]);
+    let (b0, b1) = (&r[1][..m], &r[1][1..m + 1]);
+    let (c0, c1) = (&r[2][..m], &r[2][1..m + 1]);
+    let (d0, d1) = (&r[3][..m], &r[3][1..m + 1]);
+    let mut ok = true;
+    for l in 0..m {
+        let v = lerp(
+            lerp(lerp(a0[l], a1[l], tx[l]), lerp(b0[l], b1[l], tx[l]), ty[l]),
+            lerp(lerp(c0[l], c1[l], tx[l]), lerp(d0[l], d1[l], tx[l]), ty[l]),
+            tz[l],
+        );
+        ok &= v.is_finite();
+        out[l] = v;
+    }
+    ok
+}
+
+/// As [`interp_run`], also the least and greatest of the eight corners (plain comparisons, as
+/// [`crate::grid::interp_minmax`]).
+#[inline(always)]
+fn interp_run_minmax(
+    r: [&[f32]; 4],
+    t: [&[f32]; 3],
+    out: &mut [f32],
+    lo: &mut [f32],
+    hi: &mut [f32],
+) -> bool {
+    let m = out.len();
+    let (tx, ty, tz) = (&t[0][..m], &t[1][..m], &t[2][..m]);
+    let (lo, hi) = (&mut lo[..m], &mut hi[..m]);
+    let (a0, a1) = (&r[0][..m], &r[0][1..m + 1]);
+    let (b0, b1) = (&r[1][..m], &r[1][1..m + 1]);
+    let (c0, c1) = (&r[2][..m], &r[2][1..m + 1]);
+    let (d0, d1) = (&r[3][..m], &r[3][1..m + 1]);
+    let mut ok = true;
+    for l in 0..m {
+        let v = [a0[l], a1[l], b0[l], b1[l], c0[l], c1[l], d0[l], d1[l]];
+        let val = lerp(
+            lerp(lerp(v[0], v[1], tx[l]), lerp(v[2], v[3], tx[l]), ty[l]),
+            lerp(lerp(v[4], v[5], tx[l]), lerp(v[6], v[7], tx[l]), ty[l]),
+            tz[l],
+        );
+        let mut mn = v[0];
+        let mut mx = v[0];
+        for &x in &v[1..] {
+            if x < mn {
+                mn = x;
+            }
+            if x > mx {
+                mx = x;
+            }
+        }
+        ok &= val.is_finite();
+        out[l] = val;
+        lo[l] = mn;
+        hi[l] = mx;
+    }
+    ok
 }
 
 #[cfg(test)]
@@ -284,6 +679,154 @@ mod tests {
         );
         assert!(peak(&mc) <= 1.0 + 1e-6);
         assert!(mc.iter().all(|&x| x >= -1e-6), "no undershoot");
+    }
+
+    /// The per-sample form the row kernels replace: trace each sample with
+    /// [`Vel::trace_from`], interpolate with [`crate::grid::interp`] (and its min-max).
+    fn reference(
+        d: Dims3,
+        off: [f32; 3],
+        range: Range3,
+        vel: Vel,
+        s: f32,
+        src: &[f32],
+    ) -> (Vec<f32>, Vec<f32>) {
+        use crate::grid::{interp, interp_minmax};
+        let (mut hat, mut lo, mut hi) = (src.to_vec(), src.to_vec(), src.to_vec());
+        let mut out = src.to_vec();
+        let each = |f: &mut dyn FnMut([f32; 3], usize)| {
+            for pk in range.lo[2]..=range.hi[2] {
+                for pj in range.lo[1]..=range.hi[1] {
+                    for pi in range.lo[0]..=range.hi[0] {
+                        let x = [pi as f32 + off[0], pj as f32 + off[1], pk as f32 + off[2]];
+                        f(x, d.pidx(pi, pj, pk));
+                    }
+                }
+            }
+        };
+        let mut sl = |x: [f32; 3], c: usize| {
+            let xd = vel.trace_from(d, x, vel.at_sample(d, off, c), s);
+            let (v, l, h) = interp_minmax(src, d, off, xd);
+            (hat[c], lo[c], hi[c]) = (v, l, h);
+            debug_assert_eq!(v, interp(src, d, off, xd));
+        };
+        each(&mut sl);
+        let mut mc = |x: [f32; 3], c: usize| {
+            let xf = vel.trace_from(d, x, vel.at_sample(d, off, c), -s);
+            let back = interp(&hat, d, off, xf);
+            let v = (hat[c] + 0.5 * (src[c] - back)).clamp(lo[c], hi[c]);
+            out[c] = v;
+        };
+        each(&mut mc);
+        (hat, out)
+    }
+
+    #[test]
+    fn row_kernels_give_the_same_bits_as_per_sample_tracing_and_interpolation() {
+        let d = Dims3::new(23, 9, 7);
+        let field = |seed: f32, amp: f32| -> Vec<f32> {
+            (0..d.len())
+                .map(|i| {
+                    let x = i as f32;
+                    amp * ((x * 0.0137 + seed).sin() + 0.3 * (x * 0.71 + 2.0 * seed).cos())
+                })
+                .collect()
+        };
+        // A smooth wind plus noise: long runs and short ones, Courant numbers from 0 to ~3
+        // (both the Euler and the midpoint trace), points clamped at the edges.
+        for (amp, s) in [(1.0, 0.3), (2.5, 1.0), (0.2, 0.9)] {
+            let u: Vec<f32> = field(0.1, amp).iter().map(|x| x + 1.2).collect();
+            let (v, w) = (field(1.3, amp), field(2.7, 0.5 * amp));
+            let vel = Vel {
+                u: &u,
+                v: &v,
+                w: &w,
+                has_v: true,
+            };
+            let f = field(0.5, 10.0);
+            for (off, range) in [
+                (CENTRE, Range3::interior(d)),
+                (
+                    U_FACE,
+                    Range3 {
+                        lo: [2, 1, 1],
+                        hi: [d.nx, d.ny, d.nz],
+                    },
+                ),
+                (
+                    V_FACE,
+                    Range3 {
+                        lo: [1, 2, 1],
+                        hi: [d.nx, d.ny, d.nz],
+                    },
+                ),
+                (
+                    W_FACE,
+                    Range3 {
+                        lo: [1, 1, 2],
+                        hi: [d.nx, d.ny, d.nz + 1],
+                    },
+                ),
+            ] {
+                let (want_hat, want) = reference(d, off, range, vel, s, &f);
+                let mut hat = d.zeros();
+                let (mut lo, mut hi, mut out) = (d.zeros(), d.zeros(), d.zeros());
+                let b = Some(vec![(&mut lo[..], &mut hi[..])]);
+                assert!(semi_lagrangian(
+                    d,
+                    off,
+                    range,
+                    vel,
+                    s,
+                    &[&f],
+                    vec![&mut hat],
+                    b
+                ));
+                assert!(maccormack(
+                    d,
+                    off,
+                    range,
+                    vel,
+                    s,
+                    &[&f],
+                    &[&hat],
+                    &[(&lo, &hi)],
+                    vec![&mut out]
+                ));
+                for c in 0..d.len() {
+                    assert_eq!(
+                        hat[c].to_bits(),
+                        want_hat[c].to_bits(),
+                        "{off:?} s {s} at {c}"
+                    );
+                    assert_eq!(out[c].to_bits(), want[c].to_bits(), "{off:?} s {s} at {c}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn float_only_corner_and_weight_equal_the_grid_helpers() {
+        let n = 37usize;
+        let mut x = -3.0f32;
+        while x < 42.0 {
+            for off in [-1.0, -0.5] {
+                let (i0, t) = crate::grid::axis(x, off, n);
+                let (k, w) = axis_row(x, off, n as f32);
+                assert_eq!(
+                    (i0 as i32, t.to_bits()),
+                    (k, w.to_bits()),
+                    "x {x} off {off}"
+                );
+            }
+            x += 0.0137;
+        }
+        for x in [0.5, 1.0, 37.5, 38.0, 38.5, 1e30, -1e30] {
+            let (i0, t) = crate::grid::axis(x, -0.5, n);
+            assert_eq!((i0 as i32, t), axis_row(x, -0.5, n as f32), "x {x}");
+        }
+        let (k, w) = axis_row(f32::NAN, -0.5, n as f32);
+        assert!(k == n as i32 && w.is_nan());
     }
 
     #[test]

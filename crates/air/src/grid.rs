@@ -52,7 +52,7 @@ impl Range3 {
 
 /// Continuous padded index, lower corner and weight along one axis, clamped into the array.
 #[inline(always)]
-fn axis(x: f32, off: f32, n: usize) -> (usize, f32) {
+pub(crate) fn axis(x: f32, off: f32, n: usize) -> (usize, f32) {
     // As `clamp(0, n + 1)` (a NaN stays NaN) without its check that the bounds are ordered,
     // and in 32-bit integers (the grid has fewer than 2^31 cells along an axis), whose
     // conversions to and from f32 are single instructions.

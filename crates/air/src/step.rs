@@ -89,6 +89,8 @@ pub struct StepReport {
     pub scalar_substeps: usize,
     /// Wall time of each phase of the step, s (names in [`PHASES`]).
     pub phase_s: [f64; 9],
+    /// Bytes each phase's passes had to move (as `Scratch::traffic_bytes`, split by phase).
+    pub phase_bytes: [u64; 9],
 }
 
 /// Advance the air by `dt` seconds.
@@ -125,17 +127,17 @@ pub fn step(
     boundary::velocity(s, p);
     add_forces(s, p, inp, w, dt as f32); // eqs 25-30
     boundary::velocity(s, p);
-    clock.lap(&mut report, 0);
+    clock.lap(&mut report, w, 0);
     eddy_viscosity(s, p, w); // the nu of eq 24 (Smagorinsky)
-    clock.lap(&mut report, 1);
+    clock.lap(&mut report, w, 1);
     diffuse_velocity(s, p, w, dt); // nu laplacian(u) of eq 24, Gauss-Seidel
     boundary::velocity(s, p);
-    clock.lap(&mut report, 2);
+    clock.lap(&mut report, w, 2);
     if !advect_velocity(s, p, w, dt) {
         return Err(nonfinite("velocity")); // -(u . grad) u of eq 24, back-trace
     }
     boundary::velocity(s, p);
-    clock.lap(&mut report, 3);
+    clock.lap(&mut report, w, 3);
     if p.projected() {
         if !w.projection.matches(p) {
             // The inflow moved to other sides (`Params::set_inflow`): rebuild the operator.
@@ -148,18 +150,18 @@ pub fn step(
         }
         boundary::velocity(s, p);
     }
-    clock.lap(&mut report, 4);
+    clock.lap(&mut report, w, 4);
     // 2. Temperature, density and gases in the new velocity field (eqs 31-32).
     report.heat = sources::fire(s, p, inp, dt); // eqs 36-38, wood combustion
     boundary::scalars(s, p);
-    clock.lap(&mut report, 5);
+    clock.lap(&mut report, w, 5);
     diffuse_scalars(s, p, w, dt); // kappa laplacian of eqs 31-32
     boundary::scalars(s, p);
-    clock.lap(&mut report, 6);
+    clock.lap(&mut report, w, 6);
     if !advect_scalars(s, p, w, dt, &mut report) {
         return Err(nonfinite("temperature or gas")); // -(u . grad) of eqs 31-32
     }
-    clock.lap(&mut report, 7);
+    clock.lap(&mut report, w, 7);
     let (q_gas, finite) = sources::gas_phase(s, p); // reactions 33-35, heat by eq 39
     w.traffic_bytes += bytes(p.dims, 1);
     if !finite {
@@ -167,7 +169,7 @@ pub fn step(
     }
     report.heat.gas_combustion_j = q_gas;
     boundary::scalars(s, p);
-    clock.lap(&mut report, 8);
+    clock.lap(&mut report, w, 8);
     s.time_s = t_end;
     Ok(report)
 }
@@ -185,17 +187,20 @@ pub const PHASES: [&str; 9] = [
     "gas chemistry",
 ];
 
-struct Laps(std::time::Instant);
+/// The clock and the traffic counter at the start of the current phase.
+struct Laps(std::time::Instant, u64);
 
 impl Laps {
     fn start() -> Self {
-        Self(std::time::Instant::now())
+        Self(std::time::Instant::now(), 0)
     }
 
-    fn lap(&mut self, r: &mut StepReport, k: usize) {
+    fn lap(&mut self, r: &mut StepReport, w: &Scratch, k: usize) {
         let now = std::time::Instant::now();
         r.phase_s[k] = (now - self.0).as_secs_f64();
+        r.phase_bytes[k] = w.traffic_bytes - self.1;
         self.0 = now;
+        self.1 = w.traffic_bytes;
     }
 }
 

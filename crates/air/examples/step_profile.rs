@@ -1,0 +1,45 @@
+//! A fixed air workload for instruction-count profiling (`valgrind --tool=callgrind`), whose
+//! counts do not depend on what else the machine is doing: the benchmark's burning band on a
+//! smaller grid (default 160 x 160 x 32), a few steps to form the plume, then the measured ones.
+//!
+//! `cargo run --release -p airattack-air --example step_profile -- [NX] [STEPS]`
+
+use airattack_air::{step, AirConfig, Inputs, Params, Scratch, State};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let nx: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(160);
+    let steps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+    let cfg = AirConfig {
+        nx,
+        ny: nx,
+        nz: 32,
+        cell_m: 20.0,
+        inflow_speed_mps: 6.0,
+        ..AirConfig::default()
+    };
+    let p = Params::new(cfg, None).expect("valid config");
+    let mut s = State::ambient(&p);
+    let mut inp = Inputs::calm(p.dims.horizontal());
+    for j in nx / 4..3 * nx / 4 {
+        for i in nx / 5..nx / 5 + 2 {
+            let g = inp.dims.idx(i, j);
+            inp.burning[g] = 1;
+            inp.fire_temperature_k[g] = 1100.0;
+            inp.fuel_consumed_kg_m2[g] = 0.02;
+        }
+    }
+    let mut sc = Scratch::new(&p);
+    let mut phases = [0.0f64; 9];
+    for n in 0..5 + steps {
+        let r = step(&mut s, &p, &inp, &mut sc, 1.0).expect("step");
+        if n >= 5 {
+            for (a, b) in phases.iter_mut().zip(r.phase_s) {
+                *a += b;
+            }
+        }
+    }
+    for (name, t) in airattack_air::step::PHASES.iter().zip(phases) {
+        println!("{name:<18} {:>8.4} s/step", t / steps as f64);
+    }
+}
