@@ -19,19 +19,10 @@ use rayon::prelude::*;
 /// Largest summed Courant number (max over axes of |u| dt / a, summed) of one substep.
 pub const COURANT_MAX: f64 = 0.8;
 
-#[inline(always)]
-fn van_leer(a: f32, b: f32) -> f32 {
-    let p = a * b;
-    if p > 0.0 {
-        2.0 * p / (a + b)
-    } else {
-        0.0
-    }
-}
-
 /// Flux u phi_face through a face with velocity `u` (positive toward the upper cell) and
 /// Courant number magnitude `c`, from the values two below (`m2`, if `m2_ok`), one below (`m1`),
-/// one above (`p0`) and two above (`p1`, if `p1_ok`).
+/// one above (`p0`) and two above (`p1`, if `p1_ok`): the upwind value plus the van
+/// Leer-limited Lax-Wendroff correction, u (phi_up + (1 - c) / 2 lim).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // reason: a scalar stencil; the arguments are the stencil.
 pub fn face_flux(
@@ -45,21 +36,27 @@ pub fn face_flux(
     m2_ok: bool,
     p1_ok: bool,
 ) -> f32 {
-    if u >= 0.0 {
-        let lim = if m2_ok {
-            van_leer(f[m1] - f[m2], f[p0] - f[m1])
-        } else {
-            0.0
-        };
-        u * (f[m1] + 0.5 * (1.0 - c) * lim)
-    } else {
-        let lim = if p1_ok {
-            van_leer(f[p0] - f[p1], f[m1] - f[p0])
-        } else {
-            0.0
-        };
-        u * (f[p0] + 0.5 * (1.0 - c) * lim)
-    }
+    // An edge passes the upwind cell itself as the missing far value, which zeroes the
+    // limiter.
+    let m2v = if m2_ok { f[m2] } else { f[m1] };
+    let p1v = if p1_ok { f[p1] } else { f[p0] };
+    limited_flux(u, 0.5 * (1.0 - c), m2v, f[m1], f[p0], p1v)
+}
+
+/// The flux of [`face_flux`] from the face's velocity `u`, its correction weight
+/// `h` = (1 - c) / 2 and the four stencil values. Branch-free, so lines of faces vectorise.
+#[inline(always)]
+fn limited_flux(u: f32, h: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
+    let pos = u >= 0.0;
+    let up = if pos { m1 } else { p0 };
+    let far = if pos { m2 } else { p1 };
+    let dn = if pos { p0 } else { m1 };
+    // van Leer: 2 a b / (a + b) where a b > 0, else 0.
+    let (a, b) = (up - far, dn - up);
+    let p = a * b;
+    let q = 2.0 * p / (a + b);
+    let lim = if p > 0.0 { q } else { 0.0 };
+    u * (up + h * lim)
 }
 
 /// Substeps needed for a step of `s` = dt / a with the largest face speeds `vmax`.
@@ -68,31 +65,54 @@ pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
     ((c / COURANT_MAX).ceil() as usize).clamp(1, 10_000)
 }
 
-/// The limited flux of [`face_flux`] with the stencil given by value and no edge flags: at an
-/// edge pass the upwind cell itself as the missing far value (`m2 = m1` or `p1 = p0`), which
-/// zeroes the limiter exactly as the flags do. Branch-free, so lines of faces vectorise.
-#[inline(always)]
-fn flux_v(u: f32, s: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
-    let c = (u * s).abs();
-    let pos = u >= 0.0;
-    let up = if pos { m1 } else { p0 };
-    let far = if pos { m2 } else { p1 };
-    let dn = if pos { p0 } else { m1 };
-    let (a, b) = (up - far, dn - up);
-    let p = a * b;
-    let q = 2.0 * p / (a + b);
-    let lim = if p > 0.0 { q } else { 0.0 };
-    u * (up + 0.5 * (1.0 - c) * lim)
+/// Layers per rayon task of [`substep`]: fixed, so that which z-face fluxes a task computes
+/// afresh, and the order of every sum, do not depend on the thread count.
+const CHUNK: usize = 4;
+
+/// Velocity terms of a line of faces for one velocity factor: the face velocity u k and the
+/// correction weight (1 - c) / 2 of its Courant number c.
+#[derive(Default)]
+struct FaceLine {
+    u: Vec<f32>,
+    h: Vec<f32>,
 }
 
-/// Fluxes of a line of faces: `out[n] = flux_v(u[n] k, ...)`; every slice as long as `out`.
-#[inline(always)]
-fn flux_line(out: &mut [f32], u: &[f32], k: f32, s: f32, st: [&[f32]; 4]) {
-    let n = out.len();
-    let (u, m2, m1, p0, p1) = (&u[..n], &st[0][..n], &st[1][..n], &st[2][..n], &st[3][..n]);
-    for q in 0..n {
-        out[q] = flux_v(u[q] * k, s, m2[q], m1[q], p0[q], p1[q]);
+impl FaceLine {
+    fn set(&mut self, vel: &[f32], k: f32, s: f32) {
+        let n = vel.len();
+        self.u.resize(n, 0.0);
+        self.h.resize(n, 0.0);
+        let (u, h) = (&mut self.u[..n], &mut self.h[..n]);
+        for q in 0..n {
+            let uk = vel[q] * k;
+            let c = (uk * s).abs();
+            u[q] = uk;
+            h[q] = 0.5 * (1.0 - c);
+        }
     }
+
+    /// Fluxes of the line's faces from `first` on into `out` (one per face) from the stencil
+    /// values below (`st[0]`, `st[1]`) and above (`st[2]`, `st[3]`) each face.
+    #[inline(always)]
+    fn fluxes(&self, first: usize, st: [&[f32]; 4], out: &mut [f32]) {
+        let n = out.len();
+        let r = first..first + n;
+        let (u, h) = (&self.u[r.clone()], &self.h[r]);
+        let (m2, m1, p0, p1) = (&st[0][..n], &st[1][..n], &st[2][..n], &st[3][..n]);
+        for q in 0..n {
+            out[q] = limited_flux(u[q], h[q], m2[q], m1[q], p0[q], p1[q]);
+        }
+    }
+}
+
+/// The face lines of one row (x-faces, north faces, top and bottom faces) for one factor.
+#[derive(Default)]
+struct RowFaces {
+    x: FaceLine,
+    south: FaceLine,
+    north: FaceLine,
+    top: FaceLine,
+    bottom: FaceLine,
 }
 
 /// One substep of `s` = dt_sub / a for several cell-centred fields, each moved at `factor[f]`
@@ -100,11 +120,12 @@ fn flux_line(out: &mut [f32], u: &[f32], k: f32, s: f32, st: [&[f32]; 4]) {
 /// copied. Returns, per field, the net amount that entered through the domain's boundary
 /// faces, and whether every value written is finite.
 ///
-/// Each z-layer is one rayon task; within it the fluxes of a row's x-, y- and z-faces are
-/// computed as lines into small buffers (each x- and y-face once, z-faces once per side) and
-/// the row is then updated, so the inner loops are straight and vectorise. The update is the
-/// same expression, face for face, as the per-cell form, so results do not depend on the
-/// thread count.
+/// A rayon task takes [`CHUNK`] layers and walks them row by row, layer by layer within the
+/// row, field by field within the layer: the velocity terms of a row's faces are computed once
+/// per distinct factor, each face's flux once per field (a row's north fluxes are the next
+/// row's south ones, a layer's top fluxes the next layer's bottom ones), and every inner loop
+/// is a straight line over slices that vectorises. The update is the same expression, face for
+/// face, as the per-cell form [`face_flux`], so results do not depend on the thread count.
 pub fn substep(
     d: Dims3,
     vel: Vel,
@@ -116,152 +137,179 @@ pub fn substep(
     let (sy, sz) = (d.sy(), d.sz());
     let (nx, ny, nz) = (d.nx, d.ny, d.nz);
     let nf = src.len();
-    let layers = layers_mut(dst, sz);
-    let parts: Vec<(Vec<f64>, bool)> = layers
-        .into_par_iter()
-        .enumerate()
-        .map(|(pk, mut out)| {
-            let base = pk * sz;
-            let mut inflow = vec![0.0f64; nf];
-            if pk < 1 || pk > nz {
-                for (f, o) in out.iter_mut().enumerate() {
-                    o.copy_from_slice(&src[f][base..base + sz]);
-                }
-                return (inflow, true);
+    // The distinct factors (temperature and the gases share 1, smoke its own).
+    let mut kinds: Vec<f32> = Vec::new();
+    let group: Vec<usize> = factor
+        .iter()
+        .map(|&k| match kinds.iter().position(|&q| q == k) {
+            Some(g) => g,
+            None => {
+                kinds.push(k);
+                kinds.len() - 1
             }
+        })
+        .collect();
+    let mut layers = layers_mut(dst, sz);
+    let mut chunks: Vec<(usize, Vec<Vec<&mut [f32]>>)> = Vec::new();
+    let mut k0 = 0;
+    while !layers.is_empty() {
+        let rest = layers.split_off(CHUNK.min(layers.len()));
+        chunks.push((k0, std::mem::replace(&mut layers, rest)));
+        k0 += CHUNK;
+    }
+    // Layers of the z-stencils, clamped into the array (an edge takes the upwind cell).
+    let lay = |q: isize| -> usize { (q.clamp(0, (nz + 1) as isize)) as usize * sz };
+    let parts: Vec<(Vec<f64>, bool)> = chunks
+        .into_par_iter()
+        .map(|(k0, mut out)| {
+            let nl = out.len();
+            // Per layer of the chunk and field: boundary inflow, and the carried south fluxes.
+            let mut bnd = vec![0.0f64; nl * nf];
+            let mut south = vec![vec![0.0f32; nx]; nl * nf];
+            let mut bottom = vec![vec![0.0f32; nx]; nf];
+            let mut faces: Vec<RowFaces> = (0..kinds.len()).map(|_| RowFaces::default()).collect();
+            let (mut fx, mut fnn, mut ft) =
+                (vec![0.0f32; nx + 1], vec![0.0f32; nx], vec![0.0f32; nx]);
             let mut ok = true;
-            let mut fx = vec![0.0f32; nx + 1];
-            let mut fs = vec![0.0f32; nx];
-            let mut fnn = vec![0.0f32; nx];
-            let mut fb = vec![0.0f32; nx];
-            let mut ft = vec![0.0f32; nx];
-            for (f, o) in out.iter_mut().enumerate() {
-                let (x, k) = (src[f], factor[f]);
-                // Ghost rows and columns of the layer are copied.
-                o[..sy].copy_from_slice(&x[base..base + sy]);
-                o[(ny + 1) * sy..].copy_from_slice(&x[base + (ny + 1) * sy..base + sz]);
-                let mut bnd = 0.0f64;
-                // Layers of the z-stencils (an edge takes the upwind cell, see `flux_v`).
-                let lay = |q: isize| -> usize { (q.clamp(0, (nz + 1) as isize)) as usize * sz };
-                let pki = pk as isize;
-                let zb = [
-                    lay(if pk >= 2 { pki - 2 } else { pki - 1 }),
-                    lay(pki - 1),
-                    lay(pki),
-                    lay(pki + 1),
-                ];
-                let zt = [
-                    lay(pki - 1),
-                    lay(pki),
-                    lay(pki + 1),
-                    lay(if pk < nz { pki + 2 } else { pki + 1 }),
-                ];
-                for pj in 1..=ny {
-                    let row = base + pj * sy;
-                    let r0 = pj * sy;
-                    // x-faces p = 1..=nx+1 at fx[p - 1].
-                    {
-                        let c = row + 1;
-                        fx[0] = flux_v(vel.u[c] * k, s, x[c - 1], x[c - 1], x[c], x[c + 1]);
-                        let c = row + nx + 1;
-                        fx[nx] = flux_v(vel.u[c] * k, s, x[c - 2], x[c - 1], x[c], x[c]);
-                        if nx >= 2 {
-                            let a = row + 2;
-                            flux_line(
-                                &mut fx[1..nx],
-                                &vel.u[a..],
-                                k,
-                                s,
-                                [&x[a - 2..], &x[a - 1..], &x[a..], &x[a + 1..]],
-                            );
-                        }
-                    }
-                    // y-faces: south (the previous row's north, or the edge), north.
-                    if vel.has_v {
-                        if pj == 1 {
-                            let a = row + 1;
-                            flux_line(
-                                &mut fs,
-                                &vel.v[a..],
-                                k,
-                                s,
-                                [&x[a - sy..], &x[a - sy..], &x[a..], &x[a + sy..]],
-                            );
-                        } else {
-                            std::mem::swap(&mut fs, &mut fnn);
-                        }
-                        let a = row + sy + 1;
-                        let far = if pj < ny { a + sy } else { a };
-                        flux_line(
-                            &mut fnn,
-                            &vel.v[a..],
-                            k,
-                            s,
-                            [&x[a - 2 * sy..], &x[a - sy..], &x[a..], &x[far..]],
-                        );
-                    }
-                    // z-faces: bottom (q = pk) and top (q = pk + 1).
-                    let j1 = pj * sy + 1;
-                    flux_line(
-                        &mut fb,
-                        &vel.w[row + 1..],
-                        k,
-                        s,
-                        [
-                            &x[zb[0] + j1..],
-                            &x[zb[1] + j1..],
-                            &x[zb[2] + j1..],
-                            &x[zb[3] + j1..],
-                        ],
-                    );
-                    flux_line(
-                        &mut ft,
-                        &vel.w[row + sz + 1..],
-                        k,
-                        s,
-                        [
-                            &x[zt[0] + j1..],
-                            &x[zt[1] + j1..],
-                            &x[zt[2] + j1..],
-                            &x[zt[3] + j1..],
-                        ],
-                    );
-                    // Update the row.
-                    let xr = &x[row + 1..row + 1 + nx];
-                    let orow = &mut o[r0 + 1..r0 + 1 + nx];
-                    let (fw, fe) = (&fx[..nx], &fx[1..nx + 1]);
-                    if vel.has_v {
-                        for q in 0..nx {
-                            let v = xr[q] - s * (fe[q] - fw[q] + fnn[q] - fs[q] + ft[q] - fb[q]);
-                            orow[q] = v;
-                        }
+            for (l, o) in out.iter_mut().enumerate() {
+                let (pk, base) = (k0 + l, (k0 + l) * sz);
+                for (f, o) in o.iter_mut().enumerate() {
+                    if pk < 1 || pk > nz {
+                        o.copy_from_slice(&src[f][base..base + sz]);
                     } else {
-                        for q in 0..nx {
-                            let v = xr[q] - s * (fe[q] - fw[q] + 0.0 - 0.0 + ft[q] - fb[q]);
-                            orow[q] = v;
+                        // Ghost rows and columns of the layer are copied.
+                        let x = src[f];
+                        o[..sy].copy_from_slice(&x[base..base + sy]);
+                        o[(ny + 1) * sy..].copy_from_slice(&x[base + (ny + 1) * sy..base + sz]);
+                        for pj in 1..=ny {
+                            o[pj * sy] = x[base + pj * sy];
+                            o[pj * sy + nx + 1] = x[base + pj * sy + nx + 1];
                         }
-                    }
-                    ok &= orow.iter().all(|v| v.is_finite());
-                    o[r0] = x[row];
-                    o[r0 + nx + 1] = x[row + nx + 1];
-                    // Boundary fluxes (west in, east out; south and north; ground and top).
-                    bnd += fx[0] as f64 - fx[nx] as f64;
-                    if vel.has_v {
-                        if pj == 1 {
-                            bnd += fs.iter().map(|&v| v as f64).sum::<f64>();
-                        }
-                        if pj == ny {
-                            bnd -= fnn.iter().map(|&v| v as f64).sum::<f64>();
-                        }
-                    }
-                    if pk == 1 {
-                        bnd += fb.iter().map(|&v| v as f64).sum::<f64>();
-                    }
-                    if pk == nz {
-                        bnd -= ft.iter().map(|&v| v as f64).sum::<f64>();
                     }
                 }
-                inflow[f] = bnd * s as f64;
+            }
+            let first = k0.max(1);
+            let last = (k0 + nl - 1).min(nz);
+            if first > last {
+                return (vec![0.0; nf], true);
+            }
+            for pj in 1..=ny {
+                for pk in first..=last {
+                    let l = pk - k0;
+                    let row = pk * sz + pj * sy;
+                    let r0 = pj * sy;
+                    let pki = pk as isize;
+                    let zb = [
+                        lay(if pk >= 2 { pki - 2 } else { pki - 1 }),
+                        lay(pki - 1),
+                        lay(pki),
+                        lay(pki + 1),
+                    ];
+                    let zt = [
+                        lay(pki - 1),
+                        lay(pki),
+                        lay(pki + 1),
+                        lay(if pk < nz { pki + 2 } else { pki + 1 }),
+                    ];
+                    for (fc, &k) in faces.iter_mut().zip(&kinds) {
+                        fc.x.set(&vel.u[row + 1..row + nx + 2], k, s);
+                        if vel.has_v {
+                            if pj == 1 {
+                                fc.south.set(&vel.v[row + 1..row + 1 + nx], k, s);
+                            }
+                            fc.north.set(&vel.v[row + sy + 1..row + sy + 1 + nx], k, s);
+                        }
+                        fc.top.set(&vel.w[row + sz + 1..row + sz + 1 + nx], k, s);
+                        if pk == first {
+                            fc.bottom.set(&vel.w[row + 1..row + 1 + nx], k, s);
+                        }
+                    }
+                    for f in 0..nf {
+                        let (x, fc) = (src[f], &mut faces[group[f]]);
+                        let a = row + 1;
+                        // x-faces p = 1..=nx+1 at fx[p - 1]; at the domain's sides the
+                        // missing far value is the upwind cell itself.
+                        fx[0] = {
+                            let c = row + 1;
+                            limited_flux(fc.x.u[0], fc.x.h[0], x[c - 1], x[c - 1], x[c], x[c + 1])
+                        };
+                        fx[nx] = {
+                            let c = row + nx + 1;
+                            let q = nx;
+                            limited_flux(fc.x.u[q], fc.x.h[q], x[c - 2], x[c - 1], x[c], x[c])
+                        };
+                        if nx >= 2 {
+                            let b = a + 1;
+                            let st = [&x[b - 2..], &x[b - 1..], &x[b..], &x[b + 1..]];
+                            fc.x.fluxes(1, st, &mut fx[1..nx]);
+                        }
+                        // y-faces: south (the previous row's north, or the domain's edge), north.
+                        let sf = &mut south[l * nf + f];
+                        if vel.has_v {
+                            if pj == 1 {
+                                let st = [&x[a - sy..], &x[a - sy..], &x[a..], &x[a + sy..]];
+                                fc.south.fluxes(0, st, sf);
+                            }
+                            let an = a + sy;
+                            let far = if pj < ny { an + sy } else { an };
+                            let st = [&x[an - 2 * sy..], &x[an - sy..], &x[an..], &x[far..]];
+                            fc.north.fluxes(0, st, &mut fnn);
+                        }
+                        // z-faces: bottom (the layer below's top, or afresh) and top.
+                        let bf = &mut bottom[f];
+                        let at = |z: [usize; 4]| z.map(|zl| &x[zl + r0 + 1..]);
+                        if pk == first {
+                            fc.bottom.fluxes(0, at(zb), bf);
+                        }
+                        fc.top.fluxes(0, at(zt), &mut ft);
+                        // Update the row.
+                        let xr = &x[a..a + nx];
+                        let orow = &mut out[l][f][r0 + 1..r0 + 1 + nx];
+                        let (fw, fe) = (&fx[..nx], &fx[1..nx + 1]);
+                        let (fs_, fb) = (&sf[..nx], &bf[..nx]);
+                        if vel.has_v {
+                            for q in 0..nx {
+                                orow[q] =
+                                    xr[q] - s * (fe[q] - fw[q] + fnn[q] - fs_[q] + ft[q] - fb[q]);
+                            }
+                        } else {
+                            for q in 0..nx {
+                                orow[q] = xr[q] - s * (fe[q] - fw[q] + 0.0 - 0.0 + ft[q] - fb[q]);
+                            }
+                        }
+                        ok &= orow.iter().fold(true, |a, v| a & v.is_finite());
+                        // Boundary fluxes (west in, east out; south and north; ground and top).
+                        let b = &mut bnd[l * nf + f];
+                        *b += fx[0] as f64 - fx[nx] as f64;
+                        if vel.has_v {
+                            if pj == 1 {
+                                *b += sf.iter().map(|&v| v as f64).sum::<f64>();
+                            }
+                            if pj == ny {
+                                *b -= fnn.iter().map(|&v| v as f64).sum::<f64>();
+                            }
+                        }
+                        if pk == 1 {
+                            *b += bf.iter().map(|&v| v as f64).sum::<f64>();
+                        }
+                        if pk == nz {
+                            *b -= ft.iter().map(|&v| v as f64).sum::<f64>();
+                        }
+                        // Carry: this row's north faces are the next row's south ones, this
+                        // layer's top faces the next layer's bottom ones.
+                        if vel.has_v {
+                            std::mem::swap(sf, &mut fnn);
+                        }
+                        std::mem::swap(bf, &mut ft);
+                    }
+                }
+            }
+            // Per field, the layers' sums in layer order.
+            let mut inflow = vec![0.0f64; nf];
+            for l in 0..nl {
+                for f in 0..nf {
+                    inflow[f] += bnd[l * nf + f];
+                }
             }
             (inflow, ok)
         })
@@ -273,6 +321,9 @@ pub fn substep(
             *a += b;
         }
         ok &= o;
+    }
+    for v in &mut inflow {
+        *v *= s as f64;
     }
     (inflow, ok)
 }
