@@ -1,6 +1,7 @@
 //! A fixed air workload for instruction-count profiling (`valgrind --tool=callgrind`), whose
 //! counts do not depend on what else the machine is doing: the benchmark's burning band on a
-//! smaller grid (default 160 x 160 x 32), a few steps to form the plume, then the measured ones.
+//! smaller grid (default 160 x 160 x 32), a few steps to form the plume, then the measured ones;
+//! prints each phase's wall time and a hash of the final state's bits.
 //!
 //! `cargo run --release -p airattack-air --example step_profile -- [NX] [STEPS]`
 
@@ -42,4 +43,13 @@ fn main() {
     for (name, t) in airattack_air::step::PHASES.iter().zip(phases) {
         println!("{name:<18} {:>8.4} s/step", t / steps as f64);
     }
+    // A hash of the final state's bits, to check that an optimisation changed nothing.
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let fields = [&s.u, &s.v, &s.w, &s.theta].into_iter().chain(s.gas.iter());
+    for f in fields {
+        for x in f {
+            h = (h ^ x.to_bits() as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    println!("state hash {h:016x}");
 }

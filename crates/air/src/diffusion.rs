@@ -470,7 +470,7 @@ pub fn face_coefficients(
     for f in face.iter_mut() {
         f.resize(d.len(), 0.0);
     }
-    let fl = |c: usize| fluid.is_none_or(|f| f[c] == 1);
+    let nx = d.nx;
     {
         let [fw, fs, fb, _] = face;
         let layers = layers_mut(vec![&mut fw[..], &mut fs[..], &mut fb[..]], sz);
@@ -482,22 +482,35 @@ pub fn face_coefficients(
                 return;
             }
             let base = pk * sz;
+            // Row by row: alpha_f = scale (nu_c + nu_nb) / 2 where the face is open.
+            let open = |o: &mut [f32], c0: usize, step: usize| {
+                let n = o.len();
+                let (a, b) = (&nu[c0..c0 + n], &nu[c0 - step..c0 - step + n]);
+                match fluid {
+                    None => {
+                        for q in 0..n {
+                            o[q] = half * (a[q] + b[q]);
+                        }
+                    }
+                    Some(fl) => {
+                        let (fa, fb) = (&fl[c0..c0 + n], &fl[c0 - step..c0 - step + n]);
+                        for q in 0..n {
+                            let v = half * (a[q] + b[q]);
+                            o[q] = if fa[q] == 1 && fb[q] == 1 { v } else { 0.0 };
+                        }
+                    }
+                }
+            };
             for pj in 1..d.ny + 1 {
-                for pi in 1..d.nx + 1 {
-                    let c = base + pj * sy + pi;
-                    if !fl(c) {
-                        continue;
-                    }
-                    let i = c - base;
-                    if pi > 1 && fl(c - 1) {
-                        l[0][i] = half * (nu[c] + nu[c - 1]);
-                    }
-                    if use_y && pj > 1 && fl(c - sy) {
-                        l[1][i] = half * (nu[c] + nu[c - sy]);
-                    }
-                    if pk > 1 && fl(c - sz) {
-                        l[2][i] = half * (nu[c] + nu[c - sz]);
-                    }
+                let r = pj * sy + 1;
+                let c0 = base + r;
+                // West faces: the domain's west edge (pi = 1) stays closed.
+                open(&mut l[0][r + 1..r + nx], c0 + 1, 1);
+                if use_y && pj > 1 {
+                    open(&mut l[1][r..r + nx], c0, sy);
+                }
+                if pk > 1 {
+                    open(&mut l[2][r..r + nx], c0, sz);
                 }
             }
         });
@@ -511,11 +524,15 @@ pub fn face_coefficients(
         }
         let base = pk * sz;
         for pj in 1..d.ny + 1 {
-            let r = base + pj * sy;
-            for pi in 1..d.nx + 1 {
-                let c = r + pi;
-                let n = fw[c] + fw[c + 1] + fs[c] + fs[c + sy] + fb[c] + fb[c + sz];
-                o[c - base] = 1.0 / (1.0 + n);
+            let r = pj * sy + 1;
+            let c0 = base + r;
+            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+            let or = &mut o[r..r + nx];
+            for q in 0..nx {
+                let n = aw[q] + ae[q] + a_s[q] + an[q] + ad[q] + au[q];
+                or[q] = 1.0 / (1.0 + n);
             }
         }
     });
@@ -580,6 +597,12 @@ pub fn diffuse_conservative_fields(
     let on = |pk: usize| pk >= 1 && pk <= d.nz && active.is_none_or(|a| a[pk]);
     let x0: Vec<&[f32]> = fields.iter().map(|f| f.as_slice()).collect();
     let nx = d.nx;
+    // Which cells of a row the half-sweep writes: mask[first][q] = 1 for q = first, first + 2, ...
+    let masks: [Vec<f32>; 2] = [0, 1].map(|first| {
+        (0..nx)
+            .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
+            .collect()
+    });
     for _ in 0..iters {
         for colour in 0..2 {
             for parity in 0..2 {
@@ -589,43 +612,40 @@ pub fn diffuse_conservative_fields(
                         return;
                     }
                     let base = pk * sz;
-                    let mut t = vec![0.0f32; nx];
-                    // Field by field, then row by row: few memory streams at a time.
-                    for (f, x) in l.iter_mut().enumerate() {
-                        let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
-                        for pj in 1..d.ny + 1 {
-                            // The first cell of the row with this colour, as an offset from
-                            // pi = 1.
-                            let first = (1 + pj + pk + colour) % 2;
-                            let r = pj * sy + 1;
-                            let c0 = base + r;
-                            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
-                            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
-                            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
-                            let rdr = &rd[c0..c0 + nx];
-                            {
-                                // The whole row from the old values (a cell of this colour
-                                // reads only the other colour), then this colour written back.
-                                let xr: &[f32] = x;
-                                let (xw, xe) = (&xr[r - 1..r - 1 + nx], &xr[r + 1..r + 1 + nx]);
-                                let (xs_, xn) =
-                                    (&xr[r - sy..r - sy + nx], &xr[r + sy..r + sy + nx]);
-                                let (xb, xa) =
-                                    (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
-                                let x0r = &x0[f][c0..c0 + nx];
-                                for q in 0..nx {
-                                    let s = aw[q] * (xw[q] - gc)
-                                        + ae[q] * (xe[q] - gc)
-                                        + a_s[q] * (xs_[q] - gc)
-                                        + an[q] * (xn[q] - gc)
-                                        + ad[q] * (xb[q] - gd)
-                                        + au[q] * (xa[q] - gu);
-                                    t[q] = gc + (x0r[q] - gc + s) * rdr[q];
-                                }
-                            }
-                            let xr = &mut x[r..r + nx];
-                            for q in (first..nx).step_by(2) {
-                                xr[q] = t[q];
+                    let mut own = vec![0.0f32; nx + 2];
+                    // Row by row, then field by field: the coefficient rows stay in L1.
+                    for pj in 1..d.ny + 1 {
+                        // The first cell of the row with this colour, as an offset from pi = 1.
+                        let mask = &masks[(1 + pj + pk + colour) % 2][..nx];
+                        let r = pj * sy + 1;
+                        let c0 = base + r;
+                        let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+                        let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+                        let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+                        let rdr = &rd[c0..c0 + nx];
+                        for (f, x) in l.iter_mut().enumerate() {
+                            let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+                            // A cell of this colour reads only cells of the other colour: the
+                            // row's old values from a copy, its neighbours in place.
+                            own.copy_from_slice(&x[r - 1..r + 1 + nx]);
+                            let (xw, xe) = (&own[..nx], &own[2..nx + 2]);
+                            let (below, rest) = x.split_at_mut(r);
+                            let (xr, above) = rest.split_at_mut(nx);
+                            let xr = &mut xr[..nx];
+                            let xs_ = &below[r - sy..r - sy + nx];
+                            let xn = &above[sy - nx..sy];
+                            let (xb, xa) =
+                                (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
+                            let x0r = &x0[f][c0..c0 + nx];
+                            for q in 0..nx {
+                                let s = aw[q] * (xw[q] - gc)
+                                    + ae[q] * (xe[q] - gc)
+                                    + a_s[q] * (xs_[q] - gc)
+                                    + an[q] * (xn[q] - gc)
+                                    + ad[q] * (xb[q] - gd)
+                                    + au[q] * (xa[q] - gu);
+                                let t = gc + (x0r[q] - gc + s) * rdr[q];
+                                xr[q] = if mask[q] > 0.0 { t } else { xr[q] };
                             }
                         }
                     }
@@ -642,15 +662,15 @@ pub fn diffuse_conservative_fields(
             return;
         }
         let base = pk * sz;
-        for (f, o) in l.iter_mut().enumerate() {
-            let x = xs[f];
-            let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
-            for pj in 1..d.ny + 1 {
-                let r = pj * sy + 1;
-                let c0 = base + r;
-                let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
-                let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
-                let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+        for pj in 1..d.ny + 1 {
+            let r = pj * sy + 1;
+            let c0 = base + r;
+            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+            for (f, o) in l.iter_mut().enumerate() {
+                let x = xs[f];
+                let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
                 let xc = &x[c0..c0 + nx];
                 let (xw, xe) = (&x[c0 - 1..c0 - 1 + nx], &x[c0 + 1..c0 + 1 + nx]);
                 let (xs_, xn) = (&x[c0 - sy..c0 - sy + nx], &x[c0 + sy..c0 + sy + nx]);
