@@ -57,6 +57,14 @@ pub fn half_sweep(
 ) {
     let (sy, sz) = (d.sy(), d.sz());
     let n = if use_y { 6.0 } else { 4.0 };
+    // Which cells of a row of the range have the colour: masks[first][q] = 1 for q = first,
+    // first + 2, ... (q from range.lo[0]).
+    let m = range.hi[0] + 1 - range.lo[0];
+    let masks: [Vec<f32>; 2] = [0, 1].map(|first| {
+        (0..m)
+            .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
+            .collect()
+    });
     let layers = layers_mut(dst, sz);
     layers
         .into_par_iter()
@@ -69,20 +77,36 @@ pub fn half_sweep(
             if !range.has_z(pk) {
                 return;
             }
+            let (lo, m) = (range.lo[0], range.hi[0] + 1 - range.lo[0]);
             for (f, o) in out.iter_mut().enumerate() {
                 let (x, b, g, nuf) = (src[f], rhs[f], bg[f], nu[f]);
                 let (gc, gd, gu) = (g[pk], g[pk - 1], g[pk + 1]);
                 for pj in range.lo[1]..range.hi[1] + 1 {
-                    let start = range.lo[0] + (range.lo[0] + pj + pk + colour) % 2;
-                    for pi in (start..=range.hi[0]).step_by(2) {
-                        let c = base + pj * sy + pi;
-                        let mut s =
-                            x[c - 1] + x[c + 1] - 2.0 * gc + x[c - sz] - gd + x[c + sz] - gu;
-                        if use_y {
-                            s += x[c - sy] + x[c + sy] - 2.0 * gc;
+                    // The whole row as straight lines, then this colour's cells selected.
+                    let mask = &masks[(lo + pj + pk + colour) % 2][..m];
+                    let c0 = base + pj * sy + lo;
+                    let line = |o: isize| &x[c0.wrapping_add_signed(o)..][..m];
+                    let (xw, xe, xb, xa) =
+                        (line(-1), line(1), line(-(sz as isize)), line(sz as isize));
+                    let (bc, nc) = (&b[c0..c0 + m], &nuf[c0..c0 + m]);
+                    let orow = &mut o[c0 - base..c0 - base + m];
+                    let update = |q: usize, s: f32, orow: &mut [f32]| {
+                        let alpha = scale * nc[q];
+                        let t = gc + (bc[q] - gc + alpha * s) / (1.0 + n * alpha);
+                        orow[q] = if mask[q] > 0.0 { t } else { orow[q] };
+                    };
+                    if use_y {
+                        let (xs, xn) = (line(-(sy as isize)), line(sy as isize));
+                        for q in 0..m {
+                            let mut s = xw[q] + xe[q] - 2.0 * gc + xb[q] - gd + xa[q] - gu;
+                            s += xs[q] + xn[q] - 2.0 * gc;
+                            update(q, s, orow);
                         }
-                        let alpha = scale * nuf[c];
-                        o[c - base] = gc + (b[c] - gc + alpha * s) / (1.0 + n * alpha);
+                    } else {
+                        for q in 0..m {
+                            let s = xw[q] + xe[q] - 2.0 * gc + xb[q] - gd + xa[q] - gu;
+                            update(q, s, orow);
+                        }
                     }
                 }
             }
@@ -538,6 +562,29 @@ pub fn face_coefficients(
     });
 }
 
+/// One row of a conservative red-black half-sweep: from the face numbers `a` (west, east,
+/// south, north, below, above, and the reciprocal diagonal) and the neighbours `x` (same order,
+/// then the right-hand side), the Gauss-Seidel value of each cell where `mask` is 1, written
+/// into `out`; the other cells keep theirs.
+#[inline(never)]
+fn gs_row(a: [&[f32]; 7], x: [&[f32]; 7], g: [f32; 3], mask: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let [aw, ae, a_s, an, ad, au, rd] = a.map(|v| &v[..n]);
+    let [xw, xe, xs, xn, xb, xa, x0] = x.map(|v| &v[..n]);
+    let mask = &mask[..n];
+    let [gc, gd, gu] = g;
+    for q in 0..n {
+        let s = aw[q] * (xw[q] - gc)
+            + ae[q] * (xe[q] - gc)
+            + a_s[q] * (xs[q] - gc)
+            + an[q] * (xn[q] - gc)
+            + ad[q] * (xb[q] - gd)
+            + au[q] * (xa[q] - gu);
+        let t = gc + (x0[q] - gc + s) * rd[q];
+        out[q] = if mask[q] > 0.0 { t } else { out[q] };
+    }
+}
+
 /// The field's layers split by parity for an in-place red-black half-sweep: the layers of
 /// parity `parity` mutable, `(pk, [field])`, and every other layer readable, `[pk][field]`.
 type ParitySplit<'a> = (Vec<(usize, Vec<&'a mut [f32]>)>, Vec<Vec<&'a [f32]>>);
@@ -637,16 +684,13 @@ pub fn diffuse_conservative_fields(
                             let (xb, xa) =
                                 (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
                             let x0r = &x0[f][c0..c0 + nx];
-                            for q in 0..nx {
-                                let s = aw[q] * (xw[q] - gc)
-                                    + ae[q] * (xe[q] - gc)
-                                    + a_s[q] * (xs_[q] - gc)
-                                    + an[q] * (xn[q] - gc)
-                                    + ad[q] * (xb[q] - gd)
-                                    + au[q] * (xa[q] - gu);
-                                let t = gc + (x0r[q] - gc + s) * rdr[q];
-                                xr[q] = if mask[q] > 0.0 { t } else { xr[q] };
-                            }
+                            gs_row(
+                                [aw, ae, a_s, an, ad, au, rdr],
+                                [xw, xe, xs_, xn, xb, xa, x0r],
+                                [gc, gd, gu],
+                                mask,
+                                xr,
+                            );
                         }
                     }
                 });
