@@ -51,11 +51,12 @@ fn limited_flux(u: f32, h: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
     let up = if pos { m1 } else { p0 };
     let far = if pos { m2 } else { p1 };
     let dn = if pos { p0 } else { m1 };
-    // van Leer: 2 a b / (a + b) where a b > 0, else 0.
+    // van Leer: 2 a b / (a + b) where a b > 0, else 0 (as 0 / 1: a division every lane takes,
+    // which the compiler keeps in the vector loop instead of branching lane by lane).
     let (a, b) = (up - far, dn - up);
     let p = a * b;
-    let q = 2.0 * p / (a + b);
-    let lim = if p > 0.0 { q } else { 0.0 };
+    let on = p > 0.0;
+    let lim = if on { 2.0 * p } else { 0.0 } / if on { a + b } else { 1.0 };
     u * (up + h * lim)
 }
 
@@ -78,6 +79,8 @@ struct FaceLine {
 }
 
 impl FaceLine {
+    /// The terms of the faces with velocities `vel` moving a field at `k` times the velocity,
+    /// `s` = dt_sub / a.
     fn set(&mut self, vel: &[f32], k: f32, s: f32) {
         let n = vel.len();
         self.u.resize(n, 0.0);
@@ -95,14 +98,37 @@ impl FaceLine {
     /// values below (`st[0]`, `st[1]`) and above (`st[2]`, `st[3]`) each face.
     #[inline(always)]
     fn fluxes(&self, first: usize, st: [&[f32]; 4], out: &mut [f32]) {
-        let n = out.len();
-        let r = first..first + n;
-        let (u, h) = (&self.u[r.clone()], &self.h[r]);
-        let (m2, m1, p0, p1) = (&st[0][..n], &st[1][..n], &st[2][..n], &st[3][..n]);
-        for q in 0..n {
-            out[q] = limited_flux(u[q], h[q], m2[q], m1[q], p0[q], p1[q]);
-        }
+        let r = first..first + out.len();
+        flux_line(&self.u[r.clone()], &self.h[r], st, out);
     }
+}
+
+/// [`limited_flux`] over a line of faces. Its own function, so the compiler vectorises it
+/// whatever the caller (inlined into the substep's closure it does not, fully).
+#[inline(never)]
+fn flux_line(u: &[f32], h: &[f32], st: [&[f32]; 4], out: &mut [f32]) {
+    let n = out.len();
+    let (u, h) = (&u[..n], &h[..n]);
+    let [m2, m1, p0, p1] = st.map(|v| &v[..n]);
+    for q in 0..n {
+        out[q] = limited_flux(u[q], h[q], m2[q], m1[q], p0[q], p1[q]);
+    }
+}
+
+/// The update of a row of cells: x - s (net outward flux) from the fluxes through the west and
+/// east, south and north, bottom and top faces (`f` in that order).
+#[inline(never)]
+fn update_row(x: &[f32], s: f32, f: [&[f32]; 6], out: &mut [f32]) -> bool {
+    let n = out.len();
+    let x = &x[..n];
+    let [fw, fe, fs, fnn, fb, ft] = f.map(|v| &v[..n]);
+    let mut ok = true;
+    for q in 0..n {
+        let v = x[q] - s * (fe[q] - fw[q] + fnn[q] - fs[q] + ft[q] - fb[q]);
+        ok &= v.is_finite();
+        out[q] = v;
+    }
+    ok
 }
 
 /// The face lines of one row (x-faces, north faces, top and bottom faces) for one factor.
@@ -267,17 +293,8 @@ pub fn substep(
                         let orow = &mut out[l][f][r0 + 1..r0 + 1 + nx];
                         let (fw, fe) = (&fx[..nx], &fx[1..nx + 1]);
                         let (fs_, fb) = (&sf[..nx], &bf[..nx]);
-                        if vel.has_v {
-                            for q in 0..nx {
-                                orow[q] =
-                                    xr[q] - s * (fe[q] - fw[q] + fnn[q] - fs_[q] + ft[q] - fb[q]);
-                            }
-                        } else {
-                            for q in 0..nx {
-                                orow[q] = xr[q] - s * (fe[q] - fw[q] + 0.0 - 0.0 + ft[q] - fb[q]);
-                            }
-                        }
-                        ok &= orow.iter().fold(true, |a, v| a & v.is_finite());
+                        // In the 2-D case the y-fluxes are zero lines.
+                        ok &= update_row(xr, s, [fw, fe, fs_, &fnn, fb, &ft], orow);
                         // Boundary fluxes (west in, east out; south and north; ground and top).
                         let b = &mut bnd[l * nf + f];
                         *b += fx[0] as f64 - fx[nx] as f64;
