@@ -178,13 +178,16 @@ impl Projection {
                     return;
                 }
                 let base = pk * sz;
+                let nx = d.nx;
                 for pj in 1..d.ny + 1 {
-                    for pi in 1..d.nx + 1 {
-                        let c = base + pj * sy + pi;
-                        if diag[c] > 0.0 {
-                            bl[c - base] = -(u[c + 1] - u[c] + v[c + sy] - v[c] + w[c + sz] - w[c]);
-                        }
-                    }
+                    let c0 = base + pj * sy + 1;
+                    let at: [(&[f32], usize); 6] =
+                        [(u, 0), (u, 1), (v, 0), (v, sy), (w, 0), (w, sz)];
+                    divergence_row(
+                        at.map(|(f, o)| &f[c0 + o..c0 + o + nx]),
+                        &diag[c0..c0 + nx],
+                        &mut bl[c0 - base..c0 - base + nx],
+                    );
                 }
             });
         }
@@ -267,20 +270,21 @@ impl Projection {
                 }
                 let base = pk * sz;
                 let mut ok = true;
+                let n = d.nx + 1;
                 for pj in 1..d.ny + 2 {
-                    for pi in 1..d.nx + 2 {
-                        let c = base + pj * sy + pi;
-                        let i = c - base;
-                        if fine.cw[c] > 0.0 {
-                            l[0][i] -= fine.cw[c] * (x[c] - x[c - 1]);
-                        }
-                        if fine.cs[c] > 0.0 {
-                            l[1][i] -= fine.cs[c] * (x[c] - x[c - sy]);
-                        }
-                        if fine.cb[c] > 0.0 {
-                            l[2][i] -= fine.cb[c] * (x[c] - x[c - sz]);
-                        }
-                        ok &= l[0][i].is_finite() && l[1][i].is_finite() && l[2][i].is_finite();
+                    let r = pj * sy + 1;
+                    let c0 = base + r;
+                    let xc = &x[c0..c0 + n];
+                    for (a, (coef, step)) in [(&fine.cw, 1), (&fine.cs, sy), (&fine.cb, sz)]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        ok &= correct_row(
+                            &coef[c0..c0 + n],
+                            xc,
+                            &x[c0 - step..c0 - step + n],
+                            &mut l[a][r..r + n],
+                        );
                     }
                 }
                 ok
@@ -479,11 +483,23 @@ impl Level {
     /// One red-black half-sweep of colour `colour`, in place. Layers of one parity are updated
     /// in parallel while the other parity's layers are only read; a cell of the sweep's colour
     /// reads only cells of the other colour, so the result is that of a sequential sweep.
-    fn smooth(&mut self, colour: usize) {
+    fn smooth<'s>(&'s mut self, colour: usize) {
         let d = self.d;
         let (sy, sz) = (d.sy(), d.sz());
         let (cw, cs, cb, diag, b) = (&self.cw, &self.cs, &self.cb, &self.diag, &self.b);
         let plain = &self.plain;
+        // masks[first][q] = 1 for q = first, first + 2, ...: the cells a row's sweep writes.
+        let nm = d.nx.saturating_sub(2);
+        let masks: [Vec<f32>; 2] = [0, 1].map(|first| {
+            (0..nm)
+                .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
+                .collect()
+        });
+        let full_masks: [Vec<f32>; 2] = [0, 1].map(|first| {
+            (0..d.nx)
+                .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
+                .collect()
+        });
         for parity in 0..2 {
             let mut mine: Vec<(usize, &mut [f32])> = Vec::new();
             let mut other: Vec<Option<&[f32]>> = vec![None; d.nz + 2];
@@ -505,6 +521,7 @@ impl Level {
                     let base = pk * sz;
                     let nx = d.nx;
                     let mut t = vec![0.0f32; nx];
+                    let mut t_full = vec![0.0f32; nx + 2];
                     for pj in 1..d.ny + 1 {
                         let start = 1 + (1 + pj + pk + colour) % 2;
                         let fast = plain[pk * (d.ny + 2) + pj];
@@ -529,33 +546,50 @@ impl Level {
                             // colour reads only the other colour), then this colour written
                             // back; the end cells take the general form.
                             let (r, m) = (pj * sy + 2, nx - 2);
+                            // The row's old values from a copy, its neighbours in place.
+                            t.copy_from_slice(&xl[r - 1..r + 1 + m]);
                             {
-                                let xr: &[f32] = xl;
+                                let (xw, xe) = (&t[..m], &t[2..m + 2]);
+                                let (lower, rest) = xl.split_at_mut(r);
+                                let (xr, upper) = rest.split_at_mut(m);
+                                let xs = &lower[r - sy..r - sy + m];
+                                let xn = &upper[sy - m..sy];
                                 let bl = &b[base + r..base + r + m];
-                                let (xw, xe) = (&xr[r - 1..r - 1 + m], &xr[r + 1..r + 1 + m]);
-                                let (xs, xn) = (&xr[r - sy..r - sy + m], &xr[r + sy..r + sy + m]);
                                 let (xb, xa) = (&below[r..r + m], &above[r..r + m]);
-                                let t = &mut t[..m];
-                                for q in 0..m {
-                                    let s = bl[q] + xw[q] + xe[q] + xs[q] + xn[q] + xb[q] + xa[q];
-                                    t[q] = s / 6.0;
-                                }
+                                // pi = 2 + q has this colour when q has start's parity.
+                                let mask = &masks[start % 2][..m];
+                                smooth_plain_row(bl, [xw, xe, xs, xn, xb, xa], mask, xr);
                             }
                             if start == 1 {
                                 general(xl, 1);
-                            }
-                            // pi = 2 + q has this colour when q has start's parity.
-                            let first = start % 2;
-                            for q in (first..m).step_by(2) {
-                                xl[r + q] = t[q];
                             }
                             if (nx - start) % 2 == 0 {
                                 general(xl, nx);
                             }
                         } else {
-                            for pi in (start..=nx).step_by(2) {
-                                general(xl, pi);
-                            }
+                            let (r, c0) = (pj * sy + 1, base + pj * sy + 1);
+                            t_full.copy_from_slice(&xl[r - 1..r + 1 + nx]);
+                            let (xw, xe) = (&t_full[..nx], &t_full[2..nx + 2]);
+                            let (lower, rest) = xl.split_at_mut(r);
+                            let (xr, upper) = rest.split_at_mut(nx);
+                            let xs = &lower[r - sy..r - sy + nx];
+                            let xn = &upper[sy - nx..sy];
+                            let (xb, xa) = (&below[r..r + nx], &above[r..r + nx]);
+                            let at = |f: &'s [f32], o: usize| &f[c0 + o..c0 + o + nx];
+                            smooth_row(
+                                [at(b, 0), at(diag, 0)],
+                                [
+                                    at(cw, 0),
+                                    at(cw, 1),
+                                    at(cs, 0),
+                                    at(cs, sy),
+                                    at(cb, 0),
+                                    at(cb, sz),
+                                ],
+                                [xw, xe, xs, xn, xb, xa],
+                                &full_masks[start - 1][..nx],
+                                &mut xr[..nx],
+                            );
                         }
                     }
                 });
@@ -566,6 +600,79 @@ impl Level {
         let mut r = std::mem::take(&mut self.r);
         apply_impl(self, &self.x, Some(&self.b), &mut r);
         self.r = r;
+    }
+}
+
+/// One row of the negative divergence, -(outward face-velocity sum), in active cells
+/// (`diag` > 0; the others keep their value): `f` = west, east, south, north, bottom and top
+/// face velocities.
+#[inline(never)]
+fn divergence_row(f: [&[f32]; 6], diag: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let [uw, ue, vs, vn, wb, wt] = f.map(|v| &v[..n]);
+    let diag = &diag[..n];
+    for q in 0..n {
+        let v = -(ue[q] - uw[q] + vn[q] - vs[q] + wt[q] - wb[q]);
+        out[q] = if diag[q] > 0.0 { v } else { out[q] };
+    }
+}
+
+/// One row of the velocity correction on one axis: u -= c (psi - psi_nb) where the face's
+/// coefficient c is positive. True if every value is finite.
+#[inline(never)]
+fn correct_row(c: &[f32], x: &[f32], x_nb: &[f32], u: &mut [f32]) -> bool {
+    let n = u.len();
+    let (c, x, x_nb) = (&c[..n], &x[..n], &x_nb[..n]);
+    let mut ok = true;
+    for q in 0..n {
+        let v = u[q] - c[q] * (x[q] - x_nb[q]);
+        let v = if c[q] > 0.0 { v } else { u[q] };
+        ok &= v.is_finite();
+        u[q] = v;
+    }
+    ok
+}
+
+/// One row of a red-black half-sweep where every coupling is 1 and the diagonal 6: the
+/// Gauss-Seidel value (b + sum of the six neighbours `x`) / 6 where `mask` is 1.
+#[inline(never)]
+fn smooth_plain_row(b: &[f32], x: [&[f32]; 6], mask: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let b = &b[..n];
+    let [xw, xe, xs, xn, xb, xa] = x.map(|v| &v[..n]);
+    let mask = &mask[..n];
+    for q in 0..n {
+        let s = b[q] + xw[q] + xe[q] + xs[q] + xn[q] + xb[q] + xa[q];
+        let t = s / 6.0;
+        out[q] = if mask[q] > 0.0 { t } else { out[q] };
+    }
+}
+
+/// One row of a red-black half-sweep in general form: where `mask` is 1 and the cell is
+/// active (diagonal > 0), (b + sum of coupling x neighbour) / diagonal. `bd` = right-hand side
+/// and diagonal; `c` and `x` = the couplings and values of the west, east, south, north, lower
+/// and upper neighbours.
+#[inline(never)]
+fn smooth_row(bd: [&[f32]; 2], c: [&[f32]; 6], x: [&[f32]; 6], mask: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let [b, dg] = bd.map(|v| &v[..n]);
+    let [cw, ce, cs, cn, cb, ca] = c.map(|v| &v[..n]);
+    let [xw, xe, xs, xn, xb, xa] = x.map(|v| &v[..n]);
+    let mask = &mask[..n];
+    for q in 0..n {
+        let s = b[q]
+            + cw[q] * xw[q]
+            + ce[q] * xe[q]
+            + cs[q] * xs[q]
+            + cn[q] * xn[q]
+            + cb[q] * xb[q]
+            + ca[q] * xa[q];
+        let t = s / dg[q];
+        out[q] = if mask[q] > 0.0 && dg[q] > 0.0 {
+            t
+        } else {
+            out[q]
+        };
     }
 }
 
