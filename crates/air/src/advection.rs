@@ -349,17 +349,9 @@ fn velocity_at_samples<const S: usize>(
     // The mean of the four faces around an edge, as `Vel::at_sample`'s `q`.
     let quad = |f: &[f32], a: usize, b: usize, o: &mut [f32]| {
         let (f0, f1) = (&f[c0 - a..c0 - a + m], &f[c0 - a + b..c0 - a + b + m]);
-        let (f2, f3) = (&f[c0..c0 + m], &f[c0 + b..c0 + b + m]);
-        for l in 0..m {
-            o[l] = 0.25 * (f0[l] + f1[l] + f2[l] + f3[l]);
-        }
+        mean4(f0, f1, &f[c0..c0 + m], &f[c0 + b..c0 + b + m], o);
     };
-    let pair = |f: &[f32], b: usize, o: &mut [f32]| {
-        let (f0, f1) = (&f[c0..c0 + m], &f[c0 + b..c0 + b + m]);
-        for l in 0..m {
-            o[l] = 0.5 * (f0[l] + f1[l]);
-        }
-    };
+    let pair = |f: &[f32], b: usize, o: &mut [f32]| mean2(&f[c0..c0 + m], &f[c0 + b..], o);
     let own = |f: &[f32], o: &mut [f32]| o.copy_from_slice(&f[c0..c0 + m]);
     let hv = vel.has_v;
     match S {
@@ -399,6 +391,26 @@ fn velocity_at_samples<const S: usize>(
             }
             pair(vel.w, sz, oz);
         }
+    }
+}
+
+/// o = (a + b + c + d) / 4 over a line (in `Vel::at_sample`'s order of operations).
+#[inline(never)]
+fn mean4(a: &[f32], b: &[f32], c: &[f32], d: &[f32], o: &mut [f32]) {
+    let n = o.len();
+    let (a, b, c, d) = (&a[..n], &b[..n], &c[..n], &d[..n]);
+    for l in 0..n {
+        o[l] = 0.25 * (a[l] + b[l] + c[l] + d[l]);
+    }
+}
+
+/// o = (a + b) / 2 over a line.
+#[inline(never)]
+fn mean2(a: &[f32], b: &[f32], o: &mut [f32]) {
+    let n = o.len();
+    let (a, b) = (&a[..n], &b[..n]);
+    for l in 0..n {
+        o[l] = 0.5 * (a[l] + b[l]);
     }
 }
 
@@ -445,6 +457,12 @@ impl RowStencil {
             rel[l] = (i0 - pi) + (j0 - pj) * sy + (k0 - pk) * sz;
         }
         self.runs.clear();
+        // Usually the whole row shares one offset: checked by a vectorisable reduction.
+        let r0 = rel.first().copied().unwrap_or(0);
+        if rel.iter().fold(0, |acc, &r| acc | (r ^ r0)) == 0 {
+            self.runs.push((0, m, r0 as isize));
+            return;
+        }
         let mut a = 0;
         for l in 1..=m {
             if l == m || rel[l] != rel[a] {

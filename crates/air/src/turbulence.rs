@@ -106,27 +106,16 @@ pub fn eddy_viscosity(
                             (at(w, syi), at(w, syi + szi), at(w, -syi), at(w, szi - syi));
                         let fl = &fluid[c0..c0 + nx];
                         let o = &mut l[c0 - base..c0 - base + nx];
-                        for q in 0..nx {
-                            let cu = |a: f32, b: f32| 0.5 * (a + b);
-                            let dudx = (u1[q] - u0[q]) * inv;
-                            let dvdy = (vy[q] - v0[q]) * inv;
-                            let dwdz = (wz[q] - w0[q]) * inv;
-                            let dudy = (cu(uyp[q], uyp1[q]) - cu(uym[q], uym1[q])) * inv2;
-                            let dudz = (cu(uzp[q], uzp1[q]) - cu(uzm[q], uzm1[q])) * inv2;
-                            let dvdx = (cu(vxp[q], vxpy[q]) - cu(vxm[q], vxmy[q])) * inv2;
-                            let dvdz = (cu(vzp[q], vzpy[q]) - cu(vzm[q], vzmy[q])) * inv2;
-                            let dwdx = (cu(wxp[q], wxpz[q]) - cu(wxm[q], wxmz[q])) * inv2;
-                            let dwdy = (cu(wyp[q], wypz[q]) - cu(wym[q], wymz[q])) * inv2;
-                            let (sxy, sxz, syz) = (dudy + dvdx, dudz + dwdx, dvdz + dwdy);
-                            // 2 S_ij S_ij = 2 (Sxx^2 + Syy^2 + Szz^2) + (dudy + dvdx)^2 + ...
-                            let s2 = 2.0 * (dudx * dudx + dvdy * dvdy + dwdz * dwdz)
-                                + sxy * sxy
-                                + sxz * sxz
-                                + syz * syz;
-                            let x = bg + l2 * s2.sqrt();
-                            // Solid cells keep the background.
-                            o[q] = if fl[q] != 0 { x } else { bg };
-                        }
+                        smagorinsky_row(
+                            [
+                                u0, u1, uyp, uyp1, uym, uym1, uzp, uzp1, uzm, uzm1, v0, vy, vxp,
+                                vxpy, vxm, vxmy, vzp, vzpy, vzm, vzmy, w0, wz, wxp, wxpz, wxm,
+                                wxmz, wyp, wypz, wym, wymz,
+                            ],
+                            fl,
+                            [inv, inv2, l2, bg],
+                            o,
+                        );
                         for &x in o.iter() {
                             m = m.max(x);
                         }
@@ -152,16 +141,53 @@ pub fn at_faces(p: &Params, nu: &[f32], out: &mut [Vec<f32>]) {
     layers.into_par_iter().enumerate().for_each(|(pk, mut l)| {
         let base = pk * sz;
         for (a, o) in l.iter_mut().enumerate() {
-            for (i, x) in o.iter_mut().enumerate() {
-                let c = base + i;
-                *x = if c >= offs[a] {
-                    0.5 * (nu[c] + nu[c - offs[a]])
-                } else {
-                    nu[c]
-                };
-            }
+            // Samples with no neighbour below the array's start take their own cell's value.
+            let k = offs[a].saturating_sub(base).min(sz);
+            o[..k].copy_from_slice(&nu[base..base + k]);
+            let c = base + k;
+            mean_pair(&nu[c..base + sz], &nu[c - offs[a]..], &mut o[k..]);
         }
     });
+}
+
+/// o = (a + b) / 2 over a line.
+#[inline(never)]
+fn mean_pair(a: &[f32], b: &[f32], o: &mut [f32]) {
+    let n = o.len();
+    let (a, b) = (&a[..n], &b[..n]);
+    for q in 0..n {
+        o[q] = 0.5 * (a[q] + b[q]);
+    }
+}
+
+/// One row of the Smagorinsky viscosity bg + (C a)^2 |S|: `f` are the 30 velocity lines of the
+/// strain (in `eddy_viscosity`'s order), `k` = [1 / a, 1 / (2 a), (C a)^2, bg]; solid cells
+/// keep the background.
+#[inline(never)]
+fn smagorinsky_row(f: [&[f32]; 30], fl: &[u8], k: [f32; 4], o: &mut [f32]) {
+    let n = o.len();
+    let [u0, u1, uyp, uyp1, uym, uym1, uzp, uzp1, uzm, uzm1, v0, vy, vxp, vxpy, vxm, vxmy, vzp, vzpy, vzm, vzmy, w0, wz, wxp, wxpz, wxm, wxmz, wyp, wypz, wym, wymz] =
+        f.map(|v| &v[..n]);
+    let fl = &fl[..n];
+    let [inv, inv2, l2, bg] = k;
+    for q in 0..n {
+        let cu = |a: f32, b: f32| 0.5 * (a + b);
+        let dudx = (u1[q] - u0[q]) * inv;
+        let dvdy = (vy[q] - v0[q]) * inv;
+        let dwdz = (wz[q] - w0[q]) * inv;
+        let dudy = (cu(uyp[q], uyp1[q]) - cu(uym[q], uym1[q])) * inv2;
+        let dudz = (cu(uzp[q], uzp1[q]) - cu(uzm[q], uzm1[q])) * inv2;
+        let dvdx = (cu(vxp[q], vxpy[q]) - cu(vxm[q], vxmy[q])) * inv2;
+        let dvdz = (cu(vzp[q], vzpy[q]) - cu(vzm[q], vzmy[q])) * inv2;
+        let dwdx = (cu(wxp[q], wxpz[q]) - cu(wxm[q], wxmz[q])) * inv2;
+        let dwdy = (cu(wyp[q], wypz[q]) - cu(wym[q], wymz[q])) * inv2;
+        let (sxy, sxz, syz) = (dudy + dvdx, dudz + dwdx, dvdz + dwdy);
+        // 2 S_ij S_ij = 2 (Sxx^2 + Syy^2 + Szz^2) + (dudy + dvdx)^2 + ...
+        let s2 =
+            2.0 * (dudx * dudx + dvdy * dvdy + dwdz * dwdz) + sxy * sxy + sxz * sxz + syz * syz;
+        let x = bg + l2 * s2.sqrt();
+        o[q] = if fl[q] != 0 { x } else { bg };
+    }
 }
 
 #[cfg(test)]
