@@ -142,7 +142,6 @@ pub fn confinement(
             let base = pk * sz;
             let (ua0, uap, uam) = (ua[pk], ua[pk + 1], ua[pk - 1]);
             let (va0, vap, vam) = (va[pk], va[pk + 1], va[pk - 1]);
-            let cen = |a: f32, b: f32| 0.5 * (a + b);
             for pj in 1..d.ny + 1 {
                 let c0 = base + pj * sy + 1;
                 let (wyp, wypz, wym, wymz) = (
@@ -192,28 +191,15 @@ pub fn confinement(
                     &mut l2[r..r + nx],
                     &mut l3[r..r + nx],
                 );
-                for q in 0..nx {
-                    let dwdy = (cen(wyp[q], wypz[q]) - cen(wym[q], wymz[q])) * inv2h;
-                    let dvdz =
-                        ((cen(vzp[q], vzpy[q]) - vap) - (cen(vzm[q], vzmy[q]) - vam)) * inv2h;
-                    let dudz =
-                        ((cen(uzp[q], uzp1[q]) - uap) - (cen(uzm[q], uzm1[q]) - uam)) * inv2h;
-                    let dwdx = (cen(wxp[q], wxpz[q]) - cen(wxm[q], wxmz[q])) * inv2h;
-                    let dvdx =
-                        ((cen(vxp[q], vxpy[q]) - va0) - (cen(vxm[q], vxmy[q]) - va0)) * inv2h;
-                    let dudy =
-                        ((cen(uyp[q], uyp1[q]) - ua0) - (cen(uym[q], uym1[q]) - ua0)) * inv2h;
-                    let on = fl[q] == 1;
-                    let o = [
-                        if on { dwdy - dvdz } else { 0.0 },
-                        if on { dudz - dwdx } else { 0.0 },
-                        if on { dvdx - dudy } else { 0.0 },
-                    ];
-                    o0[q] = o[0];
-                    o1[q] = o[1];
-                    o2[q] = o[2];
-                    om[q] = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
-                }
+                vorticity_row(
+                    [
+                        wyp, wypz, wym, wymz, vzp, vzpy, vzm, vzmy, uzp, uzp1, uzm, uzm1, wxp,
+                        wxpz, wxm, wxmz, vxp, vxpy, vxm, vxmy, uyp, uyp1, uym, uym1,
+                    ],
+                    fl,
+                    [uap, uam, vap, vam, ua0, va0, inv2h],
+                    [o0, o1, o2, om],
+                );
             }
         });
     }
@@ -244,21 +230,7 @@ pub fn confinement(
                 unreachable!("three fields")
             };
             let (o0, o1, o2) = (&mut l0[r..r + nx], &mut l1[r..r + nx], &mut l2[r..r + nx]);
-            for q in 0..nx {
-                let g = [mxp[q] - mxm[q], myp[q] - mym[q], mzp[q] - mzm[q]];
-                let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-                let o = [o0[q], o1[q], o2[q]];
-                let on = gn > 1e-12 * (mc[q] + 1e-12) && fl[q] == 1;
-                let n = [g[0] / gn, g[1] / gn, g[2] / gn];
-                let f = [
-                    k * (n[1] * o[2] - n[2] * o[1]),
-                    k * (n[2] * o[0] - n[0] * o[2]),
-                    k * (n[0] * o[1] - n[1] * o[0]),
-                ];
-                o0[q] = if on { f[0] } else { 0.0 };
-                o1[q] = if on { f[1] } else { 0.0 };
-                o2[q] = if on { f[2] } else { 0.0 };
-            }
+            confinement_row([mxp, mxm, myp, mym, mzp, mzm, mc], fl, k, [o0, o1, o2]);
         }
     });
 }
@@ -289,6 +261,66 @@ pub fn add_cell_forces(s: &mut State, p: &Params, forces: &[CellForce], dt: f32)
         }
         s.w[c] += a[2];
         s.w[c + d.sz()] += a[2];
+    }
+}
+
+/// One row of the vorticity of the departure from the inflow (eq 26) and its magnitude:
+/// `f` = the 24 velocity lines in `confinement`'s order, `k` = the ambient u above and below,
+/// v above and below, u and v at the layer, and 1 / (2 a); solid cells get zero.
+#[inline(never)]
+fn vorticity_row(f: [&[f32]; 24], fl: &[u8], k: [f32; 7], out: [&mut [f32]; 4]) {
+    let [o0, o1, o2, om] = out;
+    let n = o0.len();
+    let (o1, o2, om) = (&mut o1[..n], &mut o2[..n], &mut om[..n]);
+    let [wyp, wypz, wym, wymz, vzp, vzpy, vzm, vzmy, uzp, uzp1, uzm, uzm1, wxp, wxpz, wxm, wxmz, vxp, vxpy, vxm, vxmy, uyp, uyp1, uym, uym1] =
+        f.map(|v| &v[..n]);
+    let fl = &fl[..n];
+    let [uap, uam, vap, vam, ua0, va0, inv2h] = k;
+    let cen = |a: f32, b: f32| 0.5 * (a + b);
+    for q in 0..n {
+        let dwdy = (cen(wyp[q], wypz[q]) - cen(wym[q], wymz[q])) * inv2h;
+        let dvdz = ((cen(vzp[q], vzpy[q]) - vap) - (cen(vzm[q], vzmy[q]) - vam)) * inv2h;
+        let dudz = ((cen(uzp[q], uzp1[q]) - uap) - (cen(uzm[q], uzm1[q]) - uam)) * inv2h;
+        let dwdx = (cen(wxp[q], wxpz[q]) - cen(wxm[q], wxmz[q])) * inv2h;
+        let dvdx = ((cen(vxp[q], vxpy[q]) - va0) - (cen(vxm[q], vxmy[q]) - va0)) * inv2h;
+        let dudy = ((cen(uyp[q], uyp1[q]) - ua0) - (cen(uym[q], uym1[q]) - ua0)) * inv2h;
+        let on = fl[q] == 1;
+        let o = [
+            if on { dwdy - dvdz } else { 0.0 },
+            if on { dudz - dwdx } else { 0.0 },
+            if on { dvdx - dudy } else { 0.0 },
+        ];
+        o0[q] = o[0];
+        o1[q] = o[1];
+        o2[q] = o[2];
+        om[q] = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
+    }
+}
+
+/// One row of the confinement force f = eps a (N x omega) of eqs 27-28, in place over the
+/// vorticity `o`: `m` = |omega| at the east, west, north, south, upper, lower neighbours and the
+/// cell, `k` = eps a; solid cells and cells with no gradient of |omega| get zero.
+#[inline(never)]
+fn confinement_row(m: [&[f32]; 7], fl: &[u8], k: f32, o: [&mut [f32]; 3]) {
+    let [o0, o1, o2] = o;
+    let n = o0.len();
+    let (o1, o2) = (&mut o1[..n], &mut o2[..n]);
+    let [mxp, mxm, myp, mym, mzp, mzm, mc] = m.map(|v| &v[..n]);
+    let fl = &fl[..n];
+    for q in 0..n {
+        let g = [mxp[q] - mxm[q], myp[q] - mym[q], mzp[q] - mzm[q]];
+        let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+        let o = [o0[q], o1[q], o2[q]];
+        let on = gn > 1e-12 * (mc[q] + 1e-12) && fl[q] == 1;
+        let n = [g[0] / gn, g[1] / gn, g[2] / gn];
+        let f = [
+            k * (n[1] * o[2] - n[2] * o[1]),
+            k * (n[2] * o[0] - n[0] * o[2]),
+            k * (n[0] * o[1] - n[1] * o[0]),
+        ];
+        o0[q] = if on { f[0] } else { 0.0 };
+        o1[q] = if on { f[1] } else { 0.0 };
+        o2[q] = if on { f[2] } else { 0.0 };
     }
 }
 
