@@ -214,6 +214,7 @@ fn mc_impl<const S: usize>(
 
 /// The MacCormack update of one row: hat + (src - back) / 2, clamped to [lo, hi] by
 /// comparisons (never panics; a NaN stays NaN and is reported). True if all are finite.
+#[inline(never)]
 fn correct(
     hat: &[f32],
     src: &[f32],

@@ -311,7 +311,7 @@ fn confinement_row(m: [&[f32]; 7], fl: &[u8], k: f32, o: [&mut [f32]; 3]) {
         let g = [mxp[q] - mxm[q], myp[q] - mym[q], mzp[q] - mzm[q]];
         let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
         let o = [o0[q], o1[q], o2[q]];
-        let on = gn > 1e-12 * (mc[q] + 1e-12) && fl[q] == 1;
+        let on = (gn > 1e-12 * (mc[q] + 1e-12)) & (fl[q] == 1);
         let n = [g[0] / gn, g[1] / gn, g[2] / gn];
         let f = [
             k * (n[1] * o[2] - n[2] * o[1]),
