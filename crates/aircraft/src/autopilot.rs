@@ -17,6 +17,7 @@ use glam::DVec3;
 
 use airattack_core::consts::G0;
 
+use crate::fastmath::{atan, sin_cos};
 use crate::fixed_wing::{FwControls, FwParams};
 use crate::frames::{enu_of_heading, enu_to_body, heading_of_enu, wrap_pi, Euler};
 use crate::ground::Ground;
@@ -161,8 +162,8 @@ pub struct HeliAutopilot {
 
 /// Euler-angle rates to body rates (p, q, r).
 fn euler_rates_to_body(e: &Euler, droll: f64, dpitch: f64, dhead: f64) -> DVec3 {
-    let (sf, cf) = e.roll_rad.sin_cos();
-    let (st, ct) = e.pitch_rad.sin_cos();
+    let (sf, cf) = sin_cos(e.roll_rad);
+    let (st, ct) = sin_cos(e.pitch_rad);
     DVec3::new(
         droll - st * dhead,
         cf * dpitch + sf * ct * dhead,
@@ -313,7 +314,7 @@ impl HeliAutopilot {
             self.heading_cmd_rad = heading_of_enu(v_air_des);
         }
         // Velocity -> acceleration in the heading frame -> attitude.
-        let (sh, ch) = e.heading_rad.sin_cos();
+        let (sh, ch) = sin_cos(e.heading_rad);
         let fwd = DVec3::new(sh, ch, 0.0);
         let right = DVec3::new(ch, -sh, 0.0);
         let dv = v_des - DVec3::new(vel.x, vel.y, 0.0);
@@ -328,8 +329,8 @@ impl HeliAutopilot {
                 self.vel_right.update(dv.dot(right), 0.0, dt),
             )
         };
-        let pitch_cmd = (-(a_f / G0).atan()).clamp(-g.tilt_max_rad, g.tilt_max_rad);
-        let roll_cmd = (a_r / G0).atan().clamp(-g.tilt_max_rad, g.tilt_max_rad);
+        let pitch_cmd = (-atan(a_f / G0)).clamp(-g.tilt_max_rad, g.tilt_max_rad);
+        let roll_cmd = atan(a_r / G0).clamp(-g.tilt_max_rad, g.tilt_max_rad);
         // Attitude -> rates -> cyclic and pedal.
         let droll = g.att_p[0] * (roll_cmd - e.roll_rad);
         let dpitch = g.att_p[1] * (pitch_cmd - e.pitch_rad);

@@ -1,5 +1,7 @@
-//! Elementary functions to within a few ulp of libm without its calls, for the per-stage
-//! paths: sin/cos by Cody-Waite reduction and Taylor series (the rotor azimuth).
+//! Elementary functions to within a few ulp of libm without its calls, for the per-stage and
+//! per-step paths: sin/cos by Cody-Waite reduction and Taylor series (the rotor azimuth, the
+//! autopilot's attitude terms), atan and atan2 by fdlibm's argument reduction and minimax
+//! polynomial (the Euler angles and the autopilot's tilt commands).
 
 /// (sin, cos) of an angle of moderate size (|x| < 1e5; libm beyond) to a few ulp without a
 /// libm call (the rotor kernel needs one per call): Cody-Waite reduction by pi/2 with fdlibm's
@@ -58,6 +60,87 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// fdlibm's atan(x) (s_atan.c, the algorithm of Rust's `libm` crate and of Java's
+/// `StrictMath`): reduction to |t| < 7/16 about atan(0.5), atan(1), atan(1.5) or atan(inf)
+/// (each split in two words), then an odd minimax polynomial of degree 23; error below one ulp.
+#[inline]
+pub fn atan(x: f64) -> f64 {
+    // fdlibm's constants by their bit patterns (its decimal forms carry more digits than f64).
+    const ATAN_HI: [f64; 4] = [
+        f64::from_bits(0x3FDD_AC67_0561_BB4F), // atan(0.5)
+        f64::from_bits(0x3FE9_21FB_5444_2D18), // atan(1)
+        f64::from_bits(0x3FEF_730B_D281_F69B), // atan(1.5)
+        f64::from_bits(0x3FF9_21FB_5444_2D18), // atan(inf)
+    ];
+    const ATAN_LO: [f64; 4] = [
+        f64::from_bits(0x3C7A_2B7F_222F_65E2),
+        f64::from_bits(0x3C81_A626_3314_5C07),
+        f64::from_bits(0x3C70_0788_7AF0_CBBD),
+        f64::from_bits(0x3C91_A626_3314_5C07),
+    ];
+    const AT: [f64; 11] = [
+        f64::from_bits(0x3FD5_5555_5555_550D),
+        f64::from_bits(0xBFC9_9999_9998_EBC4),
+        f64::from_bits(0x3FC2_4924_9200_83FF),
+        f64::from_bits(0xBFBC_71C6_FE23_1671),
+        f64::from_bits(0x3FB7_45CD_C54C_206E),
+        f64::from_bits(0xBFB3_B0F2_AF74_9A6D),
+        f64::from_bits(0x3FB1_0D66_A0D0_3D51),
+        f64::from_bits(0xBFAD_DE2D_52DE_FD9A),
+        f64::from_bits(0x3FA9_7B4B_2476_0DEB),
+        f64::from_bits(0xBFA2_B444_2C6A_6C2F),
+        f64::from_bits(0x3F90_AD3A_E322_DA11),
+    ];
+    let ax = x.abs();
+    // NaN, |x| >= 2^66 (atan is pi/2 to the last bit) and |x| < 2^-27 (atan is x): libm.
+    if !(7.450_580_596_923_828e-9..7.378_697_629_483_821e19).contains(&ax) {
+        return x.atan();
+    }
+    let (id, t) = if ax < 0.4375 {
+        (usize::MAX, x)
+    } else if ax < 0.6875 {
+        (0, (2.0 * ax - 1.0) / (2.0 + ax))
+    } else if ax < 1.1875 {
+        (1, (ax - 1.0) / (ax + 1.0))
+    } else if ax < 2.4375 {
+        (2, (ax - 1.5) / (1.0 + 1.5 * ax))
+    } else {
+        (3, -1.0 / ax)
+    };
+    let z = t * t;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    if id == usize::MAX {
+        return t - t * (s1 + s2);
+    }
+    let r = ATAN_HI[id] - ((t * (s1 + s2) - ATAN_LO[id]) - t);
+    if x < 0.0 {
+        -r
+    } else {
+        r
+    }
+}
+
+/// atan2(y, x) as fdlibm's e_atan2.c forms it from [`atan`] of |y / x| and pi's two words
+/// (error below two ulp); zeros, infinities, NaN and quotients outside [2^-60, 2^60] go to libm.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    // The low word of pi (pi - f64 pi).
+    const PI_LO: f64 = f64::from_bits(0x3CA1_A626_3314_5C07);
+    let q = (y / x).abs();
+    if !((8.673_617_379_884_035e-19..=1.152_921_504_606_847e18).contains(&q) && x.is_finite()) {
+        return y.atan2(x);
+    }
+    let z = atan(q);
+    match (x > 0.0, y > 0.0) {
+        (true, true) => z,
+        (true, false) => -z,
+        (false, true) => std::f64::consts::PI - (z - PI_LO),
+        (false, false) => (z - PI_LO) - std::f64::consts::PI,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,6 +171,68 @@ mod tests {
                 (s - s0).abs() < 1e-14 && (c - c0).abs() < 1e-14 || (x.is_nan() && s.is_nan()),
                 "{x}"
             );
+        }
+    }
+
+    /// |a - b| in units of b's last place.
+    fn ulps(a: f64, b: f64) -> f64 {
+        let ulp = f64::from_bits(b.abs().to_bits() + 1) - b.abs();
+        (a - b).abs() / ulp
+    }
+
+    #[test]
+    fn fast_atan_and_atan2_match_libm_to_two_ulp() {
+        let mut worst: f64 = 0.0;
+        for i in -200_000..=200_000 {
+            // Dense near 0 and the reduction's breakpoints, out to |x| ~ 1e9.
+            let u = i as f64 * 5e-5 + 1e-9 * (i % 11) as f64;
+            for x in [u, u * u * u * 0.1, 1.0 / (u + 1e-7)] {
+                worst = worst.max(ulps(atan(x), x.atan()));
+            }
+        }
+        assert!(worst <= 1.0, "atan: {worst} ulp");
+        for x in [
+            0.0,
+            -0.0,
+            1e-300,
+            1e-9,
+            0.4375,
+            0.6875,
+            1.1875,
+            2.4375,
+            1e20,
+            f64::INFINITY,
+        ] {
+            for x in [x, -x] {
+                assert!(ulps(atan(x), x.atan()) <= 1.0, "{x}");
+            }
+        }
+        assert!(atan(f64::NAN).is_nan());
+        let mut worst: f64 = 0.0;
+        for i in 0..=4000 {
+            let a = i as f64 * (std::f64::consts::TAU / 4000.0) - std::f64::consts::PI;
+            for r in [1e-12, 0.3, 1.0, 7.0, 1e9] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max(ulps(atan2(y, x), y.atan2(x)));
+            }
+        }
+        assert!(worst <= 2.0, "atan2: {worst} ulp");
+        let cases = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-300,
+            1e300,
+            f64::INFINITY,
+            -f64::INFINITY,
+        ];
+        for y in cases {
+            for x in cases {
+                let (a, b) = (atan2(y, x), y.atan2(x));
+                assert!(a.to_bits() == b.to_bits() || ulps(a, b) <= 2.0, "{y} {x}");
+            }
+            assert!(atan2(y, f64::NAN).is_nan() && atan2(f64::NAN, y).is_nan());
         }
     }
 }

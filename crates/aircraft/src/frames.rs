@@ -10,6 +10,8 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+use crate::fastmath::{atan2, sin_cos};
+
 /// ENU vector to NED (swap east/north, negate up). The map is its own inverse.
 #[inline]
 pub fn enu_to_ned(v: DVec3) -> DVec3 {
@@ -127,9 +129,10 @@ impl Euler {
     /// split between roll and heading is arbitrary; pitch is clamped so asin stays defined.
     pub fn from_quat(q: DQuat) -> Self {
         let (w, x, y, z) = (q.w, q.x, q.y, q.z);
-        let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+        // (atan2 within two ulp of libm's, without the call: the autopilot's path.)
+        let roll = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
         let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
-        let heading = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+        let heading = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
         Self {
             roll_rad: roll,
             pitch_rad: pitch,
@@ -150,19 +153,23 @@ impl Euler {
 /// Heading (rad, clockwise from north) of a horizontal ENU vector.
 #[inline]
 pub fn heading_of_enu(v: DVec3) -> f64 {
-    v.x.atan2(v.y)
+    atan2(v.x, v.y)
 }
 
 /// Unit ENU horizontal vector pointing along `heading_rad` (clockwise from north).
 #[inline]
 pub fn enu_of_heading(heading_rad: f64) -> DVec3 {
-    let (s, c) = heading_rad.sin_cos();
+    let (s, c) = sin_cos(heading_rad);
     DVec3::new(s, c, 0.0)
 }
 
 /// Wrap an angle to (-pi, pi].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
+    // Already in range: the remainder below would return it unchanged (without fmod's call).
+    if a > -std::f64::consts::PI && a <= std::f64::consts::PI {
+        return a;
+    }
     let mut x = a % std::f64::consts::TAU;
     if x > std::f64::consts::PI {
         x -= std::f64::consts::TAU;

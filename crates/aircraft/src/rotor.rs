@@ -302,7 +302,10 @@ impl RotorParams {
 
     /// Rotation body -> hub frame (the shaft tilt).
     pub fn hub_rotation(&self) -> DQuat {
-        DQuat::from_rotation_y(-self.shaft_tilt_rad)
+        // DQuat::from_rotation_y(-tilt) with the half angle's sine and cosine from
+        // [`sin_cos`] (within a few ulp of libm's; this runs every step).
+        let (s, c) = sin_cos(-0.5 * self.shaft_tilt_rad);
+        DQuat::from_xyzw(0.0, s, 0.0, c)
     }
 }
 
@@ -361,7 +364,16 @@ impl RotorState {
 
     /// Keep the azimuth in [0, 2 pi) (between steps; the derivative does not care).
     pub fn wrap_azimuth(&mut self) {
-        self.azimuth_rad = self.azimuth_rad.rem_euclid(TAU);
+        let a = self.azimuth_rad;
+        // One turn past 2 pi (every step but a few): a - 2 pi is exact there (Sterbenz) and is
+        // what rem_euclid returns, without fmod's call.
+        self.azimuth_rad = if (0.0..TAU).contains(&a) {
+            a
+        } else if (TAU..2.0 * TAU).contains(&a) {
+            a - TAU
+        } else {
+            a.rem_euclid(TAU)
+        };
     }
 }
 
