@@ -22,7 +22,7 @@ use crate::fixed_wing::{FwControls, FwParams};
 use crate::frames::{enu_of_heading, enu_to_body, heading_of_enu, wrap_pi, Euler};
 use crate::ground::Ground;
 use crate::helicopter::{HeliControls, HeliParams};
-use crate::model::{contact_depth, Airframe, Controls, Params, State};
+use crate::model::{contact_depth, contact_depth_exceeds, Airframe, Controls, Params, State};
 use crate::pid::{Gains, Pid};
 use crate::plan::{leg_geometry, LegGeometry, Plan};
 use crate::trim::{trim_helicopter, TrimTarget};
@@ -713,8 +713,7 @@ impl Autopilot {
         ground: &Ground,
         dt: f64,
     ) -> ApOutput {
-        let depth = contact_depth(p, s, ground);
-        let on_ground = depth > -0.05;
+        let on_ground = contact_depth_exceeds(p, s, ground, -0.05);
         let pos = s.dy.body.pos_enu_m;
         let agl = pos.z - ground.height_at(pos.x, pos.y);
         match (self, &p.airframe) {

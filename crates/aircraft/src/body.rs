@@ -172,11 +172,48 @@ pub(crate) fn body_derivative_rotated(
 pub trait Integrable: Sized {
     /// `self + h * d`.
     fn add_scaled(&self, d: &Self, h: f64) -> Self;
+
+    /// RK4's final combination `self + h (k1 + 2 k2 + 2 k3 + k4) / 6`: by default four
+    /// `add_scaled` in turn; a state can do it in one pass with [`rk4_sum`] per component.
+    #[inline]
+    fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
+        self.add_scaled(k[0], h / 6.0)
+            .add_scaled(k[1], h / 3.0)
+            .add_scaled(k[2], h / 3.0)
+            .add_scaled(k[3], h / 6.0)
+    }
+}
+
+/// RK4's final combination of one component, `x + h (k1 + 2 k2 + 2 k3 + k4) / 6`, in one pass
+/// (the same sum as four `add_scaled` in turn, rounded once per pair).
+#[inline(always)]
+pub fn rk4_sum<T>(x: T, k: [T; 4], h: f64) -> T
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    x + ((k[0] + k[3]) * (h / 6.0) + (k[1] + k[2]) * (h / 3.0))
+}
+
+impl BodyState {
+    /// [`Integrable::rk4_combine`] in one pass.
+    #[inline]
+    pub fn rk4_combine(&self, k: [&BodyState; 4], h: f64) -> BodyState {
+        BodyState {
+            pos_enu_m: rk4_sum(self.pos_enu_m, k.map(|d| d.pos_enu_m), h),
+            vel_body_mps: rk4_sum(self.vel_body_mps, k.map(|d| d.vel_body_mps), h),
+            att: rk4_sum(self.att, k.map(|d| d.att), h),
+            rates_body_rps: rk4_sum(self.rates_body_rps, k.map(|d| d.rates_body_rps), h),
+        }
+    }
 }
 
 impl Integrable for BodyState {
     fn add_scaled(&self, d: &Self, h: f64) -> Self {
         BodyState::add_scaled(self, d, h)
+    }
+
+    fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
+        BodyState::rk4_combine(self, k, h)
     }
 }
 
@@ -187,10 +224,7 @@ pub fn rk4<S: Integrable, F: FnMut(&S) -> S>(x: &S, h: f64, mut f: F) -> S {
     let k2 = f(&x.add_scaled(&k1, 0.5 * h));
     let k3 = f(&x.add_scaled(&k2, 0.5 * h));
     let k4 = f(&x.add_scaled(&k3, h));
-    x.add_scaled(&k1, h / 6.0)
-        .add_scaled(&k2, h / 3.0)
-        .add_scaled(&k3, h / 3.0)
-        .add_scaled(&k4, h / 6.0)
+    x.rk4_combine([&k1, &k2, &k3, &k4], h)
 }
 
 #[cfg(test)]

@@ -369,6 +369,16 @@ impl FwState {
         o
     }
 
+    /// RK4's final combination in one pass (see [`crate::body::Integrable::rk4_combine`]).
+    #[inline]
+    pub fn rk4_combine(&self, k: [&FwState; 4], h: f64) -> FwState {
+        let mut o = *self;
+        for i in 0..MAX_ENGINES {
+            o.power_w[i] = crate::body::rk4_sum(self.power_w[i], k.map(|d| d.power_w[i]), h);
+        }
+        o
+    }
+
     /// True when finite.
     pub fn is_finite(&self) -> bool {
         self.power_w.iter().all(|x| x.is_finite())

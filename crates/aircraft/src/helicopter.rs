@@ -311,6 +311,17 @@ impl HeliState {
         }
     }
 
+    /// RK4's final combination in one pass (see [`crate::body::Integrable::rk4_combine`]).
+    #[inline]
+    pub fn rk4_combine(&self, k: [&HeliState; 4], h: f64) -> HeliState {
+        use crate::body::rk4_sum;
+        HeliState {
+            rotor: self.rotor.rk4_combine(k.map(|d| &d.rotor), h),
+            tail_inflow_mps: rk4_sum(self.tail_inflow_mps, k.map(|d| d.tail_inflow_mps), h),
+            governor_int: rk4_sum(self.governor_int, k.map(|d| d.governor_int), h),
+        }
+    }
+
     /// True when finite.
     pub fn is_finite(&self) -> bool {
         self.rotor.is_finite() && self.tail_inflow_mps.is_finite() && self.governor_int.is_finite()
@@ -349,8 +360,8 @@ pub struct HeliEnv {
     pub cg_body_m: DVec3,
     /// Engine power lapse with density, sigma^0.7 (computed once per step).
     pub power_lapse: f64,
-    /// Rotation body -> hub (the shaft tilt, computed once per step).
-    pub hub_rotation: glam::DQuat,
+    /// Rotation body -> hub (the shaft tilt, its matrix built once per step).
+    pub hub_rotation: Rotation,
 }
 
 /// Tail-rotor thrust (N), power (W) and inflow rate for pitch `theta`, hub air velocity `v`
@@ -406,7 +417,7 @@ pub fn heli_loads(
     let cg = env.cg_body_m;
     let omega = s.rotor.omega_rps;
     // 1. Main rotor in the hub frame.
-    let q_hub = Rotation::new(env.hub_rotation);
+    let q_hub = env.hub_rotation;
     let r_hub = p.rotor.hub_body_m - cg;
     let v_hub = q_hub.apply_inverse(env.vel_air_body + env.omega_body.cross(r_hub));
     let renv = RotorEnv {

@@ -268,6 +268,31 @@ impl Integrable for Dyn {
             ext,
         }
     }
+
+    #[inline]
+    fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
+        let ext = match (&self.ext, &k[0].ext, &k[1].ext, &k[2].ext, &k[3].ext) {
+            (
+                ExtState::Helicopter(a),
+                ExtState::Helicopter(k1),
+                ExtState::Helicopter(k2),
+                ExtState::Helicopter(k3),
+                ExtState::Helicopter(k4),
+            ) => ExtState::Helicopter(a.rk4_combine([k1, k2, k3, k4], h)),
+            (
+                ExtState::FixedWing(a),
+                ExtState::FixedWing(k1),
+                ExtState::FixedWing(k2),
+                ExtState::FixedWing(k3),
+                ExtState::FixedWing(k4),
+            ) => ExtState::FixedWing(a.rk4_combine([k1, k2, k3, k4], h)),
+            (e, ..) => *e,
+        };
+        Dyn {
+            body: self.body.rk4_combine(k.map(|d| &d.body), h),
+            ext,
+        }
+    }
 }
 
 /// The complete aircraft state.
@@ -379,8 +404,8 @@ struct Air {
     sigma: f64,
     /// Engine power lapse sigma^0.7 (turboshaft) or sigma^0.8 (turboprop).
     lapse: f64,
-    /// Helicopter shaft tilt rotation.
-    hub_rotation: glam::DQuat,
+    /// Helicopter shaft tilt rotation (its matrix).
+    hub_rotation: Rotation,
     /// Farthest contact point from the CG, m: above that height the contact model is skipped.
     contact_reach_m: f64,
 }
@@ -498,14 +523,14 @@ fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
             rho,
             sigma,
             lapse: sigma.powf(0.7),
-            hub_rotation: h.rotor.hub_rotation(),
+            hub_rotation: Rotation::new(h.rotor.hub_rotation()),
             contact_reach_m: reach,
         },
         Airframe::FixedWing(_) => Air {
             rho,
             sigma,
             lapse: sigma.powf(0.8),
-            hub_rotation: glam::DQuat::IDENTITY,
+            hub_rotation: Rotation::new(glam::DQuat::IDENTITY),
             contact_reach_m: reach,
         },
     }
@@ -535,13 +560,13 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
     }
     // 3. RK4 with controls held.
     let air = air_at(p, inp, s.dy.body.pos_enu_m, s.t_s);
-    let (c, mp, t0) = (s.controls, s.mass, s.t_s);
+    let (c, mp, t0) = (s.controls, &s.mass, s.t_s);
     let mut stage = 0usize;
     let ts = [t0, t0 + 0.5 * dt, t0 + 0.5 * dt, t0 + dt];
     let next = rk4(&s.dy, dt, |x| {
         let t = ts[stage.min(3)];
         stage += 1;
-        evaluate(p, x, &c, &mp, t, air, inp).0
+        evaluate(p, x, &c, mp, t, air, inp).0
     });
     s.dy = next;
     // 4. Housekeeping and checks.
@@ -566,14 +591,33 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
             what: "rotor or engine state",
         });
     }
-    let depth = contact_depth(p, s, inp.ground);
-    if depth > 0.6 {
+    if contact_depth_exceeds(p, s, inp.ground, 0.6) {
         return Err(AircraftError::Crashed {
             t_s: s.t_s,
-            depth_m: depth,
+            depth_m: contact_depth(p, s, inp.ground),
         });
     }
     Ok(out)
+}
+
+/// `contact_depth(p, s, ground) > threshold_m`, without turning the contact points into the
+/// world when the terrain is flat and the CG is so high that no contact can reach it: every
+/// contact lies within |c - cg| of the CG, so the depth is at most ground - z_cg + max |c - cg|
+/// (the factor 1 + 1e-9 covers the rounding of the rotation).
+pub fn contact_depth_exceeds(p: &Params, s: &State, ground: &Ground, threshold_m: f64) -> bool {
+    if let Ground::Flat { height_m } = ground {
+        let clear = s.dy.body.pos_enu_m.z - height_m + threshold_m;
+        let cg = s.mass.cg_body_m;
+        let reach2 = p
+            .contacts()
+            .iter()
+            .map(|c| (c.pos_body_m - cg).length_squared())
+            .fold(0.0, f64::max);
+        if clear > 0.0 && reach2 * (1.0 + 1e-9) < clear * clear {
+            return false;
+        }
+    }
+    contact_depth(p, s, ground) > threshold_m
 }
 
 /// Deepest penetration of any contact point below the terrain, m (<= 0: airborne).
@@ -695,4 +739,32 @@ pub(crate) fn eval_dyn(
 pub fn principal_inertia(m: &MassProps) -> DVec3 {
     let i: DMat3 = m.inertia_kgm2;
     DVec3::new(i.x_axis.x, i.y_axis.y, i.z_axis.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_depth_shortcut_agrees_with_the_contact_points() {
+        let ground = Ground::Flat { height_m: 12.0 };
+        for p in [Params::helicopter(), Params::airtanker()] {
+            let mut s = State::on_ground(&p, 3.0, -4.0, 30.0, 1000.0, &ground).unwrap();
+            let z0 = s.dy.body.pos_enu_m.z;
+            for k in 0..400 {
+                let k = k as f64;
+                s.dy.body.pos_enu_m.z = z0 - 1.0 + 0.025 * k;
+                s.dy.body.att =
+                    Euler::from_deg(20.0 * (0.3 * k).sin(), 15.0 * (0.7 * k).cos(), 7.0 * k)
+                        .to_quat();
+                for t in [0.6, -0.05, 0.0, -2.0] {
+                    assert_eq!(
+                        contact_depth_exceeds(&p, &s, &ground, t),
+                        contact_depth(&p, &s, &ground) > t,
+                        "k = {k}, threshold {t}"
+                    );
+                }
+            }
+        }
+    }
 }

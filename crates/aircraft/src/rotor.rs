@@ -350,6 +350,23 @@ impl RotorState {
         o
     }
 
+    /// RK4's final combination in one pass (see [`crate::body::Integrable::rk4_combine`]).
+    #[inline]
+    pub fn rk4_combine(&self, k: [&RotorState; 4], h: f64) -> RotorState {
+        use crate::body::rk4_sum;
+        let mut o = RotorState {
+            azimuth_rad: rk4_sum(self.azimuth_rad, k.map(|d| d.azimuth_rad), h),
+            omega_rps: rk4_sum(self.omega_rps, k.map(|d| d.omega_rps), h),
+            inflow_mps: rk4_sum(self.inflow_mps, k.map(|d| d.inflow_mps), h),
+            ..*self
+        };
+        for b in 0..MAX_BLADES {
+            o.flap_rad[b] = rk4_sum(self.flap_rad[b], k.map(|d| d.flap_rad[b]), h);
+            o.flap_rate_rps[b] = rk4_sum(self.flap_rate_rps[b], k.map(|d| d.flap_rate_rps[b]), h);
+        }
+        o
+    }
+
     /// True when finite.
     pub fn is_finite(&self) -> bool {
         self.azimuth_rad.is_finite()
@@ -775,6 +792,10 @@ pub fn rotor_derivative(
 impl crate::body::Integrable for RotorState {
     fn add_scaled(&self, d: &Self, h: f64) -> Self {
         RotorState::add_scaled(self, d, h)
+    }
+
+    fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
+        RotorState::rk4_combine(self, k, h)
     }
 }
 
