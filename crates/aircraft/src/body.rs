@@ -199,10 +199,37 @@ impl BodyState {
     #[inline]
     pub fn rk4_combine(&self, k: [&BodyState; 4], h: f64) -> BodyState {
         BodyState {
-            pos_enu_m: rk4_sum(self.pos_enu_m, k.map(|d| d.pos_enu_m), h),
-            vel_body_mps: rk4_sum(self.vel_body_mps, k.map(|d| d.vel_body_mps), h),
-            att: rk4_sum(self.att, k.map(|d| d.att), h),
-            rates_body_rps: rk4_sum(self.rates_body_rps, k.map(|d| d.rates_body_rps), h),
+            pos_enu_m: rk4_sum(
+                self.pos_enu_m,
+                [
+                    k[0].pos_enu_m,
+                    k[1].pos_enu_m,
+                    k[2].pos_enu_m,
+                    k[3].pos_enu_m,
+                ],
+                h,
+            ),
+            vel_body_mps: rk4_sum(
+                self.vel_body_mps,
+                [
+                    k[0].vel_body_mps,
+                    k[1].vel_body_mps,
+                    k[2].vel_body_mps,
+                    k[3].vel_body_mps,
+                ],
+                h,
+            ),
+            att: rk4_sum(self.att, [k[0].att, k[1].att, k[2].att, k[3].att], h),
+            rates_body_rps: rk4_sum(
+                self.rates_body_rps,
+                [
+                    k[0].rates_body_rps,
+                    k[1].rates_body_rps,
+                    k[2].rates_body_rps,
+                    k[3].rates_body_rps,
+                ],
+                h,
+            ),
         }
     }
 }

@@ -374,7 +374,16 @@ impl FwState {
     pub fn rk4_combine(&self, k: [&FwState; 4], h: f64) -> FwState {
         let mut o = *self;
         for i in 0..MAX_ENGINES {
-            o.power_w[i] = crate::body::rk4_sum(self.power_w[i], k.map(|d| d.power_w[i]), h);
+            o.power_w[i] = crate::body::rk4_sum(
+                self.power_w[i],
+                [
+                    k[0].power_w[i],
+                    k[1].power_w[i],
+                    k[2].power_w[i],
+                    k[3].power_w[i],
+                ],
+                h,
+            );
         }
         o
     }
@@ -439,6 +448,7 @@ pub struct FwEnv {
 
 /// Eqs 65-68: the fixed-wing loads (gravity and ground excluded) and the engine-power
 /// derivative.
+#[inline(always)]
 pub fn fw_loads(
     p: &FwParams,
     s: &FwState,

@@ -316,9 +316,29 @@ impl HeliState {
     pub fn rk4_combine(&self, k: [&HeliState; 4], h: f64) -> HeliState {
         use crate::body::rk4_sum;
         HeliState {
-            rotor: self.rotor.rk4_combine(k.map(|d| &d.rotor), h),
-            tail_inflow_mps: rk4_sum(self.tail_inflow_mps, k.map(|d| d.tail_inflow_mps), h),
-            governor_int: rk4_sum(self.governor_int, k.map(|d| d.governor_int), h),
+            rotor: self
+                .rotor
+                .rk4_combine([&k[0].rotor, &k[1].rotor, &k[2].rotor, &k[3].rotor], h),
+            tail_inflow_mps: rk4_sum(
+                self.tail_inflow_mps,
+                [
+                    k[0].tail_inflow_mps,
+                    k[1].tail_inflow_mps,
+                    k[2].tail_inflow_mps,
+                    k[3].tail_inflow_mps,
+                ],
+                h,
+            ),
+            governor_int: rk4_sum(
+                self.governor_int,
+                [
+                    k[0].governor_int,
+                    k[1].governor_int,
+                    k[2].governor_int,
+                    k[3].governor_int,
+                ],
+                h,
+            ),
         }
     }
 
@@ -406,7 +426,7 @@ fn tail_rotor(
 
 /// Sum the helicopter's loads (eqs 61-62, gravity and ground excluded) and return the
 /// derivative of its own state.
-#[inline]
+#[inline(always)]
 pub fn heli_loads(
     p: &HeliParams,
     s: &HeliState,

@@ -252,7 +252,7 @@ pub struct Dyn {
 }
 
 impl Integrable for Dyn {
-    #[inline]
+    #[inline(always)]
     fn add_scaled(&self, d: &Self, h: f64) -> Self {
         let ext = match (&self.ext, &d.ext) {
             (ExtState::Helicopter(a), ExtState::Helicopter(b)) => {
@@ -269,7 +269,7 @@ impl Integrable for Dyn {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
         let ext = match (&self.ext, &k[0].ext, &k[1].ext, &k[2].ext, &k[3].ext) {
             (
@@ -289,7 +289,9 @@ impl Integrable for Dyn {
             (e, ..) => *e,
         };
         Dyn {
-            body: self.body.rk4_combine(k.map(|d| &d.body), h),
+            body: self
+                .body
+                .rk4_combine([&k[0].body, &k[1].body, &k[2].body, &k[3].body], h),
             ext,
         }
     }
@@ -423,6 +425,24 @@ fn evaluate(
     air: Air,
     inp: &Inputs,
 ) -> (Dyn, Loads, ContactLoads, Report) {
+    match p.airframe {
+        Airframe::Helicopter(_) => evaluate_as::<true>(p, x, c, mp, t, air, inp),
+        Airframe::FixedWing(_) => evaluate_as::<false>(p, x, c, mp, t, air, inp),
+    }
+}
+
+/// [`evaluate`] compiled for one airframe (`HELI`: the helicopter, else the fixed wing), so
+/// that each airframe's RK4 stages hold only its own code; `p` must be of that airframe.
+#[inline(always)]
+fn evaluate_as<const HELI: bool>(
+    p: &Params,
+    x: &Dyn,
+    c: &Controls,
+    mp: &MassProps,
+    t: f64,
+    air: Air,
+    inp: &Inputs,
+) -> (Dyn, Loads, ContactLoads, Report) {
     let b = &x.body;
     let wind_enu = inp.wind.at(b.pos_enu_m, t);
     // One matrix for every vector this attitude turns (the same map as the quaternion's).
@@ -430,7 +450,7 @@ fn evaluate(
     let vel_air_body = b.vel_body_mps - att.enu_to_body(wind_enu);
     let omega = b.rates_body_rps;
     let (mut loads, ext_d, report, steer, brake) = match (&p.airframe, &x.ext, c) {
-        (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) => {
+        (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) if HELI => {
             let hub = b.pos_enu_m + att.body_to_enu(h.rotor.hub_body_m - mp.cg_body_m);
             let env = HeliEnv {
                 vel_air_body,
@@ -445,7 +465,7 @@ fn evaluate(
             let (l, d, r) = heli_loads(h, hs, hc, &env);
             (l, ExtState::Helicopter(d), Report::Helicopter(r), 0.0, 0.0)
         }
-        (Airframe::FixedWing(f), ExtState::FixedWing(fs), Controls::FixedWing(fc)) => {
+        (Airframe::FixedWing(f), ExtState::FixedWing(fs), Controls::FixedWing(fc)) if !HELI => {
             let env = FwEnv {
                 vel_air_body,
                 omega_body: omega,
@@ -563,11 +583,19 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
     let (c, mp, t0) = (s.controls, &s.mass, s.t_s);
     let mut stage = 0usize;
     let ts = [t0, t0 + 0.5 * dt, t0 + 0.5 * dt, t0 + dt];
-    let next = rk4(&s.dy, dt, |x| {
-        let t = ts[stage.min(3)];
-        stage += 1;
-        evaluate(p, x, &c, mp, t, air, inp).0
-    });
+    // (One RK4 loop per airframe, each with only its own loads inlined.)
+    let next = match p.airframe {
+        Airframe::Helicopter(_) => rk4(&s.dy, dt, |x| {
+            let t = ts[stage.min(3)];
+            stage += 1;
+            evaluate_as::<true>(p, x, &c, mp, t, air, inp).0
+        }),
+        Airframe::FixedWing(_) => rk4(&s.dy, dt, |x| {
+            let t = ts[stage.min(3)];
+            stage += 1;
+            evaluate_as::<false>(p, x, &c, mp, t, air, inp).0
+        }),
+    };
     s.dy = next;
     // 4. Housekeeping and checks.
     s.dy.body.att = s.dy.body.att.normalize();

@@ -355,14 +355,59 @@ impl RotorState {
     pub fn rk4_combine(&self, k: [&RotorState; 4], h: f64) -> RotorState {
         use crate::body::rk4_sum;
         let mut o = RotorState {
-            azimuth_rad: rk4_sum(self.azimuth_rad, k.map(|d| d.azimuth_rad), h),
-            omega_rps: rk4_sum(self.omega_rps, k.map(|d| d.omega_rps), h),
-            inflow_mps: rk4_sum(self.inflow_mps, k.map(|d| d.inflow_mps), h),
+            azimuth_rad: rk4_sum(
+                self.azimuth_rad,
+                [
+                    k[0].azimuth_rad,
+                    k[1].azimuth_rad,
+                    k[2].azimuth_rad,
+                    k[3].azimuth_rad,
+                ],
+                h,
+            ),
+            omega_rps: rk4_sum(
+                self.omega_rps,
+                [
+                    k[0].omega_rps,
+                    k[1].omega_rps,
+                    k[2].omega_rps,
+                    k[3].omega_rps,
+                ],
+                h,
+            ),
+            inflow_mps: rk4_sum(
+                self.inflow_mps,
+                [
+                    k[0].inflow_mps,
+                    k[1].inflow_mps,
+                    k[2].inflow_mps,
+                    k[3].inflow_mps,
+                ],
+                h,
+            ),
             ..*self
         };
         for b in 0..MAX_BLADES {
-            o.flap_rad[b] = rk4_sum(self.flap_rad[b], k.map(|d| d.flap_rad[b]), h);
-            o.flap_rate_rps[b] = rk4_sum(self.flap_rate_rps[b], k.map(|d| d.flap_rate_rps[b]), h);
+            o.flap_rad[b] = rk4_sum(
+                self.flap_rad[b],
+                [
+                    k[0].flap_rad[b],
+                    k[1].flap_rad[b],
+                    k[2].flap_rad[b],
+                    k[3].flap_rad[b],
+                ],
+                h,
+            );
+            o.flap_rate_rps[b] = rk4_sum(
+                self.flap_rate_rps[b],
+                [
+                    k[0].flap_rate_rps[b],
+                    k[1].flap_rate_rps[b],
+                    k[2].flap_rate_rps[b],
+                    k[3].flap_rate_rps[b],
+                ],
+                h,
+            );
         }
         o
     }
@@ -497,6 +542,7 @@ fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
 /// (e_s, e_t, e_n): B_T = w . e_n and B_P = dbeta/dt - w . e_t, w the blade frame's angular
 /// velocity. Elements with attached flow and |phi| < 26.6 deg are done by a branch-free pass;
 /// the rest (reverse flow, stall) by the general [`element_force`].
+#[inline(always)]
 pub fn rotor_loads(
     p: &RotorParams,
     s: &RotorState,
