@@ -17,7 +17,7 @@ use glam::DVec3;
 
 use airattack_core::consts::G0;
 
-use crate::fastmath::{atan, sin_cos};
+use crate::fastmath::atan;
 use crate::fixed_wing::{FwControls, FwParams};
 use crate::frames::{enu_of_heading, enu_to_body, heading_of_enu, wrap_pi, Euler};
 use crate::ground::Ground;
@@ -161,9 +161,10 @@ pub struct HeliAutopilot {
 }
 
 /// Euler-angle rates to body rates (p, q, r).
-fn euler_rates_to_body(e: &Euler, droll: f64, dpitch: f64, dhead: f64) -> DVec3 {
-    let (sf, cf) = sin_cos(e.roll_rad);
-    let (st, ct) = sin_cos(e.pitch_rad);
+/// `trig` holds the (sine, cosine) of roll and pitch (as [`Euler::from_quat_with_trig`] gives
+/// them).
+fn euler_rates_to_body(trig: &[(f64, f64); 3], droll: f64, dpitch: f64, dhead: f64) -> DVec3 {
+    let [(sf, cf), (st, ct), _] = *trig;
     DVec3::new(
         droll - st * dhead,
         cf * dpitch + sf * ct * dhead,
@@ -235,11 +236,11 @@ impl HeliAutopilot {
         on_ground: bool,
         dt: f64,
     ) -> ApOutput {
-        let g = self.gains;
+        let g = &self.gains;
         let b = &s.dy.body;
         let pos = b.pos_enu_m;
         let vel = b.vel_enu_mps();
-        let e = s.euler();
+        let (e, trig) = Euler::from_quat_with_trig(b.att);
         let wp = plan.waypoints[self.nav.active];
         let target = wp.pos();
         let head_dir = enu_of_heading(self.heading_cmd_rad);
@@ -314,7 +315,7 @@ impl HeliAutopilot {
             self.heading_cmd_rad = heading_of_enu(v_air_des);
         }
         // Velocity -> acceleration in the heading frame -> attitude.
-        let (sh, ch) = sin_cos(e.heading_rad);
+        let (sh, ch) = trig[2];
         let fwd = DVec3::new(sh, ch, 0.0);
         let right = DVec3::new(ch, -sh, 0.0);
         let dv = v_des - DVec3::new(vel.x, vel.y, 0.0);
@@ -336,7 +337,7 @@ impl HeliAutopilot {
         let dpitch = g.att_p[1] * (pitch_cmd - e.pitch_rad);
         let dhead = (g.att_p[2] * wrap_pi(self.heading_cmd_rad - e.heading_rad))
             .clamp(-g.yaw_rate_max_rps, g.yaw_rate_max_rps);
-        let rc = euler_rates_to_body(&e, droll, dpitch, dhead);
+        let rc = euler_rates_to_body(&trig, droll, dpitch, dhead);
         let w = b.rates_body_rps;
         let ground_dt = if on_ground { 0.0 } else { dt };
         let lat = self.rate_p.update(rc.x - w.x, 0.0, ground_dt);

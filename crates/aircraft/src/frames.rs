@@ -140,6 +140,39 @@ impl Euler {
         }
     }
 
+    /// [`Euler::from_quat`] together with the sine and cosine of each angle (roll, pitch,
+    /// heading), read off the same quaternion components rather than by trigonometric calls:
+    /// for roll and heading atan2(y, x) has sine y / r and cosine x / r with r = hypot(x, y)
+    /// (0 and 1 where r = 0, as atan2(0, 0) = 0), and pitch = asin(s) has cosine
+    /// sqrt((1 - s)(1 + s)) >= 0. Within a few ulp of `sin_cos` of the angles for a unit
+    /// quaternion (see the tests).
+    pub fn from_quat_with_trig(q: DQuat) -> (Self, [(f64, f64); 3]) {
+        let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+        let (ry, rx) = (2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+        let sp = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0);
+        let (hy, hx) = (2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+        let unit = |s: f64, c: f64| {
+            let r = (s * s + c * c).sqrt();
+            if r > 0.0 {
+                (s / r, c / r)
+            } else {
+                (0.0, 1.0)
+            }
+        };
+        (
+            Self {
+                roll_rad: atan2(ry, rx),
+                pitch_rad: sp.asin(),
+                heading_rad: atan2(hy, hx),
+            },
+            [
+                unit(ry, rx),
+                (sp, ((1.0 - sp) * (1.0 + sp)).sqrt()),
+                unit(hy, hx),
+            ],
+        )
+    }
+
     /// (roll, pitch, heading) in degrees.
     pub fn to_deg(self) -> (f64, f64, f64) {
         (
@@ -195,6 +228,33 @@ mod tests {
             assert!((back.0 - r).abs() < 1e-9 && (back.1 - p).abs() < 1e-9);
             assert!((back.2 - h).abs() < 1e-9, "{back:?}");
         }
+    }
+
+    #[test]
+    fn euler_trig_from_the_quaternion_matches_sin_cos_of_the_angles() {
+        let mut worst: f64 = 0.0;
+        for k in 0..20_000 {
+            let k = k as f64;
+            let e = Euler {
+                roll_rad: 3.1 * (0.37 * k).sin(),
+                pitch_rad: 1.55 * (0.91 * k + 0.3).sin(),
+                heading_rad: 3.1 * (0.13 * k + 1.0).cos(),
+            };
+            let q = e.to_quat();
+            let (a, trig) = Euler::from_quat_with_trig(q);
+            assert_eq!(a, Euler::from_quat(q));
+            for (angle, (s, c)) in [a.roll_rad, a.pitch_rad, a.heading_rad]
+                .into_iter()
+                .zip(trig)
+            {
+                let (s0, c0) = angle.sin_cos();
+                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            }
+        }
+        // (Near pitch +-90 deg the roll and heading split is ill-conditioned in both forms.)
+        assert!(worst < 1e-12, "{worst}");
+        let (_, trig) = Euler::from_quat_with_trig(DQuat::IDENTITY);
+        assert_eq!(trig, [(0.0, 1.0), (0.0, 1.0), (0.0, 1.0)]);
     }
 
     #[test]

@@ -551,35 +551,39 @@ pub fn rotor_loads(
 ) -> RotorOutput {
     // Element counts up to 8 get a kernel with the count known at compile time (loops
     // unrolled, scratch in registers); larger counts share one with a run-time count. Blades
-    // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES.
+    // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES; a rotor
+    // of exactly 4 blades gets kernels that know it (no per-lane blade-count tests).
     macro_rules! dispatch {
-        ($l:expr) => {
+        ($l:expr, $full:expr) => {
             match p.elements {
-                2 => blade_element_loads::<2, $l>(p, s, sw, env),
-                3 => blade_element_loads::<3, $l>(p, s, sw, env),
-                4 => blade_element_loads::<4, $l>(p, s, sw, env),
-                5 => blade_element_loads::<5, $l>(p, s, sw, env),
-                6 => blade_element_loads::<6, $l>(p, s, sw, env),
-                7 => blade_element_loads::<7, $l>(p, s, sw, env),
-                8 => blade_element_loads::<8, $l>(p, s, sw, env),
-                _ => blade_element_loads::<MAX_ELEMENTS, $l>(p, s, sw, env),
+                2 => blade_element_loads::<2, $l, $full>(p, s, sw, env),
+                3 => blade_element_loads::<3, $l, $full>(p, s, sw, env),
+                4 => blade_element_loads::<4, $l, $full>(p, s, sw, env),
+                5 => blade_element_loads::<5, $l, $full>(p, s, sw, env),
+                6 => blade_element_loads::<6, $l, $full>(p, s, sw, env),
+                7 => blade_element_loads::<7, $l, $full>(p, s, sw, env),
+                8 => blade_element_loads::<8, $l, $full>(p, s, sw, env),
+                _ => blade_element_loads::<MAX_ELEMENTS, $l, $full>(p, s, sw, env),
             }
         };
     }
-    if p.blades <= 4 {
-        dispatch!(4)
+    if p.blades == 4 {
+        dispatch!(4, true)
+    } else if p.blades < 4 {
+        dispatch!(4, false)
     } else {
-        dispatch!(MAX_BLADES)
+        dispatch!(MAX_BLADES, false)
     }
 }
 
 /// The body of [`rotor_loads`] for `N` stations (N = MAX_ELEMENTS: up to N, `p.elements` of
-/// them) and `L` >= `p.blades` lanes, one per blade: every per-blade quantity is an `[f64; L]`
+/// them) and `L` >= `p.blades` lanes, one per blade (`FULL`: exactly `L` blades, every lane
+/// used, which the caller has checked): every per-blade quantity is an `[f64; L]`
 /// and every loop over blades is a loop over lanes, which the compiler turns into vector code.
 /// (Each instance is compiled on its own: inlined together they made one function so large
 /// that the optimiser's choices for the hot instance varied with unrelated edits.)
 #[inline(never)]
-fn blade_element_loads<const N: usize, const L: usize>(
+fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     p: &RotorParams,
     s: &RotorState,
     sw: &SwashInputs,
@@ -590,7 +594,12 @@ fn blade_element_loads<const N: usize, const L: usize>(
     } else {
         N
     };
-    let nb = p.blades.min(L);
+    let nb = if FULL {
+        debug_assert_eq!(p.blades, L);
+        L
+    } else {
+        p.blades.min(L)
+    };
     let r_tip = p.radius_m;
     let omega = s.omega_rps;
     // Air-relative velocity of the hub centre including the induced flow (air moving down the
