@@ -19,7 +19,10 @@ use crate::error::{check_positive, check_range, AircraftError};
 use crate::frames::Rotation;
 use crate::ground::{Contact, ContactKind};
 use crate::pid::Actuator;
-use crate::rotor::{rotor_derivative, rotor_loads, RotorEnv, RotorParams, RotorState, SwashInputs};
+use crate::rotor::{
+    rotor_derivative, rotor_loads_prepared, RotorEnv, RotorParams, RotorPrep, RotorState,
+    SwashInputs,
+};
 use crate::surface::{bluff_drag, Surface};
 
 /// Tail-rotor constants.
@@ -384,8 +387,69 @@ pub struct HeliEnv {
     pub hub_rotation: Rotation,
 }
 
+/// What [`heli_loads`] needs that holds through an RK4 step (the constants, the CG, the
+/// collective, the density and the engine lapse): built once per step ([`HeliPrep::new`]) and
+/// used by every stage ([`heli_loads_prepared`]); the same numbers as forming them per call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeliPrep {
+    /// Main rotor.
+    pub rotor: RotorPrep,
+    /// CG it was built for, body axes, m.
+    pub cg_body_m: DVec3,
+    /// Main-rotor hub, tail-rotor hub, stabiliser, fin and fuselage reference from the CG, m.
+    r_hub: DVec3,
+    r_tr: DVec3,
+    r_htail: DVec3,
+    r_vtail: DVec3,
+    r_fus: DVec3,
+    /// 0.5 rho S of the stabiliser and the fin, N s^2/m^2.
+    q_area_htail: f64,
+    q_area_vtail: f64,
+    /// Engine power available, W.
+    p_avail: f64,
+    /// Tail rotor: solidity, sigma a / 2, C_T limit, rho A, 2 rho A, 0.5 / (rho A), 1 / m_a.
+    tr_sigma: f64,
+    tr_half_sigma_a: f64,
+    tr_ct_max: f64,
+    tr_rho_a: f64,
+    tr_two_rho_a: f64,
+    tr_half_inv_rho_a: f64,
+    tr_inv_m_a: f64,
+}
+
+impl HeliPrep {
+    /// The step's constants of `p` with collective `collective_rad`, density `rho`, the CG at
+    /// `cg` and engine power lapse `power_lapse` (as [`HeliEnv`] holds them).
+    pub fn new(p: &HeliParams, collective_rad: f64, rho: f64, cg: DVec3, power_lapse: f64) -> Self {
+        let t = &p.tail_rotor;
+        let tr_area = std::f64::consts::PI * t.radius_m * t.radius_m;
+        let tr_sigma = t.blades as f64 * t.chord_m / (std::f64::consts::PI * t.radius_m);
+        let tr_rho_a = rho * tr_area;
+        Self {
+            rotor: RotorPrep::new(&p.rotor, collective_rad, rho),
+            cg_body_m: cg,
+            r_hub: p.rotor.hub_body_m - cg,
+            r_tr: t.hub_body_m - cg,
+            r_htail: p.htail.pos_body_m - cg,
+            r_vtail: p.vtail.pos_body_m - cg,
+            r_fus: p.fuselage_ref_body_m - cg,
+            q_area_htail: 0.5 * rho * p.htail.area_m2,
+            q_area_vtail: 0.5 * rho * p.vtail.area_m2,
+            p_avail: p.engine.power_max_w * power_lapse.min(1.0),
+            tr_sigma,
+            tr_half_sigma_a: 0.5 * tr_sigma * t.lift_slope_prad,
+            tr_ct_max: t.ct_sigma_max * tr_sigma,
+            tr_rho_a,
+            tr_two_rho_a: 2.0 * tr_rho_a,
+            tr_half_inv_rho_a: 0.5 / tr_rho_a,
+            tr_inv_m_a: 3.0 / (8.0 * rho * t.radius_m * t.radius_m * t.radius_m),
+        }
+    }
+}
+
 /// Tail-rotor thrust (N), power (W) and inflow rate for pitch `theta`, hub air velocity `v`
 /// (body axes) and main-rotor speed `omega_main`.
+#[cfg(test)]
 fn tail_rotor(
     p: &TailRotorParams,
     theta: f64,
@@ -394,33 +458,48 @@ fn tail_rotor(
     vi: f64,
     rho: f64,
 ) -> (f64, f64, f64) {
+    let h = HeliParams {
+        tail_rotor: *p,
+        ..HeliParams::uh60a()
+    };
+    let k = HeliPrep::new(&h, 0.0, rho, DVec3::ZERO, 1.0);
+    tail_rotor_prepared(p, &k, theta, v, omega_main, vi)
+}
+
+/// [`tail_rotor`] with the step's constants `k`.
+#[inline(always)]
+fn tail_rotor_prepared(
+    p: &TailRotorParams,
+    k: &HeliPrep,
+    theta: f64,
+    v: DVec3,
+    omega_main: f64,
+    vi: f64,
+) -> (f64, f64, f64) {
     let omega = omega_main * p.gear_ratio;
     let tip = (omega * p.radius_m).max(1.0);
     // (Divisions by the tip speed and the apparent mass as products with reciprocals: they
     // sit on the kernel's critical path.)
     let inv_tip = 1.0 / tip;
-    let area = std::f64::consts::PI * p.radius_m * p.radius_m;
-    let sigma = p.blades as f64 * p.chord_m / (std::f64::consts::PI * p.radius_m);
+    let sigma = k.tr_sigma;
     // Axial velocity through the disc in the thrust direction (air arriving from the far side).
     let vc = v.dot(p.thrust_axis);
     let vip = (v - p.thrust_axis * vc).length();
     let mu = vip * inv_tip;
     let lambda = (vc + vi) * inv_tip;
-    let ct_max = p.ct_sigma_max * sigma;
-    let ct =
-        (0.5 * sigma * p.lift_slope_prad * (theta * (1.0 / 3.0 + 0.5 * mu * mu) - 0.5 * lambda))
-            .clamp(-ct_max, ct_max);
-    let rho_a = rho * area;
+    let ct_max = k.tr_ct_max;
+    let ct = (k.tr_half_sigma_a * (theta * (1.0 / 3.0 + 0.5 * mu * mu) - 0.5 * lambda))
+        .clamp(-ct_max, ct_max);
+    let rho_a = k.tr_rho_a;
     let thrust = ct * rho_a * tip * tip;
     let power = thrust * (vc + vi)
         + rho_a * (tip * tip * tip) * sigma * p.cd0 * 0.125 * (1.0 + 4.6 * mu * mu);
     // Lagged momentum inflow, signed so reverse thrust gives reverse inflow.
     // (sqrt(max(a, 0.09 b)) = max(sqrt(a), 0.3 sqrt(b)): one square root.)
     let vt = (vip * vip + (vc + vi) * (vc + vi))
-        .max(0.09 * thrust.abs() * (0.5 / rho_a))
+        .max(0.09 * thrust.abs() * k.tr_half_inv_rho_a)
         .sqrt();
-    let inv_m_a = 3.0 / (8.0 * rho * p.radius_m * p.radius_m * p.radius_m);
-    let vi_rate = (thrust - 2.0 * rho_a * vt * vi) * inv_m_a;
+    let vi_rate = (thrust - k.tr_two_rho_a * vt * vi) * k.tr_inv_m_a;
     (thrust, power.max(0.0), vi_rate)
 }
 
@@ -433,12 +512,26 @@ pub fn heli_loads(
     c: &HeliControls,
     env: &HeliEnv,
 ) -> (Loads, HeliState, HeliReport) {
+    let k = HeliPrep::new(p, c.collective_rad, env.rho, env.cg_body_m, env.power_lapse);
+    heli_loads_prepared(p, &k, s, c, env)
+}
+
+/// [`heli_loads`] with the step's constants `k` already built (for `c.collective_rad` and
+/// `env`'s density, CG and power lapse).
+#[inline(always)]
+pub fn heli_loads_prepared(
+    p: &HeliParams,
+    k: &HeliPrep,
+    s: &HeliState,
+    c: &HeliControls,
+    env: &HeliEnv,
+) -> (Loads, HeliState, HeliReport) {
+    debug_assert!(k.cg_body_m == env.cg_body_m);
     let mut loads = Loads::default();
-    let cg = env.cg_body_m;
     let omega = s.rotor.omega_rps;
     // 1. Main rotor in the hub frame.
     let q_hub = env.hub_rotation;
-    let r_hub = p.rotor.hub_body_m - cg;
+    let r_hub = k.r_hub;
     let v_hub = q_hub.apply_inverse(env.vel_air_body + env.omega_body.cross(r_hub));
     let renv = RotorEnv {
         vel_hub_air_mps: v_hub,
@@ -446,13 +539,13 @@ pub fn heli_loads(
         rho: env.rho,
         hub_agl_m: env.hub_agl_m,
     };
-    let ro = rotor_loads(&p.rotor, &s.rotor, &c.swash(), &renv);
+    let ro = rotor_loads_prepared(&p.rotor, &k.rotor, &s.rotor, &c.swash(), &renv);
     loads.add_at(q_hub.apply(ro.force_hub_n), r_hub);
     loads.moment_nm += q_hub.apply(ro.moment_hub_nm);
     // 2. Engine: PI governor on rotor speed within the power available.
     let e = &p.engine;
     let droop = p.rotor.omega_nom_rps - omega;
-    let p_avail = e.power_max_w * env.power_lapse.min(1.0);
+    let p_avail = k.p_avail;
     let inv_omega = 1.0 / omega.max(1.0);
     let q_max = p_avail * inv_omega;
     let q_unsat = e.gov_kp * droop + e.gov_ki * s.governor_int;
@@ -466,26 +559,36 @@ pub fn heli_loads(
     loads.moment_nm += q_hub.apply(DVec3::new(0.0, 0.0, q_eng));
     // 3. Tail rotor.
     let tr = &p.tail_rotor;
-    let r_tr = tr.hub_body_m - cg;
+    let r_tr = k.r_tr;
     let v_tr = env.vel_air_body + env.omega_body.cross(r_tr);
     let (t_tr, p_tr, vi_tr_rate) =
-        tail_rotor(tr, c.pedal_rad, v_tr, omega, s.tail_inflow_mps, env.rho);
+        tail_rotor_prepared(tr, k, c.pedal_rad, v_tr, omega, s.tail_inflow_mps);
     loads.add_at(tr.thrust_axis * t_tr, r_tr);
     // 4. Tail surfaces.
-    let lh = p
-        .htail
-        .load(env.vel_air_body, env.omega_body, cg, env.rho, 0.0, 0.0);
-    loads.add_at(lh.force_n, p.htail.pos_body_m - cg);
-    let lv = p
-        .vtail
-        .load(env.vel_air_body, env.omega_body, cg, env.rho, 0.0, 0.0);
-    loads.add_at(lv.force_n, p.vtail.pos_body_m - cg);
+    let lh = p.htail.load_prepared(
+        env.vel_air_body,
+        env.omega_body,
+        k.r_htail,
+        k.q_area_htail,
+        0.0,
+        0.0,
+    );
+    loads.add_at(lh.force_n, k.r_htail);
+    let lv = p.vtail.load_prepared(
+        env.vel_air_body,
+        env.omega_body,
+        k.r_vtail,
+        k.q_area_vtail,
+        0.0,
+        0.0,
+    );
+    loads.add_at(lv.force_n, k.r_vtail);
     // 5. Fuselage in the rotor wake (the wake washes off the fuselage as forward speed grows).
     let vi = s.rotor.inflow_mps.max(0.0);
     let vh2 = env.vel_air_body.x.powi(2) + env.vel_air_body.y.powi(2);
     let wake = p.fuselage_wake_factor * vi * (vi * vi / (vi * vi + vh2 + 1e-9));
     let v_fus = env.vel_air_body - DVec3::Z * wake;
-    let r_fus = p.fuselage_ref_body_m - cg;
+    let r_fus = k.r_fus;
     loads.add_at(
         bluff_drag(
             p.fuselage_drag_area_m2,

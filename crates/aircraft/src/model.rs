@@ -20,7 +20,8 @@ use crate::fixed_wing::{fw_loads, FwControls, FwEnv, FwParams, FwReport, FwState
 use crate::frames::{body_to_enu, enu_to_body, Euler, Rotation};
 use crate::ground::{contact_loads, Contact, ContactLoads, Friction, Ground};
 use crate::helicopter::{
-    heli_loads, DryMass, HeliControls, HeliEnv, HeliParams, HeliReport, HeliState,
+    heli_loads_prepared, DryMass, HeliControls, HeliEnv, HeliParams, HeliPrep, HeliReport,
+    HeliState,
 };
 use crate::rotor::RotorState;
 use crate::tank::{TankKind, TankParams, TankState};
@@ -422,25 +423,30 @@ fn evaluate(
     c: &Controls,
     mp: &MassProps,
     t: f64,
-    air: Air,
+    air: &Air,
     inp: &Inputs,
 ) -> (Dyn, Loads, ContactLoads, Report) {
     match p.airframe {
-        Airframe::Helicopter(_) => evaluate_as::<true>(p, x, c, mp, t, air, inp),
-        Airframe::FixedWing(_) => evaluate_as::<false>(p, x, c, mp, t, air, inp),
+        Airframe::Helicopter(_) => evaluate_as::<true>(p, x, c, mp, t, air, None, inp),
+        Airframe::FixedWing(_) => evaluate_as::<false>(p, x, c, mp, t, air, None, inp),
     }
 }
 
 /// [`evaluate`] compiled for one airframe (`HELI`: the helicopter, else the fixed wing), so
 /// that each airframe's RK4 stages hold only its own code; `p` must be of that airframe.
 #[inline(always)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the RK4 stage's inputs, passed apart so that the inlined stage keeps them in place"
+)]
 fn evaluate_as<const HELI: bool>(
     p: &Params,
     x: &Dyn,
     c: &Controls,
     mp: &MassProps,
     t: f64,
-    air: Air,
+    air: &Air,
+    prep: Option<&HeliPrep>,
     inp: &Inputs,
 ) -> (Dyn, Loads, ContactLoads, Report) {
     let b = &x.body;
@@ -462,7 +468,10 @@ fn evaluate_as<const HELI: bool>(
                 power_lapse: air.lapse,
                 hub_rotation: air.hub_rotation,
             };
-            let (l, d, r) = heli_loads(h, hs, hc, &env);
+            let (l, d, r) = match prep {
+                Some(k) => heli_loads_prepared(h, k, hs, hc, &env),
+                None => heli_loads_prepared(h, &heli_prep(h, c, mp, air), hs, hc, &env),
+            };
             (l, ExtState::Helicopter(d), Report::Helicopter(r), 0.0, 0.0)
         }
         (Airframe::FixedWing(f), ExtState::FixedWing(fs), Controls::FixedWing(fc)) if !HELI => {
@@ -525,6 +534,16 @@ pub enum Report {
     FixedWing(FwReport),
 }
 
+/// The helicopter's constants for a step with controls `c`, mass `mp` and air `air`.
+#[inline]
+fn heli_prep(h: &HeliParams, c: &Controls, mp: &MassProps, air: &Air) -> HeliPrep {
+    let collective = match c {
+        Controls::Helicopter(hc) => hc.collective_rad,
+        Controls::FixedWing(_) => 0.0,
+    };
+    HeliPrep::new(h, collective, air.rho, mp.cg_body_m, air.lapse)
+}
+
 fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
     let rho = inp
         .wind
@@ -579,21 +598,25 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
         s.mass = new;
     }
     // 3. RK4 with controls held.
-    let air = air_at(p, inp, s.dy.body.pos_enu_m, s.t_s);
     let (c, mp, t0) = (s.controls, &s.mass, s.t_s);
+    let air = air_at(p, inp, s.dy.body.pos_enu_m, t0);
     let mut stage = 0usize;
     let ts = [t0, t0 + 0.5 * dt, t0 + 0.5 * dt, t0 + dt];
-    // (One RK4 loop per airframe, each with only its own loads inlined.)
-    let next = match p.airframe {
-        Airframe::Helicopter(_) => rk4(&s.dy, dt, |x| {
-            let t = ts[stage.min(3)];
-            stage += 1;
-            evaluate_as::<true>(p, x, &c, mp, t, air, inp).0
-        }),
+    // (One RK4 loop per airframe, each with only its own loads inlined; the helicopter's
+    // constants for the step formed once.)
+    let next = match &p.airframe {
+        Airframe::Helicopter(h) => {
+            let prep = heli_prep(h, &c, mp, &air);
+            rk4(&s.dy, dt, |x| {
+                let t = ts[stage.min(3)];
+                stage += 1;
+                evaluate_as::<true>(p, x, &c, mp, t, &air, Some(&prep), inp).0
+            })
+        }
         Airframe::FixedWing(_) => rk4(&s.dy, dt, |x| {
             let t = ts[stage.min(3)];
             stage += 1;
-            evaluate_as::<false>(p, x, &c, mp, t, air, inp).0
+            evaluate_as::<false>(p, x, &c, mp, t, &air, None, inp).0
         }),
     };
     s.dy = next;
@@ -710,7 +733,7 @@ pub struct Telemetry {
 pub fn telemetry(p: &Params, s: &State, inp: &Inputs) -> Telemetry {
     let b = &s.dy.body;
     let air = air_at(p, inp, b.pos_enu_m, s.t_s);
-    let (_, aero, cl, report) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, air, inp);
+    let (_, aero, cl, report) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, &air, inp);
     let wind = inp.wind.at(b.pos_enu_m, s.t_s);
     let va = b.vel_body_mps - enu_to_body(b.att, wind);
     let vt = va.length();
@@ -746,7 +769,7 @@ pub fn telemetry(p: &Params, s: &State, inp: &Inputs) -> Telemetry {
 /// loads that produced it.
 pub fn derivative(p: &Params, s: &State, inp: &Inputs) -> (Dyn, Loads) {
     let air = air_at(p, inp, s.dy.body.pos_enu_m, s.t_s);
-    let (d, aero, _, _) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, air, inp);
+    let (d, aero, _, _) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, &air, inp);
     (d, aero)
 }
 
@@ -760,7 +783,7 @@ pub(crate) fn eval_dyn(
     inp: &Inputs,
 ) -> Dyn {
     let air = air_at(p, inp, x.body.pos_enu_m, t);
-    evaluate(p, x, c, mp, t, air, inp).0
+    evaluate(p, x, c, mp, t, &air, inp).0
 }
 
 /// Inertia tensor accessor for reports: (Ixx, Iyy, Izz), kg m^2.

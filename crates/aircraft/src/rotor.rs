@@ -290,6 +290,27 @@ impl RotorParams {
         }
     }
 
+    /// The first `n` stations' radii, q' = rho c dr / 2 (eq 52, the station's weight as dr)
+    /// and built-in pitch (collective at 0.75 R plus linear twist) at density `rho`.
+    #[inline]
+    fn station_constants(
+        &self,
+        collective_rad: f64,
+        rho: f64,
+        radii: &mut [f64],
+        qw: &mut [f64],
+        pitch: &mut [f64],
+        n: usize,
+    ) {
+        self.stations_into(&mut radii[..n], &mut qw[..n]);
+        let half_rho_c = 0.5 * rho * self.chord_m;
+        let twist_per_m = self.twist_rad / self.radius_m;
+        for i in 0..n {
+            qw[i] *= half_rho_c;
+            pitch[i] = collective_rad + (twist_per_m * radii[i] - 0.75 * self.twist_rad);
+        }
+    }
+
     /// Disc area, m^2.
     pub fn disc_area_m2(&self) -> f64 {
         std::f64::consts::PI * self.radius_m * self.radius_m
@@ -533,6 +554,69 @@ fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
     (s, c)
 }
 
+/// What [`rotor_loads`] needs that depends only on the rotor, the collective and the air
+/// density, all held through an RK4 step: built once per step ([`RotorPrep::new`]) and used
+/// by every stage ([`rotor_loads_prepared`]), it gives the same numbers as computing them
+/// per call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotorPrep {
+    /// Collective pitch it was built for, rad.
+    pub collective_rad: f64,
+    /// Air density it was built for, kg/m^3.
+    pub rho: f64,
+    /// Station radii, m (the first `elements` entries; for more than [`PREP_STATIONS`]
+    /// stations the kernel forms them itself).
+    radii: [f64; PREP_STATIONS],
+    /// q' = rho c dr / 2 per station (eq 52, the station's weight as dr).
+    qw: [f64; PREP_STATIONS],
+    /// Built-in pitch per station (collective at 0.75 R plus linear twist), rad.
+    pitch: [f64; PREP_STATIONS],
+    /// 1 / I_b.
+    inv_ib: f64,
+    /// Inflow lag: 2 rho A, 0.5 / (rho A) and 1 / m_a.
+    two_rho_a: f64,
+    half_inv_rho_a: f64,
+    inv_m_a: f64,
+}
+
+/// Most stations whose constants [`RotorPrep`] holds (the kernels with a compile-time count).
+pub const PREP_STATIONS: usize = 8;
+
+impl RotorPrep {
+    /// The constants of `p` at collective `collective_rad` and density `rho`.
+    #[inline]
+    pub fn new(p: &RotorParams, collective_rad: f64, rho: f64) -> Self {
+        let mut k = Self {
+            collective_rad,
+            rho,
+            radii: [0.0; PREP_STATIONS],
+            qw: [0.0; PREP_STATIONS],
+            pitch: [0.0; PREP_STATIONS],
+            inv_ib: 1.0 / p.blade_flap_inertia_kgm2,
+            two_rho_a: 0.0,
+            half_inv_rho_a: 0.0,
+            inv_m_a: 0.0,
+        };
+        if p.elements <= PREP_STATIONS {
+            let n = p.elements;
+            p.station_constants(
+                collective_rad,
+                rho,
+                &mut k.radii,
+                &mut k.qw,
+                &mut k.pitch,
+                n,
+            );
+        }
+        let r_tip = p.radius_m;
+        let rho_a = rho * p.disc_area_m2();
+        k.two_rho_a = 2.0 * rho_a;
+        k.half_inv_rho_a = 0.5 / rho_a;
+        k.inv_m_a = 3.0 / (8.0 * rho * r_tip * r_tip * r_tip);
+        k
+    }
+}
+
 /// Eqs 48-59: blade-element loads, flap accelerations and inflow rate.
 ///
 /// The span integral of eqs 56-59 is taken at [`RotorParams::stations`] (the midpoint
@@ -549,6 +633,26 @@ pub fn rotor_loads(
     sw: &SwashInputs,
     env: &RotorEnv,
 ) -> RotorOutput {
+    rotor_loads_prepared(
+        p,
+        &RotorPrep::new(p, sw.collective_rad, env.rho),
+        s,
+        sw,
+        env,
+    )
+}
+
+/// [`rotor_loads`] with the step's constants `k` already built (for `sw.collective_rad` and
+/// `env.rho`).
+#[inline(always)]
+pub fn rotor_loads_prepared(
+    p: &RotorParams,
+    k: &RotorPrep,
+    s: &RotorState,
+    sw: &SwashInputs,
+    env: &RotorEnv,
+) -> RotorOutput {
+    debug_assert!(k.collective_rad == sw.collective_rad && k.rho == env.rho);
     // Element counts up to 8 get a kernel with the count known at compile time (loops
     // unrolled, scratch in registers); larger counts share one with a run-time count. Blades
     // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES; a rotor
@@ -556,14 +660,14 @@ pub fn rotor_loads(
     macro_rules! dispatch {
         ($l:expr, $full:expr) => {
             match p.elements {
-                2 => blade_element_loads::<2, $l, $full>(p, s, sw, env),
-                3 => blade_element_loads::<3, $l, $full>(p, s, sw, env),
-                4 => blade_element_loads::<4, $l, $full>(p, s, sw, env),
-                5 => blade_element_loads::<5, $l, $full>(p, s, sw, env),
-                6 => blade_element_loads::<6, $l, $full>(p, s, sw, env),
-                7 => blade_element_loads::<7, $l, $full>(p, s, sw, env),
-                8 => blade_element_loads::<8, $l, $full>(p, s, sw, env),
-                _ => blade_element_loads::<MAX_ELEMENTS, $l, $full>(p, s, sw, env),
+                2 => blade_element_loads::<2, $l, $full>(p, k, s, sw, env),
+                3 => blade_element_loads::<3, $l, $full>(p, k, s, sw, env),
+                4 => blade_element_loads::<4, $l, $full>(p, k, s, sw, env),
+                5 => blade_element_loads::<5, $l, $full>(p, k, s, sw, env),
+                6 => blade_element_loads::<6, $l, $full>(p, k, s, sw, env),
+                7 => blade_element_loads::<7, $l, $full>(p, k, s, sw, env),
+                8 => blade_element_loads::<8, $l, $full>(p, k, s, sw, env),
+                _ => blade_element_loads::<MAX_ELEMENTS, $l, $full>(p, k, s, sw, env),
             }
         };
     }
@@ -585,6 +689,7 @@ pub fn rotor_loads(
 #[inline(never)]
 fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     p: &RotorParams,
+    k: &RotorPrep,
     s: &RotorState,
     sw: &SwashInputs,
     env: &RotorEnv,
@@ -600,7 +705,6 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     } else {
         p.blades.min(L)
     };
-    let r_tip = p.radius_m;
     let omega = s.omega_rps;
     // Air-relative velocity of the hub centre including the induced flow (air moving down the
     // shaft at v_i, so the blade sees -v_i z relative to it).
@@ -614,7 +718,7 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     let wh = env.omega_hub_rps;
     let theta1c = -sw.lat_cyclic_rad;
     let theta1s = -sw.lon_cyclic_rad;
-    let inv_ib = 1.0 / p.blade_flap_inertia_kgm2;
+    let inv_ib = k.inv_ib;
     let kb = p.flap_stiffness_nmprad;
     let foil = &p.airfoil;
     let (cl0, a_l, cd0, cd2, k_i, a_s) = (
@@ -625,17 +729,16 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         foil.k_induced,
         foil.alpha_stall_rad,
     );
-    // Per-station constants: radius, q' = rho c dr / 2 of eq 52 with the station's weight as
-    // dr, and the built-in pitch (collective at 0.75 R plus linear twist).
-    let mut radii = [0.0; N];
-    let mut qw = [0.0; N];
-    p.stations_into(&mut radii[..n], &mut qw[..n]);
-    let half_rho_c = 0.5 * env.rho * p.chord_m;
-    let twist_per_m = p.twist_rad / r_tip;
-    let mut pitch = [0.0; N];
-    for i in 0..n {
-        qw[i] *= half_rho_c;
-        pitch[i] = sw.collective_rad + (twist_per_m * radii[i] - 0.75 * p.twist_rad);
+    // Per-station constants (from the step's `k` up to PREP_STATIONS stations): radius,
+    // q' = rho c dr / 2 of eq 52 with the station's weight as dr, and the built-in pitch
+    // (collective at 0.75 R plus linear twist).
+    let (mut radii, mut qw, mut pitch) = ([0.0; N], [0.0; N], [0.0; N]);
+    if N <= PREP_STATIONS {
+        for i in 0..n {
+            (radii[i], qw[i], pitch[i]) = (k.radii[i], k.qw[i], k.pitch[i]);
+        }
+    } else {
+        p.station_constants(k.collective_rad, k.rho, &mut radii, &mut qw, &mut pitch, n);
     }
     // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing. Lanes
     // past the last blade keep zero coefficients (their elements come out masked) and are
@@ -790,19 +893,24 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     }
     out.thrust_n = -out.force_hub_n.z;
     out.power_w = -out.aero_torque_nm * omega;
-    out.inflow_rate = inflow_rate(p, s, env, out.thrust_n);
+    out.inflow_rate = inflow_rate(p, k, s, env, out.thrust_n);
     out
 }
 
 /// Uniform momentum inflow with the apparent-mass lag (DESIGN.md 4.3): d(v_i)/dt for thrust
 /// `thrust_n`, with Glauert's mass-flow velocity and Cheeseman-Bennett ground effect.
 #[inline]
-fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -> f64 {
+fn inflow_rate(
+    p: &RotorParams,
+    k: &RotorPrep,
+    s: &RotorState,
+    env: &RotorEnv,
+    thrust_n: f64,
+) -> f64 {
     match p.inflow {
         InflowModel::Off => 0.0,
         InflowModel::MomentumLag => {
             let r_tip = p.radius_m;
-            let rho_a = env.rho * p.disc_area_m2();
             let v = env.vel_hub_air_mps;
             let vh2 = v.x * v.x + v.y * v.y;
             let vc = -v.z;
@@ -811,12 +919,11 @@ fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -
             // vortex-ring state, which uniform momentum theory cannot represent (one square
             // root: sqrt(max(a, 0.09 b)) = max(sqrt(a), 0.3 sqrt(b))).
             let vt2 = vh2 + (vc + vi) * (vc + vi);
-            let vt = vt2.max(0.09 * thrust_n.abs() * (0.5 / rho_a)).sqrt();
+            let vt = vt2.max(0.09 * thrust_n.abs() * k.half_inv_rho_a).sqrt();
             // Ground effect 1 - fade / (16 (z/R)^2), z/R >= 0.5, in one division.
             let z = env.hub_agl_m.max(0.5 * r_tip);
             let ge = 1.0 - vi * vi * (r_tip * r_tip) / ((vi * vi + vh2 + 1e-9) * (16.0 * z * z));
-            let inv_m_a = 3.0 / (8.0 * env.rho * r_tip * r_tip * r_tip);
-            (thrust_n * ge - 2.0 * rho_a * vt * vi) * inv_m_a
+            (thrust_n * ge - k.two_rho_a * vt * vi) * k.inv_m_a
         }
     }
 }

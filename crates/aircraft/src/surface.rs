@@ -64,18 +64,32 @@ impl Surface {
         dcl: f64,
         dcd: f64,
     ) -> SurfaceLoad {
-        let v = vel_air_body + omega.cross(self.pos_body_m - cg);
-        let ut = v.dot(self.chord_axis);
-        let up = v.dot(self.normal_axis);
-        let (fn_, ft) = element_force(
-            &self.airfoil,
-            ut,
-            up,
-            self.incidence_rad,
+        self.load_prepared(
+            vel_air_body,
+            omega,
+            self.pos_body_m - cg,
             0.5 * rho * self.area_m2,
             dcl,
             dcd,
-        );
+        )
+    }
+
+    /// [`Surface::load`] with the surface's position from the CG `r = pos_body_m - cg` and
+    /// `q_area = 0.5 rho area_m2` already formed (they hold through an RK4 step).
+    #[inline(always)]
+    pub fn load_prepared(
+        &self,
+        vel_air_body: DVec3,
+        omega: DVec3,
+        r: DVec3,
+        q_area: f64,
+        dcl: f64,
+        dcd: f64,
+    ) -> SurfaceLoad {
+        let v = vel_air_body + omega.cross(r);
+        let ut = v.dot(self.chord_axis);
+        let up = v.dot(self.normal_axis);
+        let (fn_, ft) = element_force(&self.airfoil, ut, up, self.incidence_rad, q_area, dcl, dcd);
         SurfaceLoad {
             force_n: self.normal_axis * fn_ + self.chord_axis * ft,
             ut,
