@@ -743,12 +743,21 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing. Lanes
     // past the last blade keep zero coefficients (their elements come out masked) and are
     // never summed.
-    let (sd, cd) = blade_spacing(p.blades);
     let (mut sp, mut cp) = ([0.0; L], [0.0; L]);
     (sp[0], cp[0]) = sin_cos(s.azimuth_rad);
-    for j in 1..nb {
-        sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
-        cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
+    if FULL && L == 4 {
+        // Four blades a quarter turn apart: the recurrence below with sine 1 and cosine 0,
+        // whose products are exact, written out.
+        let (s0, c0) = (sp[0], cp[0]);
+        for (j, (s, c)) in [(c0, -s0), (-s0, -c0), (-c0, s0)].into_iter().enumerate() {
+            (sp[j + 1], cp[j + 1]) = (s, c);
+        }
+    } else {
+        let (sd, cd) = blade_spacing(p.blades);
+        for j in 1..nb {
+            sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
+            cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
+        }
     }
     // (Lane loops rather than slice copies of run-time length, which become memcpy calls.)
     let mut beta = [0.0; L];
@@ -783,7 +792,8 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         cd2 + k_i * a_l * a_l,
     );
     // One element with attached flow and |U_P| < U_T / 2, without branches: (1 if it is such
-    // an element else 0, F_n, F_t), the forces zero when it is not.
+    // an element else 0, F_n, -F_t), the forces zero when it is not. (The tangential force
+    // comes negated: the sums below negate their totals instead, which rounds the same.)
     let attached = |ut: f64, up: f64, theta: f64, q_prime: f64| {
         let u = (ut * ut + up * up).sqrt();
         // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the half
@@ -792,17 +802,19 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         let h = up / (u + ut).max(1e-9);
         let h2 = h * h;
         let h4 = h2 * h2;
-        let series =
-            (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
-        let phi = 2.0 * h * series;
+        // phi = 2 h (1 - h^2/3 + h^4/5 - h^6/7 + h^8/9), the 2 carried by the coefficients
+        // (scaling by a power of two is exact, so this rounds as 2 h times the series).
+        let series2 =
+            (2.0 + h2 * (-2.0 / 3.0)) + h4 * ((0.4 + h2 * (-2.0 / 7.0)) + h4 * (2.0 / 9.0));
+        let phi = h * series2;
         let alpha = theta - phi;
         let cl = cl0 + a_l * alpha;
         // c_d0 + c_d2 alpha^2 + K c_l^2 as a quadratic in alpha.
         let cdr = drag0 + alpha * (drag1 + alpha * drag2);
         let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
         let m = if good { 1.0 } else { 0.0 };
-        let kq = m * q_prime * u;
-        (m, kq * (cl * ut - cdr * up), -kq * (cl * up + cdr * ut))
+        let kq = if good { q_prime * u } else { 0.0 };
+        (m, kq * (cl * ut - cdr * up), kq * (cl * up + cdr * ut))
     };
     let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
     let mut n_good = [0.0; L];
@@ -817,16 +829,16 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         for i in 0..n {
             let r = radii[i];
             for k in 0..2 {
-                let (m, dfn, dft) = attached(
+                let (m, dfn, neg_dft) = attached(
                     at[k] + r * bt[k],
                     ap[k] + r * bp[k],
                     pitch[i] + cy[k],
                     qw[i],
                 );
                 sn[k] += dfn;
-                st[k] += dft;
+                st[k] += neg_dft;
                 sf[k] += r * dfn;
-                sl[k] += r * dft;
+                sl[k] += r * neg_dft;
                 sgood[k] += m;
             }
         }
@@ -836,9 +848,9 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         )]
         for k in 0..2 {
             f_n[c + k] = sn[k];
-            f_t[c + k] = st[k];
+            f_t[c + k] = -st[k];
             m_flap[c + k] = sf[k];
-            m_lag[c + k] = sl[k];
+            m_lag[c + k] = -sl[k];
             n_good[c + k] = sgood[k];
         }
     }
