@@ -96,6 +96,55 @@ impl Rotation {
     }
 }
 
+/// A [`Rotation`] about the y axis (the rotor shaft's tilt), kept as the five entries of its
+/// matrix that are not exactly zero: x axis (xx, 0, xz), y axis (0, yy, 0), z axis (zx, 0, zz).
+/// `apply` and `apply_inverse` leave out the products with the zeros, which add nothing, so
+/// they give `Rotation`'s results.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AboutY {
+    xx: f64,
+    xz: f64,
+    yy: f64,
+    zx: f64,
+    zz: f64,
+}
+
+impl AboutY {
+    /// The rotation of `q`, a quaternion about y (its x and z parts zero).
+    #[inline]
+    pub fn new(q: DQuat) -> Self {
+        debug_assert!(q.x == 0.0 && q.z == 0.0, "{q}");
+        let m = Rotation::new(q).m;
+        Self {
+            xx: m.x_axis.x,
+            xz: m.x_axis.z,
+            yy: m.y_axis.y,
+            zx: m.z_axis.x,
+            zz: m.z_axis.z,
+        }
+    }
+
+    /// `q * v`.
+    #[inline]
+    pub fn apply(&self, v: DVec3) -> DVec3 {
+        DVec3::new(
+            self.xx * v.x + self.zx * v.z,
+            self.yy * v.y,
+            self.xz * v.x + self.zz * v.z,
+        )
+    }
+
+    /// `q.inverse() * v`.
+    #[inline]
+    pub fn apply_inverse(&self, v: DVec3) -> DVec3 {
+        DVec3::new(
+            self.xx * v.x + self.xz * v.z,
+            self.yy * v.y,
+            self.zx * v.x + self.zz * v.z,
+        )
+    }
+}
+
 /// Euler angles (radians) of the Z-Y-X sequence: roll about body x, pitch about y, heading
 /// (yaw) about NED z, clockwise from north seen from above.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -284,6 +333,18 @@ mod tests {
         assert!((heading_of_enu(enu_of_heading(h)) - h).abs() < 1e-12);
         assert!((wrap_pi(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
         assert!((wrap_pi(-0.5 - std::f64::consts::TAU) + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rotation_about_y_gives_the_full_matrix_results() {
+        for k in 0..200 {
+            let k = k as f64;
+            let q = DQuat::from_rotation_y(0.01 * k - 1.0);
+            let (full, y) = (Rotation::new(q), AboutY::new(q));
+            let v = DVec3::new(1.5 - 0.1 * k, 0.3 * k.cos(), -2.0 + (0.4 * k).sin());
+            assert_eq!(y.apply(v), full.apply(v));
+            assert_eq!(y.apply_inverse(v), full.apply_inverse(v));
+        }
     }
 
     #[test]

@@ -16,7 +16,7 @@ use glam::DVec3;
 use crate::aero::Airfoil;
 use crate::body::Loads;
 use crate::error::{check_positive, check_range, AircraftError};
-use crate::frames::Rotation;
+use crate::frames::AboutY;
 use crate::ground::{Contact, ContactKind};
 use crate::pid::Actuator;
 use crate::rotor::{
@@ -384,7 +384,7 @@ pub struct HeliEnv {
     /// Engine power lapse with density, sigma^0.7 (computed once per step).
     pub power_lapse: f64,
     /// Rotation body -> hub (the shaft tilt, its matrix built once per step).
-    pub hub_rotation: Rotation,
+    pub hub_rotation: AboutY,
 }
 
 /// What [`heli_loads`] needs that holds through an RK4 step (the constants, the CG, the

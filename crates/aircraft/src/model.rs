@@ -17,7 +17,7 @@ use crate::atmosphere::isa;
 use crate::body::{body_derivative_rotated, rk4, BodyState, Integrable, Loads, MassProps};
 use crate::error::{check_range, AircraftError};
 use crate::fixed_wing::{fw_loads, FwControls, FwEnv, FwParams, FwReport, FwState, MAX_ENGINES};
-use crate::frames::{body_to_enu, enu_to_body, Euler, Rotation};
+use crate::frames::{body_to_enu, enu_to_body, AboutY, Euler, Rotation};
 use crate::ground::{contact_loads, Contact, ContactLoads, Friction, Ground};
 use crate::helicopter::{
     heli_loads_prepared, DryMass, HeliControls, HeliEnv, HeliParams, HeliPrep, HeliReport,
@@ -408,7 +408,7 @@ struct Air {
     /// Engine power lapse sigma^0.7 (turboshaft) or sigma^0.8 (turboprop).
     lapse: f64,
     /// Helicopter shaft tilt rotation (its matrix).
-    hub_rotation: Rotation,
+    hub_rotation: AboutY,
     /// Farthest contact point from the CG, m: above that height the contact model is skipped.
     contact_reach_m: f64,
 }
@@ -562,14 +562,14 @@ fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
             rho,
             sigma,
             lapse: sigma.powf(0.7),
-            hub_rotation: Rotation::new(h.rotor.hub_rotation()),
+            hub_rotation: AboutY::new(h.rotor.hub_rotation()),
             contact_reach_m: reach,
         },
         Airframe::FixedWing(_) => Air {
             rho,
             sigma,
             lapse: sigma.powf(0.8),
-            hub_rotation: Rotation::new(glam::DQuat::IDENTITY),
+            hub_rotation: AboutY::new(glam::DQuat::IDENTITY),
             contact_reach_m: reach,
         },
     }
