@@ -657,17 +657,22 @@ pub fn rotor_loads_prepared(
     // unrolled, scratch in registers); larger counts share one with a run-time count. Blades
     // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES; a rotor
     // of exactly 4 blades gets kernels that know it (no per-lane blade-count tests).
+    // The production rotor's kernel (4 blades, 4 stations) is inlined into the caller (the RK4
+    // stage), the others are called.
+    if p.blades == 4 && p.elements == 4 {
+        return blade_element_loads::<4, 4, true>(p, k, s, sw, env);
+    }
     macro_rules! dispatch {
         ($l:expr, $full:expr) => {
             match p.elements {
-                2 => blade_element_loads::<2, $l, $full>(p, k, s, sw, env),
-                3 => blade_element_loads::<3, $l, $full>(p, k, s, sw, env),
-                4 => blade_element_loads::<4, $l, $full>(p, k, s, sw, env),
-                5 => blade_element_loads::<5, $l, $full>(p, k, s, sw, env),
-                6 => blade_element_loads::<6, $l, $full>(p, k, s, sw, env),
-                7 => blade_element_loads::<7, $l, $full>(p, k, s, sw, env),
-                8 => blade_element_loads::<8, $l, $full>(p, k, s, sw, env),
-                _ => blade_element_loads::<MAX_ELEMENTS, $l, $full>(p, k, s, sw, env),
+                2 => blade_element_loads_call::<2, $l, $full>(p, k, s, sw, env),
+                3 => blade_element_loads_call::<3, $l, $full>(p, k, s, sw, env),
+                4 => blade_element_loads_call::<4, $l, $full>(p, k, s, sw, env),
+                5 => blade_element_loads_call::<5, $l, $full>(p, k, s, sw, env),
+                6 => blade_element_loads_call::<6, $l, $full>(p, k, s, sw, env),
+                7 => blade_element_loads_call::<7, $l, $full>(p, k, s, sw, env),
+                8 => blade_element_loads_call::<8, $l, $full>(p, k, s, sw, env),
+                _ => blade_element_loads_call::<MAX_ELEMENTS, $l, $full>(p, k, s, sw, env),
             }
         };
     }
@@ -685,8 +690,22 @@ pub fn rotor_loads_prepared(
 /// used, which the caller has checked): every per-blade quantity is an `[f64; L]`
 /// and every loop over blades is a loop over lanes, which the compiler turns into vector code.
 /// (Each instance is compiled on its own: inlined together they made one function so large
-/// that the optimiser's choices for the hot instance varied with unrelated edits.)
+/// that the optimiser's choices for the hot instance varied with unrelated edits. Only the
+/// production rotor's instance is inlined, into the RK4 stage, which saves the call's spills.)
 #[inline(never)]
+fn blade_element_loads_call<const N: usize, const L: usize, const FULL: bool>(
+    p: &RotorParams,
+    k: &RotorPrep,
+    s: &RotorState,
+    sw: &SwashInputs,
+    env: &RotorEnv,
+) -> RotorOutput {
+    blade_element_loads::<N, L, FULL>(p, k, s, sw, env)
+}
+
+/// The kernel itself ([`blade_element_loads_call`] calls it; the production rotor's instance
+/// is inlined into its caller).
+#[inline(always)]
 fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
     p: &RotorParams,
     k: &RotorPrep,
