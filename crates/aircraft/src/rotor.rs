@@ -1589,7 +1589,7 @@ mod tests {
 
     #[test]
     fn rewritten_kernel_reproduces_the_old_one_with_midpoint_elements() {
-        for n in [3, 8, 32] {
+        for n in [3, 4, 8, 32] {
             let p = rotor_with(Spanwise::Midpoint, n);
             for (name, vel, rates, sw) in conditions() {
                 let env = RotorEnv {
