@@ -66,6 +66,8 @@ fn layer_bases() -> [(f64, f64); 7] {
 
 /// US 1976 standard atmosphere at geometric altitude `z_m` above mean sea level, clamped to
 /// [-5 km, 86 km] (the model's range; below sea level the first layer is extended).
+/// (Inlined: a caller that needs only the density drops the rest.)
+#[inline]
 pub fn isa(z_m: f64) -> AirState {
     // Sea-level fast path for the troposphere, which is where aircraft fly: no table needed.
     let h = geopotential_m(z_m.clamp(-5000.0, 86_000.0)).min(H_TOP_M);

@@ -435,14 +435,16 @@ impl RotorState {
 
     /// True when finite.
     pub fn is_finite(&self) -> bool {
-        self.azimuth_rad.is_finite()
-            && self.omega_rps.is_finite()
-            && self.inflow_mps.is_finite()
-            && self
-                .flap_rad
-                .iter()
-                .chain(self.flap_rate_rps.iter())
-                .all(|x| x.is_finite())
+        // x - x is 0 for a finite x and NaN for an infinite or NaN one, and a sum with a NaN
+        // is NaN: one test instead of one per value.
+        let mut z = (self.azimuth_rad - self.azimuth_rad)
+            + (self.omega_rps - self.omega_rps)
+            + (self.inflow_mps - self.inflow_mps);
+        for b in 0..MAX_BLADES {
+            z += (self.flap_rad[b] - self.flap_rad[b])
+                + (self.flap_rate_rps[b] - self.flap_rate_rps[b]);
+        }
+        z == 0.0
     }
 
     /// Keep the azimuth in [0, 2 pi) (between steps; the derivative does not care).
@@ -1242,6 +1244,25 @@ mod tests {
             }
         }
         acc
+    }
+
+    #[test]
+    fn rotor_state_finiteness_sees_every_value() {
+        let s = RotorState::spinning(27.0, 0.05, 8.0);
+        assert!(s.is_finite());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..3 + 2 * MAX_BLADES {
+                let mut t = s;
+                match k {
+                    0 => t.azimuth_rad = bad,
+                    1 => t.omega_rps = bad,
+                    2 => t.inflow_mps = bad,
+                    k if k < 3 + MAX_BLADES => t.flap_rad[k - 3] = bad,
+                    k => t.flap_rate_rps[k - 3 - MAX_BLADES] = bad,
+                }
+                assert!(!t.is_finite(), "{k} {bad}");
+            }
+        }
     }
 
     #[test]
