@@ -435,14 +435,11 @@ impl RotorState {
 
     /// True when finite.
     pub fn is_finite(&self) -> bool {
-        // x - x is 0 for a finite x and NaN for an infinite or NaN one, and a sum with a NaN
+        // 0 x is (+-)0 for a finite x and NaN for an infinite or NaN one, and a sum with a NaN
         // is NaN: one test instead of one per value.
-        let mut z = (self.azimuth_rad - self.azimuth_rad)
-            + (self.omega_rps - self.omega_rps)
-            + (self.inflow_mps - self.inflow_mps);
+        let mut z = self.azimuth_rad * 0.0 + self.omega_rps * 0.0 + self.inflow_mps * 0.0;
         for b in 0..MAX_BLADES {
-            z += (self.flap_rad[b] - self.flap_rad[b])
-                + (self.flap_rate_rps[b] - self.flap_rate_rps[b]);
+            z += self.flap_rad[b] * 0.0 + self.flap_rate_rps[b] * 0.0;
         }
         z == 0.0
     }
