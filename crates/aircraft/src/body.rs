@@ -158,7 +158,15 @@ pub(crate) fn body_derivative_rotated(
     let dv = loads.force_n * (1.0 / mp.mass_kg) + g_body - w.cross(v);
     let iw = mp.inertia_kgm2 * w;
     let dw = mp.inertia_inv * (loads.moment_nm - w.cross(iw));
-    let dq = s.att * DQuat::from_xyzw(w.x, w.y, w.z, 0.0) * 0.5;
+    // q (w, 0) / 2, the product written out without its terms in the zero scalar part (which
+    // add nothing) and the half taken on w (exact: a power of two).
+    let (q, h) = (s.att, w * 0.5);
+    let dq = DQuat::from_xyzw(
+        q.w * h.x + q.y * h.z - q.z * h.y,
+        q.w * h.y - q.x * h.z + q.z * h.x,
+        q.w * h.z + q.x * h.y - q.y * h.x,
+        -q.x * h.x - q.y * h.y - q.z * h.z,
+    );
     BodyState {
         pos_enu_m: rot.body_to_enu(v),
         vel_body_mps: dv,

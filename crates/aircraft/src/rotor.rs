@@ -913,10 +913,36 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         acc[j] =
             (m_flap[j] - spring) * inv_ib - omega * omega * sb[j] * cb[j] - 2.0 * omega * es_dot_wh;
     }
-    for j in 0..nb {
-        out.force_hub_n += DVec3::new(fx[j], fy[j], fz[j]);
-        out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
-        out.aero_torque_nm += q[j];
+    if FULL && L == 4 {
+        // Four blades a quarter turn apart, (sin, cos) of their azimuths (s, c), (c, -s),
+        // (-s, -c), (-c, s): the in-plane sums over the blades need only the differences of
+        // opposite blades, sum_j cos_j a_j = c (a0 - a2) - s (a1 - a3) and
+        // sum_j sin_j a_j = s (a0 - a2) + c (a1 - a3) (the multiblade transform).
+        let (s0, c0) = (sp[0], cp[0]);
+        let cos_sum = |a: [f64; 4]| c0 * (a[0] - a[2]) - s0 * (a[1] - a[3]);
+        let sin_sum = |a: [f64; 4]| s0 * (a[0] - a[2]) + c0 * (a[1] - a[3]);
+        let lanes = |f: &dyn Fn(usize) -> f64| [f(0), f(1), f(2), f(3)];
+        let radial = lanes(&|j| sb[j] * f_n[j]);
+        let tangential = lanes(&|j| f_t[j]);
+        let spring = lanes(&|j| kb * beta[j]);
+        let lag = lanes(&|j| m_lag[j] * sb[j]);
+        out.force_hub_n = DVec3::new(
+            cos_sum(radial) + sin_sum(tangential),
+            cos_sum(tangential) - sin_sum(radial),
+            (fz[0] + fz[1]) + (fz[2] + fz[3]),
+        );
+        out.moment_hub_nm = DVec3::new(
+            cos_sum(lag) - sin_sum(spring),
+            -(cos_sum(spring) + sin_sum(lag)),
+            0.0,
+        );
+        out.aero_torque_nm = (q[0] + q[1]) + (q[2] + q[3]);
+    } else {
+        for j in 0..nb {
+            out.force_hub_n += DVec3::new(fx[j], fy[j], fz[j]);
+            out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
+            out.aero_torque_nm += q[j];
+        }
     }
     for (j, (o, a)) in out.flap_acc.iter_mut().zip(acc).enumerate() {
         *o = if j < nb { a } else { 0.0 };
