@@ -526,7 +526,10 @@ impl FwAutopilot {
         let b = &s.dy.body;
         let pos = b.pos_enu_m;
         let vel = b.vel_enu_mps();
-        let e = s.euler();
+        let (e, trig) = Euler::from_quat_with_trig(b.att);
+        // Sine, cosine and tangent of the roll angle (from the quaternion, no calls).
+        let (sin_roll, cos_roll) = trig[0];
+        let tan_roll = sin_roll / cos_roll;
         let va_body = b.vel_body_mps - enu_to_body(b.att, wind);
         let vt = va_body.length().max(1.0);
         let beta = (va_body.y / vt).clamp(-1.0, 1.0).asin();
@@ -628,13 +631,13 @@ impl FwAutopilot {
                 let thr = self.energy.update(e_t, 0.0, dt);
                 let pitch = self.balance.update(e_b, 0.0, dt);
                 // Coordinated turn: rudder nulls sideslip and damps yaw beyond the turn rate.
-                let r_turn = G0 * e.roll_rad.tan() / vt * e.roll_rad.cos();
+                let r_turn = G0 * tan_roll / vt * cos_roll;
                 let rud = g.beta_k * beta - g.yaw_damp_k * (w.z - r_turn);
                 (pitch, thr, roll, rud)
             }
         };
         // Pitch -> pitch rate -> elevator (positive elevator pitches nose down).
-        let q_turn = G0 / vt * e.roll_rad.sin() * e.roll_rad.tan();
+        let q_turn = G0 / vt * sin_roll * tan_roll;
         let q_cmd = g.pitch_p * (pitch_cmd - e.pitch_rad) + q_turn;
         let q_dt = if self.phase == FwPhase::TakeoffRoll {
             0.0

@@ -415,7 +415,14 @@ pub fn prop_thrust(power_w: f64, v_axial: f64, rho: f64, radius_m: f64, eta: f64
     let pe = eta * power_w;
     let v = v_axial.max(0.0);
     // Newton on g(T) = T (V + v_i(T)) - eta P, from the larger of the static and fast guesses.
-    let mut t = (pe * pe * 2.0 * rho * area).cbrt().min(pe / v.max(1e-3));
+    // (min(cbrt(x), fast) without the cube root when the fast guess is the smaller: fast^3
+    // <= x says so up to rounding, and either guess starts Newton on the same root.)
+    let (x, fast) = (pe * pe * 2.0 * rho * area, pe / v.max(1e-3));
+    let mut t = if fast * fast * fast <= x {
+        fast
+    } else {
+        x.cbrt().min(fast)
+    };
     for _ in 0..12 {
         let root = (v * v + 2.0 * t / (rho * area)).sqrt();
         let vi = 0.5 * (-v + root);
@@ -460,7 +467,7 @@ pub fn fw_loads(
     let v = env.vel_air_body;
     let w = env.omega_body;
     let rho = env.rho;
-    let alpha = v.z.atan2(v.x.max(1e-3));
+    let alpha = crate::fastmath::atan2(v.z, v.x.max(1e-3));
     let mut lift = 0.0;
     // Wing strips with flap (inboard) and aileron (outboard) increments (eqs 65-66, 68).
     for (k, strip) in p.wing.iter().enumerate() {
