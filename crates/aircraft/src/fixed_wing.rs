@@ -524,6 +524,35 @@ pub fn fw_loads(
 mod tests {
     use super::*;
 
+    #[test]
+    fn propeller_thrust_start_without_the_cube_root_finds_the_same_root() {
+        // The old start, min(cbrt(x), fast), then the same Newton iteration.
+        let old = |power_w: f64, v_axial: f64, rho: f64, radius_m: f64, eta: f64| {
+            let area = std::f64::consts::PI * radius_m * radius_m;
+            let pe = eta * power_w;
+            let v = v_axial.max(0.0);
+            let mut t = (pe * pe * 2.0 * rho * area).cbrt().min(pe / v.max(1e-3));
+            for _ in 0..12 {
+                let root = (v * v + 2.0 * t / (rho * area)).sqrt();
+                let vi = 0.5 * (-v + root);
+                let g = t * (v + vi) - pe;
+                if g.abs() < 1e-10 * pe {
+                    break;
+                }
+                let dg = v + vi + t / (2.0 * rho * area * root);
+                t = (t - g / dg).max(1e-6);
+            }
+            t
+        };
+        for i in 0..200 {
+            for p in [1e4, 3e5, 3.4e6] {
+                let v = i as f64 * 0.6;
+                let (a, b) = (prop_thrust(p, v, 1.1, 2.05, 0.8), old(p, v, 1.1, 2.05, 0.8));
+                assert!((a - b).abs() <= 1e-9 * b, "{p} W, {v} m/s: {a} vs {b}");
+            }
+        }
+    }
+
     fn env(alpha: f64, q: f64) -> FwEnv {
         let vt = 67.0;
         FwEnv {
