@@ -134,6 +134,12 @@ impl AboutY {
         )
     }
 
+    /// `q * (0, 0, a)`.
+    #[inline]
+    pub fn apply_z(&self, a: f64) -> DVec3 {
+        DVec3::new(self.zx * a, 0.0, self.zz * a)
+    }
+
     /// `q.inverse() * v`.
     #[inline]
     pub fn apply_inverse(&self, v: DVec3) -> DVec3 {
@@ -344,6 +350,7 @@ mod tests {
             let v = DVec3::new(1.5 - 0.1 * k, 0.3 * k.cos(), -2.0 + (0.4 * k).sin());
             assert_eq!(y.apply(v), full.apply(v));
             assert_eq!(y.apply_inverse(v), full.apply_inverse(v));
+            assert_eq!(y.apply_z(v.x), full.apply(DVec3::new(0.0, 0.0, v.x)));
         }
     }
 

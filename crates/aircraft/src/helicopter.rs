@@ -556,7 +556,7 @@ pub fn heli_loads_prepared(
         droop
     };
     // Reaction on the fuselage: the engine turns the rotor along -z_h, so it pushes back +z_h.
-    loads.moment_nm += q_hub.apply(DVec3::new(0.0, 0.0, q_eng));
+    loads.moment_nm += q_hub.apply_z(q_eng);
     // 3. Tail rotor.
     let tr = &p.tail_rotor;
     let r_tr = k.r_tr;
@@ -587,7 +587,7 @@ pub fn heli_loads_prepared(
     let vi = s.rotor.inflow_mps.max(0.0);
     let vh2 = env.vel_air_body.x.powi(2) + env.vel_air_body.y.powi(2);
     let wake = p.fuselage_wake_factor * vi * (vi * vi / (vi * vi + vh2 + 1e-9));
-    let v_fus = env.vel_air_body - DVec3::Z * wake;
+    let v_fus = crate::rotor::z_minus(env.vel_air_body, wake);
     let r_fus = k.r_fus;
     loads.add_at(
         bluff_drag(

@@ -503,6 +503,13 @@ pub struct RotorEnv {
     pub hub_agl_m: f64,
 }
 
+/// `v - z * a` (z the unit z axis) as `(v.x, v.y, v.z - a)`: the same values, the products
+/// with z's zero components left out.
+#[inline(always)]
+pub(crate) fn z_minus(v: DVec3, a: f64) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z - a)
+}
+
 /// (sin, cos) of the spacing 2 pi / N_b between blades.
 #[inline]
 fn blade_spacing(nb: usize) -> (f64, f64) {
@@ -730,9 +737,10 @@ fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
         InflowModel::MomentumLag => s.inflow_mps,
         InflowModel::Off => 0.0,
     };
-    let a_vec = env.vel_hub_air_mps - DVec3::Z * v_i;
+    // (v - z v_i without the products with z's zeros, which subtract nothing.)
+    let a_vec = z_minus(env.vel_hub_air_mps, v_i);
     // Total angular velocity of the blade frame (body rotation + spin), eqs 49-50.
-    let w = env.omega_hub_rps - DVec3::Z * omega;
+    let w = z_minus(env.omega_hub_rps, omega);
     let wh = env.omega_hub_rps;
     let theta1c = -sw.lat_cyclic_rad;
     let theta1s = -sw.lon_cyclic_rad;
