@@ -527,7 +527,6 @@ pub fn heli_loads_prepared(
     env: &HeliEnv,
 ) -> (Loads, HeliState, HeliReport) {
     debug_assert!(k.cg_body_m == env.cg_body_m);
-    let mut loads = Loads::default();
     let omega = s.rotor.omega_rps;
     // 1. Main rotor in the hub frame.
     let q_hub = env.hub_rotation;
@@ -540,7 +539,12 @@ pub fn heli_loads_prepared(
         hub_agl_m: env.hub_agl_m,
     };
     let ro = rotor_loads_prepared(&p.rotor, &k.rotor, &s.rotor, &c.swash(), &renv);
-    loads.add_at(q_hub.apply(ro.force_hub_n), r_hub);
+    // (The sums start from the rotor's force and moment rather than from zero plus them.)
+    let f_rotor = q_hub.apply(ro.force_hub_n);
+    let mut loads = Loads {
+        force_n: f_rotor,
+        moment_nm: r_hub.cross(f_rotor),
+    };
     loads.moment_nm += q_hub.apply(ro.moment_hub_nm);
     // 2. Engine: PI governor on rotor speed within the power available.
     let e = &p.engine;
@@ -565,13 +569,15 @@ pub fn heli_loads_prepared(
         tail_rotor_prepared(tr, k, c.pedal_rad, v_tr, omega, s.tail_inflow_mps);
     loads.add_at(tr.thrust_axis * t_tr, r_tr);
     // 4. Tail surfaces.
+    // (No control increments, given as -0: x + (-0) is x for every x, so the additions
+    // drop out.)
     let lh = p.htail.load_prepared(
         env.vel_air_body,
         env.omega_body,
         k.r_htail,
         k.q_area_htail,
-        0.0,
-        0.0,
+        -0.0,
+        -0.0,
     );
     loads.add_at(lh.force_n, k.r_htail);
     let lv = p.vtail.load_prepared(
@@ -579,8 +585,8 @@ pub fn heli_loads_prepared(
         env.omega_body,
         k.r_vtail,
         k.q_area_vtail,
-        0.0,
-        0.0,
+        -0.0,
+        -0.0,
     );
     loads.add_at(lv.force_n, k.r_vtail);
     // 5. Fuselage in the rotor wake (the wake washes off the fuselage as forward speed grows).
