@@ -89,6 +89,13 @@ impl Rotation {
         ned_to_enu(self.apply(v_body))
     }
 
+    /// The z (up) component of [`Rotation::body_to_enu`], alone.
+    #[inline]
+    pub fn body_to_enu_z(&self, v_body: DVec3) -> f64 {
+        let m = &self.m;
+        -((m.x_axis.z * v_body.x + m.y_axis.z * v_body.y) + m.z_axis.z * v_body.z)
+    }
+
     /// [`enu_to_body`] with this attitude.
     #[inline]
     pub fn enu_to_body(&self, v_enu: DVec3) -> DVec3 {
@@ -371,6 +378,7 @@ mod tests {
             assert!((r.body_to_enu(v) - body_to_enu(q, v)).length() < 1e-13 * v.length());
             assert!((r.enu_to_body(v) - enu_to_body(q, v)).length() < 1e-13 * v.length());
             assert!((r.down_in_body() - q.inverse() * DVec3::Z).length() < 1e-13);
+            assert_eq!(r.body_to_enu_z(v), r.body_to_enu(v).z);
         }
     }
 }

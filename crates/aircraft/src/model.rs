@@ -457,13 +457,21 @@ fn evaluate_as<const HELI: bool>(
     let omega = b.rates_body_rps;
     let (mut loads, ext_d, report, steer, brake) = match (&p.airframe, &x.ext, c) {
         (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) if HELI => {
-            let hub = b.pos_enu_m + att.body_to_enu(h.rotor.hub_body_m - mp.cg_body_m);
+            let r_hub = h.rotor.hub_body_m - mp.cg_body_m;
+            // Over flat ground only the hub's height matters: its ENU z alone (the same sum).
+            let hub_agl_m = match inp.ground {
+                Ground::Flat { height_m } => b.pos_enu_m.z + att.body_to_enu_z(r_hub) - height_m,
+                _ => {
+                    let hub = b.pos_enu_m + att.body_to_enu(r_hub);
+                    hub.z - inp.ground.height_at(hub.x, hub.y)
+                }
+            };
             let env = HeliEnv {
                 vel_air_body,
                 omega_body: omega,
                 rho: air.rho,
                 sigma: air.sigma,
-                hub_agl_m: hub.z - inp.ground.height_at(hub.x, hub.y),
+                hub_agl_m,
                 cg_body_m: mp.cg_body_m,
                 power_lapse: air.lapse,
                 hub_rotation: air.hub_rotation,
