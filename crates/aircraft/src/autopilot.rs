@@ -156,6 +156,10 @@ pub struct HeliAutopilot {
     rate_r: Pid,
     climb: Pid,
     heading_cmd_rad: f64,
+    /// `enu_of_heading(heading_cmd_rad)` (to a few ulp), kept with it: formed when the
+    /// command changes.
+    #[serde(skip)]
+    heading_cmd_dir: DVec3,
     /// The guidance velocity after the ramp limit, ENU m/s.
     v_ramped: DVec3,
 }
@@ -191,6 +195,7 @@ impl HeliAutopilot {
             rate_r: Pid::new(g.rate_r, -l.pedal.max, -l.pedal.min),
             climb: Pid::new(g.climb, l.collective.min, l.collective.max),
             heading_cmd_rad: s.euler().heading_rad,
+            heading_cmd_dir: enu_of_heading(s.euler().heading_rad),
             v_ramped: {
                 let v = s.dy.body.vel_enu_mps();
                 DVec3::new(v.x, v.y, 0.0)
@@ -243,7 +248,8 @@ impl HeliAutopilot {
         let (e, trig) = Euler::from_quat_with_trig(b.att);
         let wp = plan.waypoints[self.nav.active];
         let target = wp.pos();
-        let head_dir = enu_of_heading(self.heading_cmd_rad);
+        let head_dir = self.heading_cmd_dir;
+        debug_assert!((head_dir - enu_of_heading(self.heading_cmd_rad)).length() < 1e-12);
         let leg: LegGeometry = leg_geometry(self.nav.leg_start, target, pos, head_dir);
         let last = self.nav.active + 1 == plan.waypoints.len();
         let remaining = leg.length_m - leg.along_m;
@@ -313,6 +319,9 @@ impl HeliAutopilot {
         let v_air_des = v_des - DVec3::new(wind.x, wind.y, 0.0);
         if v_des.length() > 8.0 && v_air_des.length() > 8.0 {
             self.heading_cmd_rad = heading_of_enu(v_air_des);
+            // (The unit vector along v_air_des is the (sine, cosine) of its heading.)
+            let h = DVec3::new(v_air_des.x, v_air_des.y, 0.0);
+            self.heading_cmd_dir = h / h.length();
         }
         // Velocity -> acceleration in the heading frame -> attitude.
         let (sh, ch) = trig[2];
