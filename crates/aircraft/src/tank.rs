@@ -134,6 +134,10 @@ impl TankState {
         let door0 = self.door;
         let rate = dt / p.door_time_s;
         self.door = (self.door + (target - self.door).clamp(-rate, rate)).clamp(0.0, 1.0);
+        // Door shut through the step: nothing flows (the flow below is exactly 0 then).
+        if door0 == 0.0 && self.door == 0.0 && self.water_kg >= 1e-9 {
+            return 0.0;
+        }
         // Midpoint flow over the step (door and head halfway), capped by what is left.
         let door_mid = 0.5 * (door0 + self.door);
         let f0 = p.flow_kgps(self.water_kg, door_mid);
