@@ -17,7 +17,7 @@ use glam::DVec3;
 
 use airattack_core::consts::G0;
 
-use crate::fastmath::atan;
+use crate::fastmath::{atan, sin_cos};
 use crate::fixed_wing::{FwControls, FwParams};
 use crate::frames::{enu_of_heading, enu_to_body, heading_of_enu, wrap_pi, Euler};
 use crate::ground::Ground;
@@ -595,7 +595,12 @@ impl FwAutopilot {
                 let vg_h = DVec3::new(vel.x, vel.y, 0.0);
                 let vg = vg_h.length().max(1.0);
                 let leg = leg_geometry(self.nav.leg_start, target, pos, vg_h / vg);
-                let turn_r = vg * vg / (G0 * g.bank_max_rad.tan());
+                // tan of the bank limit by the series sine and cosine (a few ulp of libm's).
+                let tan_bank_max = {
+                    let (s, c) = sin_cos(g.bank_max_rad);
+                    s / c
+                };
+                let turn_r = vg * vg / (G0 * tan_bank_max);
                 let remaining = leg.length_m - leg.along_m;
                 // Switch with turn anticipation toward the next leg.
                 if !self.nav.finished {
@@ -618,7 +623,6 @@ impl FwAutopilot {
                 // L1 lateral guidance (Park, Deyst & How 2004) on the current leg. L1 is kept
                 // above the turn radius at the bank limit, else the law asks for more lateral
                 // acceleration than the bank limit gives and saturates into a weave.
-                let turn_r = vg * vg / (G0 * g.bank_max_rad.tan());
                 let l1 = (g.l1_damping * g.l1_period_s * vg / std::f64::consts::PI)
                     .max(1.1 * turn_r)
                     .max(50.0);
@@ -627,8 +631,8 @@ impl FwAutopilot {
                 let ref_pt = self.nav.leg_start + leg.dir * (leg.along_m + ahead);
                 let to_ref = DVec3::new(ref_pt.x - pos.x, ref_pt.y - pos.y, 0.0);
                 let eta = wrap_pi(heading_of_enu(to_ref) - heading_of_enu(vg_h));
-                let a_lat = 2.0 * vg * vg / l1 * eta.sin();
-                let roll = (a_lat / G0).atan().clamp(-g.bank_max_rad, g.bank_max_rad);
+                let a_lat = 2.0 * vg * vg / l1 * sin_cos(eta).0;
+                let roll = atan(a_lat / G0).clamp(-g.bank_max_rad, g.bank_max_rad);
                 // TECS.
                 let v_cmd = wp.speed_mps;
                 let climb_cmd = g.height_p * (leg.z_line_m - pos.z) + leg.slope * vg;
