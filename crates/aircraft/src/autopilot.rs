@@ -17,11 +17,12 @@ use glam::DVec3;
 
 use airattack_core::consts::G0;
 
+use crate::fastmath::{atan, sin_cos};
 use crate::fixed_wing::{FwControls, FwParams};
 use crate::frames::{enu_of_heading, enu_to_body, heading_of_enu, wrap_pi, Euler};
 use crate::ground::Ground;
 use crate::helicopter::{HeliControls, HeliParams};
-use crate::model::{contact_depth, Airframe, Controls, Params, State};
+use crate::model::{contact_depth, contact_depth_exceeds, Airframe, Controls, Params, State};
 use crate::pid::{Gains, Pid};
 use crate::plan::{leg_geometry, LegGeometry, Plan};
 use crate::trim::{trim_helicopter, TrimTarget};
@@ -155,14 +156,19 @@ pub struct HeliAutopilot {
     rate_r: Pid,
     climb: Pid,
     heading_cmd_rad: f64,
+    /// `enu_of_heading(heading_cmd_rad)` (to a few ulp), kept with it: formed when the
+    /// command changes.
+    #[serde(skip)]
+    heading_cmd_dir: DVec3,
     /// The guidance velocity after the ramp limit, ENU m/s.
     v_ramped: DVec3,
 }
 
 /// Euler-angle rates to body rates (p, q, r).
-fn euler_rates_to_body(e: &Euler, droll: f64, dpitch: f64, dhead: f64) -> DVec3 {
-    let (sf, cf) = e.roll_rad.sin_cos();
-    let (st, ct) = e.pitch_rad.sin_cos();
+/// `trig` holds the (sine, cosine) of roll and pitch (as [`Euler::from_quat_with_trig`] gives
+/// them).
+fn euler_rates_to_body(trig: &[(f64, f64); 3], droll: f64, dpitch: f64, dhead: f64) -> DVec3 {
+    let [(sf, cf), (st, ct), _] = *trig;
     DVec3::new(
         droll - st * dhead,
         cf * dpitch + sf * ct * dhead,
@@ -189,6 +195,7 @@ impl HeliAutopilot {
             rate_r: Pid::new(g.rate_r, -l.pedal.max, -l.pedal.min),
             climb: Pid::new(g.climb, l.collective.min, l.collective.max),
             heading_cmd_rad: s.euler().heading_rad,
+            heading_cmd_dir: enu_of_heading(s.euler().heading_rad),
             v_ramped: {
                 let v = s.dy.body.vel_enu_mps();
                 DVec3::new(v.x, v.y, 0.0)
@@ -234,14 +241,15 @@ impl HeliAutopilot {
         on_ground: bool,
         dt: f64,
     ) -> ApOutput {
-        let g = self.gains;
+        let g = &self.gains;
         let b = &s.dy.body;
         let pos = b.pos_enu_m;
         let vel = b.vel_enu_mps();
-        let e = s.euler();
+        let (e, trig) = Euler::from_quat_with_trig(b.att);
         let wp = plan.waypoints[self.nav.active];
         let target = wp.pos();
-        let head_dir = enu_of_heading(self.heading_cmd_rad);
+        let head_dir = self.heading_cmd_dir;
+        debug_assert!((head_dir - enu_of_heading(self.heading_cmd_rad)).length() < 1e-12);
         let leg: LegGeometry = leg_geometry(self.nav.leg_start, target, pos, head_dir);
         let last = self.nav.active + 1 == plan.waypoints.len();
         let remaining = leg.length_m - leg.along_m;
@@ -311,9 +319,12 @@ impl HeliAutopilot {
         let v_air_des = v_des - DVec3::new(wind.x, wind.y, 0.0);
         if v_des.length() > 8.0 && v_air_des.length() > 8.0 {
             self.heading_cmd_rad = heading_of_enu(v_air_des);
+            // (The unit vector along v_air_des is the (sine, cosine) of its heading.)
+            let h = DVec3::new(v_air_des.x, v_air_des.y, 0.0);
+            self.heading_cmd_dir = h / h.length();
         }
         // Velocity -> acceleration in the heading frame -> attitude.
-        let (sh, ch) = e.heading_rad.sin_cos();
+        let (sh, ch) = trig[2];
         let fwd = DVec3::new(sh, ch, 0.0);
         let right = DVec3::new(ch, -sh, 0.0);
         let dv = v_des - DVec3::new(vel.x, vel.y, 0.0);
@@ -328,14 +339,14 @@ impl HeliAutopilot {
                 self.vel_right.update(dv.dot(right), 0.0, dt),
             )
         };
-        let pitch_cmd = (-(a_f / G0).atan()).clamp(-g.tilt_max_rad, g.tilt_max_rad);
-        let roll_cmd = (a_r / G0).atan().clamp(-g.tilt_max_rad, g.tilt_max_rad);
+        let pitch_cmd = (-atan(a_f / G0)).clamp(-g.tilt_max_rad, g.tilt_max_rad);
+        let roll_cmd = atan(a_r / G0).clamp(-g.tilt_max_rad, g.tilt_max_rad);
         // Attitude -> rates -> cyclic and pedal.
         let droll = g.att_p[0] * (roll_cmd - e.roll_rad);
         let dpitch = g.att_p[1] * (pitch_cmd - e.pitch_rad);
         let dhead = (g.att_p[2] * wrap_pi(self.heading_cmd_rad - e.heading_rad))
             .clamp(-g.yaw_rate_max_rps, g.yaw_rate_max_rps);
-        let rc = euler_rates_to_body(&e, droll, dpitch, dhead);
+        let rc = euler_rates_to_body(&trig, droll, dpitch, dhead);
         let w = b.rates_body_rps;
         let ground_dt = if on_ground { 0.0 } else { dt };
         let lat = self.rate_p.update(rc.x - w.x, 0.0, ground_dt);
@@ -524,7 +535,10 @@ impl FwAutopilot {
         let b = &s.dy.body;
         let pos = b.pos_enu_m;
         let vel = b.vel_enu_mps();
-        let e = s.euler();
+        let (e, trig) = Euler::from_quat_with_trig(b.att);
+        // Sine, cosine and tangent of the roll angle (from the quaternion, no calls).
+        let (sin_roll, cos_roll) = trig[0];
+        let tan_roll = sin_roll / cos_roll;
         let va_body = b.vel_body_mps - enu_to_body(b.att, wind);
         let vt = va_body.length().max(1.0);
         let beta = (va_body.y / vt).clamp(-1.0, 1.0).asin();
@@ -581,7 +595,12 @@ impl FwAutopilot {
                 let vg_h = DVec3::new(vel.x, vel.y, 0.0);
                 let vg = vg_h.length().max(1.0);
                 let leg = leg_geometry(self.nav.leg_start, target, pos, vg_h / vg);
-                let turn_r = vg * vg / (G0 * g.bank_max_rad.tan());
+                // tan of the bank limit by the series sine and cosine (a few ulp of libm's).
+                let tan_bank_max = {
+                    let (s, c) = sin_cos(g.bank_max_rad);
+                    s / c
+                };
+                let turn_r = vg * vg / (G0 * tan_bank_max);
                 let remaining = leg.length_m - leg.along_m;
                 // Switch with turn anticipation toward the next leg.
                 if !self.nav.finished {
@@ -604,7 +623,6 @@ impl FwAutopilot {
                 // L1 lateral guidance (Park, Deyst & How 2004) on the current leg. L1 is kept
                 // above the turn radius at the bank limit, else the law asks for more lateral
                 // acceleration than the bank limit gives and saturates into a weave.
-                let turn_r = vg * vg / (G0 * g.bank_max_rad.tan());
                 let l1 = (g.l1_damping * g.l1_period_s * vg / std::f64::consts::PI)
                     .max(1.1 * turn_r)
                     .max(50.0);
@@ -613,8 +631,8 @@ impl FwAutopilot {
                 let ref_pt = self.nav.leg_start + leg.dir * (leg.along_m + ahead);
                 let to_ref = DVec3::new(ref_pt.x - pos.x, ref_pt.y - pos.y, 0.0);
                 let eta = wrap_pi(heading_of_enu(to_ref) - heading_of_enu(vg_h));
-                let a_lat = 2.0 * vg * vg / l1 * eta.sin();
-                let roll = (a_lat / G0).atan().clamp(-g.bank_max_rad, g.bank_max_rad);
+                let a_lat = 2.0 * vg * vg / l1 * sin_cos(eta).0;
+                let roll = atan(a_lat / G0).clamp(-g.bank_max_rad, g.bank_max_rad);
                 // TECS.
                 let v_cmd = wp.speed_mps;
                 let climb_cmd = g.height_p * (leg.z_line_m - pos.z) + leg.slope * vg;
@@ -626,13 +644,13 @@ impl FwAutopilot {
                 let thr = self.energy.update(e_t, 0.0, dt);
                 let pitch = self.balance.update(e_b, 0.0, dt);
                 // Coordinated turn: rudder nulls sideslip and damps yaw beyond the turn rate.
-                let r_turn = G0 * e.roll_rad.tan() / vt * e.roll_rad.cos();
+                let r_turn = G0 * tan_roll / vt * cos_roll;
                 let rud = g.beta_k * beta - g.yaw_damp_k * (w.z - r_turn);
                 (pitch, thr, roll, rud)
             }
         };
         // Pitch -> pitch rate -> elevator (positive elevator pitches nose down).
-        let q_turn = G0 / vt * e.roll_rad.sin() * e.roll_rad.tan();
+        let q_turn = G0 / vt * sin_roll * tan_roll;
         let q_cmd = g.pitch_p * (pitch_cmd - e.pitch_rad) + q_turn;
         let q_dt = if self.phase == FwPhase::TakeoffRoll {
             0.0
@@ -712,8 +730,7 @@ impl Autopilot {
         ground: &Ground,
         dt: f64,
     ) -> ApOutput {
-        let depth = contact_depth(p, s, ground);
-        let on_ground = depth > -0.05;
+        let on_ground = contact_depth_exceeds(p, s, ground, -0.05);
         let pos = s.dy.body.pos_enu_m;
         let agl = pos.z - ground.height_at(pos.x, pos.y);
         match (self, &p.airframe) {

@@ -369,6 +369,25 @@ impl FwState {
         o
     }
 
+    /// RK4's final combination in one pass (see [`crate::body::Integrable::rk4_combine`]).
+    #[inline]
+    pub fn rk4_combine(&self, k: [&FwState; 4], h: f64) -> FwState {
+        let mut o = *self;
+        for i in 0..MAX_ENGINES {
+            o.power_w[i] = crate::body::rk4_sum(
+                self.power_w[i],
+                [
+                    k[0].power_w[i],
+                    k[1].power_w[i],
+                    k[2].power_w[i],
+                    k[3].power_w[i],
+                ],
+                h,
+            );
+        }
+        o
+    }
+
     /// True when finite.
     pub fn is_finite(&self) -> bool {
         self.power_w.iter().all(|x| x.is_finite())
@@ -396,7 +415,14 @@ pub fn prop_thrust(power_w: f64, v_axial: f64, rho: f64, radius_m: f64, eta: f64
     let pe = eta * power_w;
     let v = v_axial.max(0.0);
     // Newton on g(T) = T (V + v_i(T)) - eta P, from the larger of the static and fast guesses.
-    let mut t = (pe * pe * 2.0 * rho * area).cbrt().min(pe / v.max(1e-3));
+    // (min(cbrt(x), fast) without the cube root when the fast guess is the smaller: fast^3
+    // <= x says so up to rounding, and either guess starts Newton on the same root.)
+    let (x, fast) = (pe * pe * 2.0 * rho * area, pe / v.max(1e-3));
+    let mut t = if fast * fast * fast <= x {
+        fast
+    } else {
+        x.cbrt().min(fast)
+    };
     for _ in 0..12 {
         let root = (v * v + 2.0 * t / (rho * area)).sqrt();
         let vi = 0.5 * (-v + root);
@@ -429,6 +455,7 @@ pub struct FwEnv {
 
 /// Eqs 65-68: the fixed-wing loads (gravity and ground excluded) and the engine-power
 /// derivative.
+#[inline(always)]
 pub fn fw_loads(
     p: &FwParams,
     s: &FwState,
@@ -440,7 +467,7 @@ pub fn fw_loads(
     let v = env.vel_air_body;
     let w = env.omega_body;
     let rho = env.rho;
-    let alpha = v.z.atan2(v.x.max(1e-3));
+    let alpha = crate::fastmath::atan2(v.z, v.x.max(1e-3));
     let mut lift = 0.0;
     // Wing strips with flap (inboard) and aileron (outboard) increments (eqs 65-66, 68).
     for (k, strip) in p.wing.iter().enumerate() {
@@ -496,6 +523,35 @@ pub fn fw_loads(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn propeller_thrust_start_without_the_cube_root_finds_the_same_root() {
+        // The old start, min(cbrt(x), fast), then the same Newton iteration.
+        let old = |power_w: f64, v_axial: f64, rho: f64, radius_m: f64, eta: f64| {
+            let area = std::f64::consts::PI * radius_m * radius_m;
+            let pe = eta * power_w;
+            let v = v_axial.max(0.0);
+            let mut t = (pe * pe * 2.0 * rho * area).cbrt().min(pe / v.max(1e-3));
+            for _ in 0..12 {
+                let root = (v * v + 2.0 * t / (rho * area)).sqrt();
+                let vi = 0.5 * (-v + root);
+                let g = t * (v + vi) - pe;
+                if g.abs() < 1e-10 * pe {
+                    break;
+                }
+                let dg = v + vi + t / (2.0 * rho * area * root);
+                t = (t - g / dg).max(1e-6);
+            }
+            t
+        };
+        for i in 0..200 {
+            for p in [1e4, 3e5, 3.4e6] {
+                let v = i as f64 * 0.6;
+                let (a, b) = (prop_thrust(p, v, 1.1, 2.05, 0.8), old(p, v, 1.1, 2.05, 0.8));
+                assert!((a - b).abs() <= 1e-9 * b, "{p} W, {v} m/s: {a} vs {b}");
+            }
+        }
+    }
 
     fn env(alpha: f64, q: f64) -> FwEnv {
         let vt = 67.0;

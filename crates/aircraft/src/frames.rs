@@ -10,6 +10,8 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+use crate::fastmath::{atan2, sin_cos};
+
 /// ENU vector to NED (swap east/north, negate up). The map is its own inverse.
 #[inline]
 pub fn enu_to_ned(v: DVec3) -> DVec3 {
@@ -87,10 +89,72 @@ impl Rotation {
         ned_to_enu(self.apply(v_body))
     }
 
+    /// The z (up) component of [`Rotation::body_to_enu`], alone.
+    #[inline]
+    pub fn body_to_enu_z(&self, v_body: DVec3) -> f64 {
+        let m = &self.m;
+        -((m.x_axis.z * v_body.x + m.y_axis.z * v_body.y) + m.z_axis.z * v_body.z)
+    }
+
     /// [`enu_to_body`] with this attitude.
     #[inline]
     pub fn enu_to_body(&self, v_enu: DVec3) -> DVec3 {
         self.apply_inverse(enu_to_ned(v_enu))
+    }
+}
+
+/// A [`Rotation`] about the y axis (the rotor shaft's tilt), kept as the five entries of its
+/// matrix that are not exactly zero: x axis (xx, 0, xz), y axis (0, yy, 0), z axis (zx, 0, zz).
+/// `apply` and `apply_inverse` leave out the products with the zeros, which add nothing, so
+/// they give `Rotation`'s results.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AboutY {
+    xx: f64,
+    xz: f64,
+    yy: f64,
+    zx: f64,
+    zz: f64,
+}
+
+impl AboutY {
+    /// The rotation of `q`, a quaternion about y (its x and z parts zero).
+    #[inline]
+    pub fn new(q: DQuat) -> Self {
+        debug_assert!(q.x == 0.0 && q.z == 0.0, "{q}");
+        let m = Rotation::new(q).m;
+        Self {
+            xx: m.x_axis.x,
+            xz: m.x_axis.z,
+            yy: m.y_axis.y,
+            zx: m.z_axis.x,
+            zz: m.z_axis.z,
+        }
+    }
+
+    /// `q * v`.
+    #[inline]
+    pub fn apply(&self, v: DVec3) -> DVec3 {
+        DVec3::new(
+            self.xx * v.x + self.zx * v.z,
+            self.yy * v.y,
+            self.xz * v.x + self.zz * v.z,
+        )
+    }
+
+    /// `q * (0, 0, a)`.
+    #[inline]
+    pub fn apply_z(&self, a: f64) -> DVec3 {
+        DVec3::new(self.zx * a, 0.0, self.zz * a)
+    }
+
+    /// `q.inverse() * v`.
+    #[inline]
+    pub fn apply_inverse(&self, v: DVec3) -> DVec3 {
+        DVec3::new(
+            self.xx * v.x + self.xz * v.z,
+            self.yy * v.y,
+            self.zx * v.x + self.zz * v.z,
+        )
     }
 }
 
@@ -127,14 +191,48 @@ impl Euler {
     /// split between roll and heading is arbitrary; pitch is clamped so asin stays defined.
     pub fn from_quat(q: DQuat) -> Self {
         let (w, x, y, z) = (q.w, q.x, q.y, q.z);
-        let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+        // (atan2 within two ulp of libm's, without the call: the autopilot's path.)
+        let roll = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
         let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
-        let heading = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+        let heading = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
         Self {
             roll_rad: roll,
             pitch_rad: pitch,
             heading_rad: heading,
         }
+    }
+
+    /// [`Euler::from_quat`] together with the sine and cosine of each angle (roll, pitch,
+    /// heading), read off the same quaternion components rather than by trigonometric calls:
+    /// for roll and heading atan2(y, x) has sine y / r and cosine x / r with r = hypot(x, y)
+    /// (0 and 1 where r = 0, as atan2(0, 0) = 0), and pitch = asin(s) has cosine
+    /// sqrt((1 - s)(1 + s)) >= 0. Within a few ulp of `sin_cos` of the angles for a unit
+    /// quaternion (see the tests).
+    pub fn from_quat_with_trig(q: DQuat) -> (Self, [(f64, f64); 3]) {
+        let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+        let (ry, rx) = (2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+        let sp = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0);
+        let (hy, hx) = (2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+        let unit = |s: f64, c: f64| {
+            let r = (s * s + c * c).sqrt();
+            if r > 0.0 {
+                (s / r, c / r)
+            } else {
+                (0.0, 1.0)
+            }
+        };
+        (
+            Self {
+                roll_rad: atan2(ry, rx),
+                pitch_rad: sp.asin(),
+                heading_rad: atan2(hy, hx),
+            },
+            [
+                unit(ry, rx),
+                (sp, ((1.0 - sp) * (1.0 + sp)).sqrt()),
+                unit(hy, hx),
+            ],
+        )
     }
 
     /// (roll, pitch, heading) in degrees.
@@ -150,19 +248,23 @@ impl Euler {
 /// Heading (rad, clockwise from north) of a horizontal ENU vector.
 #[inline]
 pub fn heading_of_enu(v: DVec3) -> f64 {
-    v.x.atan2(v.y)
+    atan2(v.x, v.y)
 }
 
 /// Unit ENU horizontal vector pointing along `heading_rad` (clockwise from north).
 #[inline]
 pub fn enu_of_heading(heading_rad: f64) -> DVec3 {
-    let (s, c) = heading_rad.sin_cos();
+    let (s, c) = sin_cos(heading_rad);
     DVec3::new(s, c, 0.0)
 }
 
 /// Wrap an angle to (-pi, pi].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
+    // Already in range: the remainder below would return it unchanged (without fmod's call).
+    if a > -std::f64::consts::PI && a <= std::f64::consts::PI {
+        return a;
+    }
     let mut x = a % std::f64::consts::TAU;
     if x > std::f64::consts::PI {
         x -= std::f64::consts::TAU;
@@ -188,6 +290,33 @@ mod tests {
             assert!((back.0 - r).abs() < 1e-9 && (back.1 - p).abs() < 1e-9);
             assert!((back.2 - h).abs() < 1e-9, "{back:?}");
         }
+    }
+
+    #[test]
+    fn euler_trig_from_the_quaternion_matches_sin_cos_of_the_angles() {
+        let mut worst: f64 = 0.0;
+        for k in 0..20_000 {
+            let k = k as f64;
+            let e = Euler {
+                roll_rad: 3.1 * (0.37 * k).sin(),
+                pitch_rad: 1.55 * (0.91 * k + 0.3).sin(),
+                heading_rad: 3.1 * (0.13 * k + 1.0).cos(),
+            };
+            let q = e.to_quat();
+            let (a, trig) = Euler::from_quat_with_trig(q);
+            assert_eq!(a, Euler::from_quat(q));
+            for (angle, (s, c)) in [a.roll_rad, a.pitch_rad, a.heading_rad]
+                .into_iter()
+                .zip(trig)
+            {
+                let (s0, c0) = angle.sin_cos();
+                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            }
+        }
+        // (Near pitch +-90 deg the roll and heading split is ill-conditioned in both forms.)
+        assert!(worst < 1e-12, "{worst}");
+        let (_, trig) = Euler::from_quat_with_trig(DQuat::IDENTITY);
+        assert_eq!(trig, [(0.0, 1.0), (0.0, 1.0), (0.0, 1.0)]);
     }
 
     #[test]
@@ -220,6 +349,19 @@ mod tests {
     }
 
     #[test]
+    fn rotation_about_y_gives_the_full_matrix_results() {
+        for k in 0..200 {
+            let k = k as f64;
+            let q = DQuat::from_rotation_y(0.01 * k - 1.0);
+            let (full, y) = (Rotation::new(q), AboutY::new(q));
+            let v = DVec3::new(1.5 - 0.1 * k, 0.3 * k.cos(), -2.0 + (0.4 * k).sin());
+            assert_eq!(y.apply(v), full.apply(v));
+            assert_eq!(y.apply_inverse(v), full.apply_inverse(v));
+            assert_eq!(y.apply_z(v.x), full.apply(DVec3::new(0.0, 0.0, v.x)));
+        }
+    }
+
+    #[test]
     fn rotation_matrix_is_the_quaternion_map_for_any_norm() {
         for k in 0..50 {
             let k = k as f64;
@@ -236,6 +378,7 @@ mod tests {
             assert!((r.body_to_enu(v) - body_to_enu(q, v)).length() < 1e-13 * v.length());
             assert!((r.enu_to_body(v) - enu_to_body(q, v)).length() < 1e-13 * v.length());
             assert!((r.down_in_body() - q.inverse() * DVec3::Z).length() < 1e-13);
+            assert_eq!(r.body_to_enu_z(v), r.body_to_enu(v).z);
         }
     }
 }

@@ -17,10 +17,11 @@ use crate::atmosphere::isa;
 use crate::body::{body_derivative_rotated, rk4, BodyState, Integrable, Loads, MassProps};
 use crate::error::{check_range, AircraftError};
 use crate::fixed_wing::{fw_loads, FwControls, FwEnv, FwParams, FwReport, FwState, MAX_ENGINES};
-use crate::frames::{body_to_enu, enu_to_body, Euler, Rotation};
+use crate::frames::{body_to_enu, enu_to_body, AboutY, Euler, Rotation};
 use crate::ground::{contact_loads, Contact, ContactLoads, Friction, Ground};
 use crate::helicopter::{
-    heli_loads, DryMass, HeliControls, HeliEnv, HeliParams, HeliReport, HeliState,
+    heli_loads_prepared, DryMass, HeliControls, HeliEnv, HeliParams, HeliPrep, HeliReport,
+    HeliState,
 };
 use crate::rotor::RotorState;
 use crate::tank::{TankKind, TankParams, TankState};
@@ -252,7 +253,7 @@ pub struct Dyn {
 }
 
 impl Integrable for Dyn {
-    #[inline]
+    #[inline(always)]
     fn add_scaled(&self, d: &Self, h: f64) -> Self {
         let ext = match (&self.ext, &d.ext) {
             (ExtState::Helicopter(a), ExtState::Helicopter(b)) => {
@@ -265,6 +266,33 @@ impl Integrable for Dyn {
         };
         Dyn {
             body: self.body.add_scaled(&d.body, h),
+            ext,
+        }
+    }
+
+    #[inline(always)]
+    fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
+        let ext = match (&self.ext, &k[0].ext, &k[1].ext, &k[2].ext, &k[3].ext) {
+            (
+                ExtState::Helicopter(a),
+                ExtState::Helicopter(k1),
+                ExtState::Helicopter(k2),
+                ExtState::Helicopter(k3),
+                ExtState::Helicopter(k4),
+            ) => ExtState::Helicopter(a.rk4_combine([k1, k2, k3, k4], h)),
+            (
+                ExtState::FixedWing(a),
+                ExtState::FixedWing(k1),
+                ExtState::FixedWing(k2),
+                ExtState::FixedWing(k3),
+                ExtState::FixedWing(k4),
+            ) => ExtState::FixedWing(a.rk4_combine([k1, k2, k3, k4], h)),
+            (e, ..) => *e,
+        };
+        Dyn {
+            body: self
+                .body
+                .rk4_combine([&k[0].body, &k[1].body, &k[2].body, &k[3].body], h),
             ext,
         }
     }
@@ -379,8 +407,8 @@ struct Air {
     sigma: f64,
     /// Engine power lapse sigma^0.7 (turboshaft) or sigma^0.8 (turboprop).
     lapse: f64,
-    /// Helicopter shaft tilt rotation.
-    hub_rotation: glam::DQuat,
+    /// Helicopter shaft tilt rotation (its matrix).
+    hub_rotation: AboutY,
     /// Farthest contact point from the CG, m: above that height the contact model is skipped.
     contact_reach_m: f64,
 }
@@ -395,7 +423,30 @@ fn evaluate(
     c: &Controls,
     mp: &MassProps,
     t: f64,
-    air: Air,
+    air: &Air,
+    inp: &Inputs,
+) -> (Dyn, Loads, ContactLoads, Report) {
+    match p.airframe {
+        Airframe::Helicopter(_) => evaluate_as::<true>(p, x, c, mp, t, air, None, inp),
+        Airframe::FixedWing(_) => evaluate_as::<false>(p, x, c, mp, t, air, None, inp),
+    }
+}
+
+/// [`evaluate`] compiled for one airframe (`HELI`: the helicopter, else the fixed wing), so
+/// that each airframe's RK4 stages hold only its own code; `p` must be of that airframe.
+#[inline(always)]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the RK4 stage's inputs, passed apart so that the inlined stage keeps them in place"
+)]
+fn evaluate_as<const HELI: bool>(
+    p: &Params,
+    x: &Dyn,
+    c: &Controls,
+    mp: &MassProps,
+    t: f64,
+    air: &Air,
+    prep: Option<&HeliPrep>,
     inp: &Inputs,
 ) -> (Dyn, Loads, ContactLoads, Report) {
     let b = &x.body;
@@ -405,22 +456,33 @@ fn evaluate(
     let vel_air_body = b.vel_body_mps - att.enu_to_body(wind_enu);
     let omega = b.rates_body_rps;
     let (mut loads, ext_d, report, steer, brake) = match (&p.airframe, &x.ext, c) {
-        (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) => {
-            let hub = b.pos_enu_m + att.body_to_enu(h.rotor.hub_body_m - mp.cg_body_m);
+        (Airframe::Helicopter(h), ExtState::Helicopter(hs), Controls::Helicopter(hc)) if HELI => {
+            let r_hub = h.rotor.hub_body_m - mp.cg_body_m;
+            // Over flat ground only the hub's height matters: its ENU z alone (the same sum).
+            let hub_agl_m = match inp.ground {
+                Ground::Flat { height_m } => b.pos_enu_m.z + att.body_to_enu_z(r_hub) - height_m,
+                _ => {
+                    let hub = b.pos_enu_m + att.body_to_enu(r_hub);
+                    hub.z - inp.ground.height_at(hub.x, hub.y)
+                }
+            };
             let env = HeliEnv {
                 vel_air_body,
                 omega_body: omega,
                 rho: air.rho,
                 sigma: air.sigma,
-                hub_agl_m: hub.z - inp.ground.height_at(hub.x, hub.y),
+                hub_agl_m,
                 cg_body_m: mp.cg_body_m,
                 power_lapse: air.lapse,
                 hub_rotation: air.hub_rotation,
             };
-            let (l, d, r) = heli_loads(h, hs, hc, &env);
+            let (l, d, r) = match prep {
+                Some(k) => heli_loads_prepared(h, k, hs, hc, &env),
+                None => heli_loads_prepared(h, &heli_prep(h, c, mp, air), hs, hc, &env),
+            };
             (l, ExtState::Helicopter(d), Report::Helicopter(r), 0.0, 0.0)
         }
-        (Airframe::FixedWing(f), ExtState::FixedWing(fs), Controls::FixedWing(fc)) => {
+        (Airframe::FixedWing(f), ExtState::FixedWing(fs), Controls::FixedWing(fc)) if !HELI => {
             let env = FwEnv {
                 vel_air_body,
                 omega_body: omega,
@@ -480,6 +542,16 @@ pub enum Report {
     FixedWing(FwReport),
 }
 
+/// The helicopter's constants for a step with controls `c`, mass `mp` and air `air`.
+#[inline]
+fn heli_prep(h: &HeliParams, c: &Controls, mp: &MassProps, air: &Air) -> HeliPrep {
+    let collective = match c {
+        Controls::Helicopter(hc) => hc.collective_rad,
+        Controls::FixedWing(_) => 0.0,
+    };
+    HeliPrep::new(h, collective, air.rho, mp.cg_body_m, air.lapse)
+}
+
 fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
     let rho = inp
         .wind
@@ -498,14 +570,14 @@ fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
             rho,
             sigma,
             lapse: sigma.powf(0.7),
-            hub_rotation: h.rotor.hub_rotation(),
+            hub_rotation: AboutY::new(h.rotor.hub_rotation()),
             contact_reach_m: reach,
         },
         Airframe::FixedWing(_) => Air {
             rho,
             sigma,
             lapse: sigma.powf(0.8),
-            hub_rotation: glam::DQuat::IDENTITY,
+            hub_rotation: AboutY::new(glam::DQuat::IDENTITY),
             contact_reach_m: reach,
         },
     }
@@ -534,15 +606,27 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
         s.mass = new;
     }
     // 3. RK4 with controls held.
-    let air = air_at(p, inp, s.dy.body.pos_enu_m, s.t_s);
-    let (c, mp, t0) = (s.controls, s.mass, s.t_s);
+    let (c, mp, t0) = (s.controls, &s.mass, s.t_s);
+    let air = air_at(p, inp, s.dy.body.pos_enu_m, t0);
     let mut stage = 0usize;
     let ts = [t0, t0 + 0.5 * dt, t0 + 0.5 * dt, t0 + dt];
-    let next = rk4(&s.dy, dt, |x| {
-        let t = ts[stage.min(3)];
-        stage += 1;
-        evaluate(p, x, &c, &mp, t, air, inp).0
-    });
+    // (One RK4 loop per airframe, each with only its own loads inlined; the helicopter's
+    // constants for the step formed once.)
+    let next = match &p.airframe {
+        Airframe::Helicopter(h) => {
+            let prep = heli_prep(h, &c, mp, &air);
+            rk4(&s.dy, dt, |x| {
+                let t = ts[stage.min(3)];
+                stage += 1;
+                evaluate_as::<true>(p, x, &c, mp, t, &air, Some(&prep), inp).0
+            })
+        }
+        Airframe::FixedWing(_) => rk4(&s.dy, dt, |x| {
+            let t = ts[stage.min(3)];
+            stage += 1;
+            evaluate_as::<false>(p, x, &c, mp, t, &air, None, inp).0
+        }),
+    };
     s.dy = next;
     // 4. Housekeeping and checks.
     s.dy.body.att = s.dy.body.att.normalize();
@@ -566,14 +650,33 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
             what: "rotor or engine state",
         });
     }
-    let depth = contact_depth(p, s, inp.ground);
-    if depth > 0.6 {
+    if contact_depth_exceeds(p, s, inp.ground, 0.6) {
         return Err(AircraftError::Crashed {
             t_s: s.t_s,
-            depth_m: depth,
+            depth_m: contact_depth(p, s, inp.ground),
         });
     }
     Ok(out)
+}
+
+/// `contact_depth(p, s, ground) > threshold_m`, without turning the contact points into the
+/// world when the terrain is flat and the CG is so high that no contact can reach it: every
+/// contact lies within |c - cg| of the CG, so the depth is at most ground - z_cg + max |c - cg|
+/// (the factor 1 + 1e-9 covers the rounding of the rotation).
+pub fn contact_depth_exceeds(p: &Params, s: &State, ground: &Ground, threshold_m: f64) -> bool {
+    if let Ground::Flat { height_m } = ground {
+        let clear = s.dy.body.pos_enu_m.z - height_m + threshold_m;
+        let cg = s.mass.cg_body_m;
+        let reach2 = p
+            .contacts()
+            .iter()
+            .map(|c| (c.pos_body_m - cg).length_squared())
+            .fold(0.0, f64::max);
+        if clear > 0.0 && reach2 * (1.0 + 1e-9) < clear * clear {
+            return false;
+        }
+    }
+    contact_depth(p, s, ground) > threshold_m
 }
 
 /// Deepest penetration of any contact point below the terrain, m (<= 0: airborne).
@@ -638,7 +741,7 @@ pub struct Telemetry {
 pub fn telemetry(p: &Params, s: &State, inp: &Inputs) -> Telemetry {
     let b = &s.dy.body;
     let air = air_at(p, inp, b.pos_enu_m, s.t_s);
-    let (_, aero, cl, report) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, air, inp);
+    let (_, aero, cl, report) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, &air, inp);
     let wind = inp.wind.at(b.pos_enu_m, s.t_s);
     let va = b.vel_body_mps - enu_to_body(b.att, wind);
     let vt = va.length();
@@ -674,7 +777,7 @@ pub fn telemetry(p: &Params, s: &State, inp: &Inputs) -> Telemetry {
 /// loads that produced it.
 pub fn derivative(p: &Params, s: &State, inp: &Inputs) -> (Dyn, Loads) {
     let air = air_at(p, inp, s.dy.body.pos_enu_m, s.t_s);
-    let (d, aero, _, _) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, air, inp);
+    let (d, aero, _, _) = evaluate(p, &s.dy, &s.controls, &s.mass, s.t_s, &air, inp);
     (d, aero)
 }
 
@@ -688,11 +791,39 @@ pub(crate) fn eval_dyn(
     inp: &Inputs,
 ) -> Dyn {
     let air = air_at(p, inp, x.body.pos_enu_m, t);
-    evaluate(p, x, c, mp, t, air, inp).0
+    evaluate(p, x, c, mp, t, &air, inp).0
 }
 
 /// Inertia tensor accessor for reports: (Ixx, Iyy, Izz), kg m^2.
 pub fn principal_inertia(m: &MassProps) -> DVec3 {
     let i: DMat3 = m.inertia_kgm2;
     DVec3::new(i.x_axis.x, i.y_axis.y, i.z_axis.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_depth_shortcut_agrees_with_the_contact_points() {
+        let ground = Ground::Flat { height_m: 12.0 };
+        for p in [Params::helicopter(), Params::airtanker()] {
+            let mut s = State::on_ground(&p, 3.0, -4.0, 30.0, 1000.0, &ground).unwrap();
+            let z0 = s.dy.body.pos_enu_m.z;
+            for k in 0..400 {
+                let k = k as f64;
+                s.dy.body.pos_enu_m.z = z0 - 1.0 + 0.025 * k;
+                s.dy.body.att =
+                    Euler::from_deg(20.0 * (0.3 * k).sin(), 15.0 * (0.7 * k).cos(), 7.0 * k)
+                        .to_quat();
+                for t in [0.6, -0.05, 0.0, -2.0] {
+                    assert_eq!(
+                        contact_depth_exceeds(&p, &s, &ground, t),
+                        contact_depth(&p, &s, &ground) > t,
+                        "k = {k}, threshold {t}"
+                    );
+                }
+            }
+        }
+    }
 }

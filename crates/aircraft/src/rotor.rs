@@ -290,6 +290,27 @@ impl RotorParams {
         }
     }
 
+    /// The first `n` stations' radii, q' = rho c dr / 2 (eq 52, the station's weight as dr)
+    /// and built-in pitch (collective at 0.75 R plus linear twist) at density `rho`.
+    #[inline]
+    fn station_constants(
+        &self,
+        collective_rad: f64,
+        rho: f64,
+        radii: &mut [f64],
+        qw: &mut [f64],
+        pitch: &mut [f64],
+        n: usize,
+    ) {
+        self.stations_into(&mut radii[..n], &mut qw[..n]);
+        let half_rho_c = 0.5 * rho * self.chord_m;
+        let twist_per_m = self.twist_rad / self.radius_m;
+        for i in 0..n {
+            qw[i] *= half_rho_c;
+            pitch[i] = collective_rad + (twist_per_m * radii[i] - 0.75 * self.twist_rad);
+        }
+    }
+
     /// Disc area, m^2.
     pub fn disc_area_m2(&self) -> f64 {
         std::f64::consts::PI * self.radius_m * self.radius_m
@@ -302,7 +323,10 @@ impl RotorParams {
 
     /// Rotation body -> hub frame (the shaft tilt).
     pub fn hub_rotation(&self) -> DQuat {
-        DQuat::from_rotation_y(-self.shaft_tilt_rad)
+        // DQuat::from_rotation_y(-tilt) with the half angle's sine and cosine from
+        // [`sin_cos`] (within a few ulp of libm's; this runs every step).
+        let (s, c) = sin_cos(-0.5 * self.shaft_tilt_rad);
+        DQuat::from_xyzw(0.0, s, 0.0, c)
     }
 }
 
@@ -347,21 +371,91 @@ impl RotorState {
         o
     }
 
+    /// RK4's final combination in one pass (see [`crate::body::Integrable::rk4_combine`]).
+    #[inline]
+    pub fn rk4_combine(&self, k: [&RotorState; 4], h: f64) -> RotorState {
+        use crate::body::rk4_sum;
+        let mut o = RotorState {
+            azimuth_rad: rk4_sum(
+                self.azimuth_rad,
+                [
+                    k[0].azimuth_rad,
+                    k[1].azimuth_rad,
+                    k[2].azimuth_rad,
+                    k[3].azimuth_rad,
+                ],
+                h,
+            ),
+            omega_rps: rk4_sum(
+                self.omega_rps,
+                [
+                    k[0].omega_rps,
+                    k[1].omega_rps,
+                    k[2].omega_rps,
+                    k[3].omega_rps,
+                ],
+                h,
+            ),
+            inflow_mps: rk4_sum(
+                self.inflow_mps,
+                [
+                    k[0].inflow_mps,
+                    k[1].inflow_mps,
+                    k[2].inflow_mps,
+                    k[3].inflow_mps,
+                ],
+                h,
+            ),
+            ..*self
+        };
+        for b in 0..MAX_BLADES {
+            o.flap_rad[b] = rk4_sum(
+                self.flap_rad[b],
+                [
+                    k[0].flap_rad[b],
+                    k[1].flap_rad[b],
+                    k[2].flap_rad[b],
+                    k[3].flap_rad[b],
+                ],
+                h,
+            );
+            o.flap_rate_rps[b] = rk4_sum(
+                self.flap_rate_rps[b],
+                [
+                    k[0].flap_rate_rps[b],
+                    k[1].flap_rate_rps[b],
+                    k[2].flap_rate_rps[b],
+                    k[3].flap_rate_rps[b],
+                ],
+                h,
+            );
+        }
+        o
+    }
+
     /// True when finite.
     pub fn is_finite(&self) -> bool {
-        self.azimuth_rad.is_finite()
-            && self.omega_rps.is_finite()
-            && self.inflow_mps.is_finite()
-            && self
-                .flap_rad
-                .iter()
-                .chain(self.flap_rate_rps.iter())
-                .all(|x| x.is_finite())
+        // 0 x is (+-)0 for a finite x and NaN for an infinite or NaN one, and a sum with a NaN
+        // is NaN: one test instead of one per value.
+        let mut z = self.azimuth_rad * 0.0 + self.omega_rps * 0.0 + self.inflow_mps * 0.0;
+        for b in 0..MAX_BLADES {
+            z += self.flap_rad[b] * 0.0 + self.flap_rate_rps[b] * 0.0;
+        }
+        z == 0.0
     }
 
     /// Keep the azimuth in [0, 2 pi) (between steps; the derivative does not care).
     pub fn wrap_azimuth(&mut self) {
-        self.azimuth_rad = self.azimuth_rad.rem_euclid(TAU);
+        let a = self.azimuth_rad;
+        // One turn past 2 pi (every step but a few): a - 2 pi is exact there (Sterbenz) and is
+        // what rem_euclid returns, without fmod's call.
+        self.azimuth_rad = if (0.0..TAU).contains(&a) {
+            a
+        } else if (TAU..2.0 * TAU).contains(&a) {
+            a - TAU
+        } else {
+            a.rem_euclid(TAU)
+        };
     }
 }
 
@@ -407,6 +501,13 @@ pub struct RotorEnv {
     pub rho: f64,
     /// Hub height above the ground, m (for ground effect).
     pub hub_agl_m: f64,
+}
+
+/// `v - z * a` (z the unit z axis) as `(v.x, v.y, v.z - a)`: the same values, the products
+/// with z's zero components left out.
+#[inline(always)]
+pub(crate) fn z_minus(v: DVec3, a: f64) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z - a)
 }
 
 /// (sin, cos) of the spacing 2 pi / N_b between blades.
@@ -459,6 +560,69 @@ fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
     (s, c)
 }
 
+/// What [`rotor_loads`] needs that depends only on the rotor, the collective and the air
+/// density, all held through an RK4 step: built once per step ([`RotorPrep::new`]) and used
+/// by every stage ([`rotor_loads_prepared`]), it gives the same numbers as computing them
+/// per call.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RotorPrep {
+    /// Collective pitch it was built for, rad.
+    pub collective_rad: f64,
+    /// Air density it was built for, kg/m^3.
+    pub rho: f64,
+    /// Station radii, m (the first `elements` entries; for more than [`PREP_STATIONS`]
+    /// stations the kernel forms them itself).
+    radii: [f64; PREP_STATIONS],
+    /// q' = rho c dr / 2 per station (eq 52, the station's weight as dr).
+    qw: [f64; PREP_STATIONS],
+    /// Built-in pitch per station (collective at 0.75 R plus linear twist), rad.
+    pitch: [f64; PREP_STATIONS],
+    /// 1 / I_b.
+    inv_ib: f64,
+    /// Inflow lag: 2 rho A, 0.5 / (rho A) and 1 / m_a.
+    two_rho_a: f64,
+    half_inv_rho_a: f64,
+    inv_m_a: f64,
+}
+
+/// Most stations whose constants [`RotorPrep`] holds (the kernels with a compile-time count).
+pub const PREP_STATIONS: usize = 8;
+
+impl RotorPrep {
+    /// The constants of `p` at collective `collective_rad` and density `rho`.
+    #[inline]
+    pub fn new(p: &RotorParams, collective_rad: f64, rho: f64) -> Self {
+        let mut k = Self {
+            collective_rad,
+            rho,
+            radii: [0.0; PREP_STATIONS],
+            qw: [0.0; PREP_STATIONS],
+            pitch: [0.0; PREP_STATIONS],
+            inv_ib: 1.0 / p.blade_flap_inertia_kgm2,
+            two_rho_a: 0.0,
+            half_inv_rho_a: 0.0,
+            inv_m_a: 0.0,
+        };
+        if p.elements <= PREP_STATIONS {
+            let n = p.elements;
+            p.station_constants(
+                collective_rad,
+                rho,
+                &mut k.radii,
+                &mut k.qw,
+                &mut k.pitch,
+                n,
+            );
+        }
+        let r_tip = p.radius_m;
+        let rho_a = rho * p.disc_area_m2();
+        k.two_rho_a = 2.0 * rho_a;
+        k.half_inv_rho_a = 0.5 / rho_a;
+        k.inv_m_a = 3.0 / (8.0 * rho * r_tip * r_tip * r_tip);
+        k
+    }
+}
+
 /// Eqs 48-59: blade-element loads, flap accelerations and inflow rate.
 ///
 /// The span integral of eqs 56-59 is taken at [`RotorParams::stations`] (the midpoint
@@ -468,44 +632,89 @@ fn small_sin_cos_lanes<const L: usize>(b: &[f64; L]) -> ([f64; L], [f64; L]) {
 /// (e_s, e_t, e_n): B_T = w . e_n and B_P = dbeta/dt - w . e_t, w the blade frame's angular
 /// velocity. Elements with attached flow and |phi| < 26.6 deg are done by a branch-free pass;
 /// the rest (reverse flow, stall) by the general [`element_force`].
+#[inline(always)]
 pub fn rotor_loads(
     p: &RotorParams,
     s: &RotorState,
     sw: &SwashInputs,
     env: &RotorEnv,
 ) -> RotorOutput {
+    rotor_loads_prepared(
+        p,
+        &RotorPrep::new(p, sw.collective_rad, env.rho),
+        s,
+        sw,
+        env,
+    )
+}
+
+/// [`rotor_loads`] with the step's constants `k` already built (for `sw.collective_rad` and
+/// `env.rho`).
+#[inline(always)]
+pub fn rotor_loads_prepared(
+    p: &RotorParams,
+    k: &RotorPrep,
+    s: &RotorState,
+    sw: &SwashInputs,
+    env: &RotorEnv,
+) -> RotorOutput {
+    debug_assert!(k.collective_rad == sw.collective_rad && k.rho == env.rho);
     // Element counts up to 8 get a kernel with the count known at compile time (loops
     // unrolled, scratch in registers); larger counts share one with a run-time count. Blades
-    // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES.
+    // are the vector lanes: 4 of them (fewer blades leave lanes idle) or MAX_BLADES; a rotor
+    // of exactly 4 blades gets kernels that know it (no per-lane blade-count tests).
+    // The production rotor's kernel (4 blades, 4 stations) is inlined into the caller (the RK4
+    // stage), the others are called.
+    if p.blades == 4 && p.elements == 4 {
+        return blade_element_loads::<4, 4, true>(p, k, s, sw, env);
+    }
     macro_rules! dispatch {
-        ($l:expr) => {
+        ($l:expr, $full:expr) => {
             match p.elements {
-                2 => blade_element_loads::<2, $l>(p, s, sw, env),
-                3 => blade_element_loads::<3, $l>(p, s, sw, env),
-                4 => blade_element_loads::<4, $l>(p, s, sw, env),
-                5 => blade_element_loads::<5, $l>(p, s, sw, env),
-                6 => blade_element_loads::<6, $l>(p, s, sw, env),
-                7 => blade_element_loads::<7, $l>(p, s, sw, env),
-                8 => blade_element_loads::<8, $l>(p, s, sw, env),
-                _ => blade_element_loads::<MAX_ELEMENTS, $l>(p, s, sw, env),
+                2 => blade_element_loads_call::<2, $l, $full>(p, k, s, sw, env),
+                3 => blade_element_loads_call::<3, $l, $full>(p, k, s, sw, env),
+                4 => blade_element_loads_call::<4, $l, $full>(p, k, s, sw, env),
+                5 => blade_element_loads_call::<5, $l, $full>(p, k, s, sw, env),
+                6 => blade_element_loads_call::<6, $l, $full>(p, k, s, sw, env),
+                7 => blade_element_loads_call::<7, $l, $full>(p, k, s, sw, env),
+                8 => blade_element_loads_call::<8, $l, $full>(p, k, s, sw, env),
+                _ => blade_element_loads_call::<MAX_ELEMENTS, $l, $full>(p, k, s, sw, env),
             }
         };
     }
-    if p.blades <= 4 {
-        dispatch!(4)
+    if p.blades == 4 {
+        dispatch!(4, true)
+    } else if p.blades < 4 {
+        dispatch!(4, false)
     } else {
-        dispatch!(MAX_BLADES)
+        dispatch!(MAX_BLADES, false)
     }
 }
 
 /// The body of [`rotor_loads`] for `N` stations (N = MAX_ELEMENTS: up to N, `p.elements` of
-/// them) and `L` >= `p.blades` lanes, one per blade: every per-blade quantity is an `[f64; L]`
+/// them) and `L` >= `p.blades` lanes, one per blade (`FULL`: exactly `L` blades, every lane
+/// used, which the caller has checked): every per-blade quantity is an `[f64; L]`
 /// and every loop over blades is a loop over lanes, which the compiler turns into vector code.
 /// (Each instance is compiled on its own: inlined together they made one function so large
-/// that the optimiser's choices for the hot instance varied with unrelated edits.)
+/// that the optimiser's choices for the hot instance varied with unrelated edits. Only the
+/// production rotor's instance is inlined, into the RK4 stage, which saves the call's spills.)
 #[inline(never)]
-fn blade_element_loads<const N: usize, const L: usize>(
+fn blade_element_loads_call<const N: usize, const L: usize, const FULL: bool>(
     p: &RotorParams,
+    k: &RotorPrep,
+    s: &RotorState,
+    sw: &SwashInputs,
+    env: &RotorEnv,
+) -> RotorOutput {
+    blade_element_loads::<N, L, FULL>(p, k, s, sw, env)
+}
+
+/// The kernel itself ([`blade_element_loads_call`] calls it; the production rotor's instance
+/// is inlined into its caller).
+#[inline(always)]
+fn blade_element_loads<const N: usize, const L: usize, const FULL: bool>(
+    p: &RotorParams,
+    k: &RotorPrep,
     s: &RotorState,
     sw: &SwashInputs,
     env: &RotorEnv,
@@ -515,8 +724,12 @@ fn blade_element_loads<const N: usize, const L: usize>(
     } else {
         N
     };
-    let nb = p.blades.min(L);
-    let r_tip = p.radius_m;
+    let nb = if FULL {
+        debug_assert_eq!(p.blades, L);
+        L
+    } else {
+        p.blades.min(L)
+    };
     let omega = s.omega_rps;
     // Air-relative velocity of the hub centre including the induced flow (air moving down the
     // shaft at v_i, so the blade sees -v_i z relative to it).
@@ -524,13 +737,14 @@ fn blade_element_loads<const N: usize, const L: usize>(
         InflowModel::MomentumLag => s.inflow_mps,
         InflowModel::Off => 0.0,
     };
-    let a_vec = env.vel_hub_air_mps - DVec3::Z * v_i;
+    // (v - z v_i without the products with z's zeros, which subtract nothing.)
+    let a_vec = z_minus(env.vel_hub_air_mps, v_i);
     // Total angular velocity of the blade frame (body rotation + spin), eqs 49-50.
-    let w = env.omega_hub_rps - DVec3::Z * omega;
+    let w = z_minus(env.omega_hub_rps, omega);
     let wh = env.omega_hub_rps;
     let theta1c = -sw.lat_cyclic_rad;
     let theta1s = -sw.lon_cyclic_rad;
-    let inv_ib = 1.0 / p.blade_flap_inertia_kgm2;
+    let inv_ib = k.inv_ib;
     let kb = p.flap_stiffness_nmprad;
     let foil = &p.airfoil;
     let (cl0, a_l, cd0, cd2, k_i, a_s) = (
@@ -541,27 +755,35 @@ fn blade_element_loads<const N: usize, const L: usize>(
         foil.k_induced,
         foil.alpha_stall_rad,
     );
-    // Per-station constants: radius, q' = rho c dr / 2 of eq 52 with the station's weight as
-    // dr, and the built-in pitch (collective at 0.75 R plus linear twist).
-    let mut radii = [0.0; N];
-    let mut qw = [0.0; N];
-    p.stations_into(&mut radii[..n], &mut qw[..n]);
-    let half_rho_c = 0.5 * env.rho * p.chord_m;
-    let twist_per_m = p.twist_rad / r_tip;
-    let mut pitch = [0.0; N];
-    for i in 0..n {
-        qw[i] *= half_rho_c;
-        pitch[i] = sw.collective_rad + (twist_per_m * radii[i] - 0.75 * p.twist_rad);
+    // Per-station constants (from the step's `k` up to PREP_STATIONS stations): radius,
+    // q' = rho c dr / 2 of eq 52 with the station's weight as dr, and the built-in pitch
+    // (collective at 0.75 R plus linear twist).
+    let (mut radii, mut qw, mut pitch) = ([0.0; N], [0.0; N], [0.0; N]);
+    if N <= PREP_STATIONS {
+        for i in 0..n {
+            (radii[i], qw[i], pitch[i]) = (k.radii[i], k.qw[i], k.pitch[i]);
+        }
+    } else {
+        p.station_constants(k.collective_rad, k.rho, &mut radii, &mut qw, &mut pitch, n);
     }
     // Blade azimuths by rotating blade 0's (cos, sin) through the fixed blade spacing. Lanes
     // past the last blade keep zero coefficients (their elements come out masked) and are
     // never summed.
-    let (sd, cd) = blade_spacing(p.blades);
     let (mut sp, mut cp) = ([0.0; L], [0.0; L]);
     (sp[0], cp[0]) = sin_cos(s.azimuth_rad);
-    for j in 1..nb {
-        sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
-        cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
+    if FULL && L == 4 {
+        // Four blades a quarter turn apart: the recurrence below with sine 1 and cosine 0,
+        // whose products are exact, written out.
+        let (s0, c0) = (sp[0], cp[0]);
+        for (j, (s, c)) in [(c0, -s0), (-s0, -c0), (-c0, s0)].into_iter().enumerate() {
+            (sp[j + 1], cp[j + 1]) = (s, c);
+        }
+    } else {
+        let (sd, cd) = blade_spacing(p.blades);
+        for j in 1..nb {
+            sp[j] = sp[j - 1] * cd + cp[j - 1] * sd;
+            cp[j] = cp[j - 1] * cd - sp[j - 1] * sd;
+        }
     }
     // (Lane loops rather than slice copies of run-time length, which become memcpy calls.)
     let mut beta = [0.0; L];
@@ -596,7 +818,8 @@ fn blade_element_loads<const N: usize, const L: usize>(
         cd2 + k_i * a_l * a_l,
     );
     // One element with attached flow and |U_P| < U_T / 2, without branches: (1 if it is such
-    // an element else 0, F_n, F_t), the forces zero when it is not.
+    // an element else 0, F_n, -F_t), the forces zero when it is not. (The tangential force
+    // comes negated: the sums below negate their totals instead, which rounds the same.)
     let attached = |ut: f64, up: f64, theta: f64, q_prime: f64| {
         let u = (ut * ut + up * up).sqrt();
         // Half-angle identity tan(phi/2) = U_P / (U + U_T); with |U_P| < U_T / 2 the half
@@ -605,17 +828,19 @@ fn blade_element_loads<const N: usize, const L: usize>(
         let h = up / (u + ut).max(1e-9);
         let h2 = h * h;
         let h4 = h2 * h2;
-        let series =
-            (1.0 + h2 * (-1.0 / 3.0)) + h4 * ((0.2 + h2 * (-1.0 / 7.0)) + h4 * (1.0 / 9.0));
-        let phi = 2.0 * h * series;
+        // phi = 2 h (1 - h^2/3 + h^4/5 - h^6/7 + h^8/9), the 2 carried by the coefficients
+        // (scaling by a power of two is exact, so this rounds as 2 h times the series).
+        let series2 =
+            (2.0 + h2 * (-2.0 / 3.0)) + h4 * ((0.4 + h2 * (-2.0 / 7.0)) + h4 * (2.0 / 9.0));
+        let phi = h * series2;
         let alpha = theta - phi;
         let cl = cl0 + a_l * alpha;
         // c_d0 + c_d2 alpha^2 + K c_l^2 as a quadratic in alpha.
         let cdr = drag0 + alpha * (drag1 + alpha * drag2);
         let good = (ut > 2.0 * up.abs()) & (alpha.abs() <= a_s);
         let m = if good { 1.0 } else { 0.0 };
-        let kq = m * q_prime * u;
-        (m, kq * (cl * ut - cdr * up), -kq * (cl * up + cdr * ut))
+        let kq = if good { q_prime * u } else { 0.0 };
+        (m, kq * (cl * ut - cdr * up), kq * (cl * up + cdr * ut))
     };
     let (mut f_n, mut f_t, mut m_flap, mut m_lag) = ([0.0; L], [0.0; L], [0.0; L], [0.0; L]);
     let mut n_good = [0.0; L];
@@ -630,16 +855,16 @@ fn blade_element_loads<const N: usize, const L: usize>(
         for i in 0..n {
             let r = radii[i];
             for k in 0..2 {
-                let (m, dfn, dft) = attached(
+                let (m, dfn, neg_dft) = attached(
                     at[k] + r * bt[k],
                     ap[k] + r * bp[k],
                     pitch[i] + cy[k],
                     qw[i],
                 );
                 sn[k] += dfn;
-                st[k] += dft;
+                st[k] += neg_dft;
                 sf[k] += r * dfn;
-                sl[k] += r * dft;
+                sl[k] += r * neg_dft;
                 sgood[k] += m;
             }
         }
@@ -649,9 +874,9 @@ fn blade_element_loads<const N: usize, const L: usize>(
         )]
         for k in 0..2 {
             f_n[c + k] = sn[k];
-            f_t[c + k] = st[k];
+            f_t[c + k] = -st[k];
             m_flap[c + k] = sf[k];
-            m_lag[c + k] = sl[k];
+            m_lag[c + k] = -sl[k];
             n_good[c + k] = sgood[k];
         }
     }
@@ -696,29 +921,60 @@ fn blade_element_loads<const N: usize, const L: usize>(
         acc[j] =
             (m_flap[j] - spring) * inv_ib - omega * omega * sb[j] * cb[j] - 2.0 * omega * es_dot_wh;
     }
-    for j in 0..nb {
-        out.force_hub_n += DVec3::new(fx[j], fy[j], fz[j]);
-        out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
-        out.aero_torque_nm += q[j];
+    if FULL && L == 4 {
+        // Four blades a quarter turn apart, (sin, cos) of their azimuths (s, c), (c, -s),
+        // (-s, -c), (-c, s): the in-plane sums over the blades need only the differences of
+        // opposite blades, sum_j cos_j a_j = c (a0 - a2) - s (a1 - a3) and
+        // sum_j sin_j a_j = s (a0 - a2) + c (a1 - a3) (the multiblade transform).
+        let (s0, c0) = (sp[0], cp[0]);
+        let cos_sum = |a: [f64; 4]| c0 * (a[0] - a[2]) - s0 * (a[1] - a[3]);
+        let sin_sum = |a: [f64; 4]| s0 * (a[0] - a[2]) + c0 * (a[1] - a[3]);
+        let lanes = |f: &dyn Fn(usize) -> f64| [f(0), f(1), f(2), f(3)];
+        let radial = lanes(&|j| sb[j] * f_n[j]);
+        let tangential = lanes(&|j| f_t[j]);
+        let spring = lanes(&|j| kb * beta[j]);
+        let lag = lanes(&|j| m_lag[j] * sb[j]);
+        out.force_hub_n = DVec3::new(
+            cos_sum(radial) + sin_sum(tangential),
+            cos_sum(tangential) - sin_sum(radial),
+            (fz[0] + fz[1]) + (fz[2] + fz[3]),
+        );
+        out.moment_hub_nm = DVec3::new(
+            cos_sum(lag) - sin_sum(spring),
+            -(cos_sum(spring) + sin_sum(lag)),
+            0.0,
+        );
+        out.aero_torque_nm = (q[0] + q[1]) + (q[2] + q[3]);
+    } else {
+        for j in 0..nb {
+            out.force_hub_n += DVec3::new(fx[j], fy[j], fz[j]);
+            out.moment_hub_nm += DVec3::new(mx[j], my[j], 0.0);
+            out.aero_torque_nm += q[j];
+        }
     }
     for (j, (o, a)) in out.flap_acc.iter_mut().zip(acc).enumerate() {
         *o = if j < nb { a } else { 0.0 };
     }
     out.thrust_n = -out.force_hub_n.z;
     out.power_w = -out.aero_torque_nm * omega;
-    out.inflow_rate = inflow_rate(p, s, env, out.thrust_n);
+    out.inflow_rate = inflow_rate(p, k, s, env, out.thrust_n);
     out
 }
 
 /// Uniform momentum inflow with the apparent-mass lag (DESIGN.md 4.3): d(v_i)/dt for thrust
 /// `thrust_n`, with Glauert's mass-flow velocity and Cheeseman-Bennett ground effect.
 #[inline]
-fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -> f64 {
+fn inflow_rate(
+    p: &RotorParams,
+    k: &RotorPrep,
+    s: &RotorState,
+    env: &RotorEnv,
+    thrust_n: f64,
+) -> f64 {
     match p.inflow {
         InflowModel::Off => 0.0,
         InflowModel::MomentumLag => {
             let r_tip = p.radius_m;
-            let rho_a = env.rho * p.disc_area_m2();
             let v = env.vel_hub_air_mps;
             let vh2 = v.x * v.x + v.y * v.y;
             let vc = -v.z;
@@ -727,12 +983,11 @@ fn inflow_rate(p: &RotorParams, s: &RotorState, env: &RotorEnv, thrust_n: f64) -
             // vortex-ring state, which uniform momentum theory cannot represent (one square
             // root: sqrt(max(a, 0.09 b)) = max(sqrt(a), 0.3 sqrt(b))).
             let vt2 = vh2 + (vc + vi) * (vc + vi);
-            let vt = vt2.max(0.09 * thrust_n.abs() * (0.5 / rho_a)).sqrt();
+            let vt = vt2.max(0.09 * thrust_n.abs() * k.half_inv_rho_a).sqrt();
             // Ground effect 1 - fade / (16 (z/R)^2), z/R >= 0.5, in one division.
             let z = env.hub_agl_m.max(0.5 * r_tip);
             let ge = 1.0 - vi * vi * (r_tip * r_tip) / ((vi * vi + vh2 + 1e-9) * (16.0 * z * z));
-            let inv_m_a = 3.0 / (8.0 * env.rho * r_tip * r_tip * r_tip);
-            (thrust_n * ge - 2.0 * rho_a * vt * vi) * inv_m_a
+            (thrust_n * ge - k.two_rho_a * vt * vi) * k.inv_m_a
         }
     }
 }
@@ -763,6 +1018,10 @@ pub fn rotor_derivative(
 impl crate::body::Integrable for RotorState {
     fn add_scaled(&self, d: &Self, h: f64) -> Self {
         RotorState::add_scaled(self, d, h)
+    }
+
+    fn rk4_combine(&self, k: [&Self; 4], h: f64) -> Self {
+        RotorState::rk4_combine(self, k, h)
     }
 }
 
@@ -1016,6 +1275,25 @@ mod tests {
             }
         }
         acc
+    }
+
+    #[test]
+    fn rotor_state_finiteness_sees_every_value() {
+        let s = RotorState::spinning(27.0, 0.05, 8.0);
+        assert!(s.is_finite());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..3 + 2 * MAX_BLADES {
+                let mut t = s;
+                match k {
+                    0 => t.azimuth_rad = bad,
+                    1 => t.omega_rps = bad,
+                    2 => t.inflow_mps = bad,
+                    k if k < 3 + MAX_BLADES => t.flap_rad[k - 3] = bad,
+                    k => t.flap_rate_rps[k - 3 - MAX_BLADES] = bad,
+                }
+                assert!(!t.is_finite(), "{k} {bad}");
+            }
+        }
     }
 
     #[test]
@@ -1363,7 +1641,7 @@ mod tests {
 
     #[test]
     fn rewritten_kernel_reproduces_the_old_one_with_midpoint_elements() {
-        for n in [3, 8, 32] {
+        for n in [3, 4, 8, 32] {
             let p = rotor_with(Spanwise::Midpoint, n);
             for (name, vel, rates, sw) in conditions() {
                 let env = RotorEnv {
