@@ -63,25 +63,27 @@ fn setup() -> (State, Params, Inputs, Scratch) {
     (s, p, inp, sc)
 }
 
-fn bench(c: &mut Criterion) {
-    let bw = triad_bandwidth();
-    let (mut s, p, inp, mut sc) = setup();
+/// Run `n` steps and print the step time, cell-steps per second, the bytes moved and the
+/// fraction of the roofline `bw`, then the per-stage split.
+fn measure(
+    label: &str,
+    n: usize,
+    (s, p, inp, sc): (&mut State, &Params, &Inputs, &mut Scratch),
+    bw: f64,
+) {
     let dt = 1.0;
-    // Let the plume form so that every stage has work.
-    for _ in 0..10 {
-        step(&mut s, &p, &inp, &mut sc, dt).expect("step");
-    }
     let cells = p.dims.cells() as f64;
     let t = Instant::now();
-    let n = 5;
     let mut bytes = 0u64;
     let mut iters = 0;
+    let mut substeps = 0;
     let mut phases = [0.0f64; 9];
     let mut phase_bytes = [0.0f64; 9];
     for _ in 0..n {
-        let r = step(&mut s, &p, &inp, &mut sc, dt).expect("step");
+        let r = step(s, p, inp, sc, dt).expect("step");
         bytes += sc.traffic_bytes;
         iters += r.projection.iterations;
+        substeps += r.scalar_substeps;
         for (a, b) in phases.iter_mut().zip(r.phase_s) {
             *a += b / n as f64;
         }
@@ -92,8 +94,10 @@ fn bench(c: &mut Criterion) {
     let secs = t.elapsed().as_secs_f64() / n as f64;
     let per_step = bytes as f64 / n as f64;
     println!(
-        "air_step 448x448x32: {:.3} s/step, {:.3e} cell-steps/s, {:.2} GB moved per step, {:.2} GB/s achieved, \
-         STREAM triad {:.2} GB/s, roofline fraction {:.1} %, {} threads, {:.1} PCG iterations/step",
+        "air_step 448x448x32 ({label}, {n} steps to t = {:.0} s): {:.3} s/step, {:.3e} cell-steps/s, \
+         {:.2} GB moved per step, {:.2} GB/s achieved, STREAM triad {:.2} GB/s, roofline fraction \
+         {:.1} %, {} threads, {:.1} PCG iterations and {:.1} scalar substeps per step",
+        s.time_s,
         secs,
         cells / secs,
         per_step / 1e9,
@@ -101,13 +105,11 @@ fn bench(c: &mut Criterion) {
         bw / 1e9,
         100.0 * per_step / secs / bw,
         rayon::current_num_threads(),
-        iters as f64 / n as f64
+        iters as f64 / n as f64,
+        substeps as f64 / n as f64,
     );
     let total: f64 = phases.iter().sum();
-    println!(
-        "air_step per-stage split (mean of {n} steps): time, share of the step, bytes moved, \
-         fraction of the roofline"
-    );
+    println!("  per-stage split: time, share of the step, bytes moved, fraction of the roofline");
     for ((name, t), b) in airattack_air::step::PHASES
         .iter()
         .zip(phases)
@@ -120,6 +122,17 @@ fn bench(c: &mut Criterion) {
             100.0 * b / t.max(1e-12) / bw
         );
     }
+}
+
+fn bench(c: &mut Criterion) {
+    let bw = triad_bandwidth();
+    let (mut s, p, inp, mut sc) = setup();
+    let dt = 1.0;
+    // Let the plume form so that every stage has work.
+    for _ in 0..10 {
+        step(&mut s, &p, &inp, &mut sc, dt).expect("step");
+    }
+    measure("plume forming", 5, (&mut s, &p, &inp, &mut sc), bw);
     let mut g = c.benchmark_group("air");
     g.sample_size(10);
     g.measurement_time(std::time::Duration::from_secs(20));
@@ -127,6 +140,9 @@ fn bench(c: &mut Criterion) {
         b.iter(|| step(&mut s, &p, &inp, &mut sc, dt).expect("step"))
     });
     g.finish();
+    // The same after criterion's steps: the plume has grown (more substeps, more iterations).
+    let bw = triad_bandwidth();
+    measure("plume grown", 5, (&mut s, &p, &inp, &mut sc), bw);
 }
 
 criterion_group!(benches, bench);

@@ -40,6 +40,23 @@ struct Level {
     /// couplings there. Multiplying by a coupling of exactly 1 changes nothing, so the fast
     /// path gives the same bits as the general one.
     plain: Vec<bool>,
+    /// Fraction of the interior rows that are not plain: the share of a pass over the level
+    /// that reads the couplings (for the traffic count).
+    general: f64,
+}
+
+impl Level {
+    /// Arrays a red-black half-sweep moves: x read and written and b read, plus the three
+    /// coupling arrays and the diagonal on the rows that are not plain.
+    fn sweep_streams(&self) -> f64 {
+        3.0 + 4.0 * self.general
+    }
+
+    /// Arrays the operator moves: x read, the result written, plus the couplings and the
+    /// diagonal on the rows that are not plain.
+    fn apply_streams(&self) -> f64 {
+        2.0 + 4.0 * self.general
+    }
 }
 
 /// What one projection did.
@@ -148,8 +165,8 @@ impl Projection {
         self.traffic
     }
 
-    fn count(&mut self, level: usize, streams: usize) {
-        self.traffic += (self.levels[level].d.len() * 4 * streams) as u64;
+    fn count(&mut self, level: usize, streams: f64) {
+        self.traffic += (self.levels[level].d.len() as f64 * 4.0 * streams) as u64;
     }
 
     /// Number of multigrid levels.
@@ -165,7 +182,11 @@ impl Projection {
         let d = params.dims;
         let u_ref = params.u_ref_mps;
         self.traffic = 0;
-        self.count(0, 5 + 6 + 3 + 1 + 10);
+        // b (u, v, w, diag read, b written), the warm-start residual (the operator, then b
+        // and r read and r written), |b|, the correction (u, v, w read and written, the three
+        // couplings and psi read).
+        let op = self.levels[0].apply_streams();
+        self.count(0, 5.0 + op + 3.0 + 1.0 + 10.0);
         // b = -D (outward face-velocity sum) in active cells.
         {
             let fine = &mut self.levels[0];
@@ -218,7 +239,8 @@ impl Projection {
             pdir.copy_from_slice(&z);
             let mut rz = dot(d, &r, &z);
             for it in 1..=max_it {
-                self.count(0, 6 + 2 + 6 + 3);
+                // The operator, p . q, psi and r updated, p updated.
+                self.count(0, op + 2.0 + 6.0 + 3.0);
                 apply(&self.levels[0], &pdir, &mut q);
                 let pq = dot(d, &pdir, &q);
                 if pq <= 0.0 || !pq.is_finite() {
@@ -243,7 +265,7 @@ impl Projection {
                     break;
                 }
                 self.precondition(&mut r, &mut z);
-                self.count(0, 2);
+                self.count(0, 2.0);
                 let rz_new = dot(d, &r, &z);
                 let beta = (rz_new / rz) as f32;
                 rz = rz_new;
@@ -312,7 +334,17 @@ impl Projection {
         const PRE: usize = 2;
         let last = l + 1 == self.levels.len();
         let sweeps = if last { 120 } else { 4 * PRE };
-        self.count(l, 1 + 7 * sweeps + if last { 0 } else { 7 + 1 + 3 });
+        // x zeroed, the half-sweeps, then the residual (the operator plus b read), the
+        // restriction (r read) and the prolongation (x read and written, the coarse x read).
+        let lev = &self.levels[l];
+        let streams = 1.0
+            + sweeps as f64 * lev.sweep_streams()
+            + if last {
+                0.0
+            } else {
+                lev.apply_streams() + 1.0 + 1.0 + 3.0
+            };
+        self.count(l, streams);
         let lev = &mut self.levels[l];
         let ml = min_len(lev.d);
         lev.x.par_iter_mut().with_min_len(ml).for_each(|x| *x = 0.0);
@@ -358,6 +390,7 @@ impl Level {
             r: d.zeros(),
             ratio: [1, 1, 1],
             plain: vec![false; (d.ny + 2) * (d.nz + 2)],
+            general: 1.0,
         }
     }
 
@@ -383,6 +416,9 @@ impl Level {
                 self.plain[pk * (d.ny + 2) + pj] = ok;
             }
         }
+        let rows = (d.ny * d.nz) as f64;
+        let plain = self.plain.iter().filter(|&&p| p).count() as f64;
+        self.general = if d.nx >= 3 { 1.0 - plain / rows } else { 1.0 };
     }
 
     fn set_diag(&mut self) {

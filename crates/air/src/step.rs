@@ -213,7 +213,9 @@ fn eddy_viscosity(s: &State, p: &Params, w: &mut Scratch) {
         &mut w.nu_layer_max,
     );
     crate::turbulence::at_faces(p, &w.nu, &mut w.nu_face);
-    w.traffic_bytes += bytes(p.dims, 4 + 4);
+    // u, v, w and the fluid flags (1 byte) read, nu written; then nu read, three face arrays
+    // written.
+    w.traffic_bytes += bytes(p.dims, 3 + 1 + 1 + 3) + p.dims.len() as u64;
 }
 
 /// Temperature and gases: flux form, or the velocity's scheme. The flux form keeps constant
