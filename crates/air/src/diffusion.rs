@@ -562,6 +562,32 @@ pub fn face_coefficients(
     });
 }
 
+/// One row of the flux-form result: out += sum over the open faces of alpha_f ((x_nb - bg_nb)
+/// - (x_c - bg_c)). `a` = west, east, south, north, lower and upper face numbers; `x` = the
+/// cell, then its neighbours in the same order; `g` = the layer's, the lower and the upper
+/// background.
+#[inline(never)]
+fn flux_form_row(a: [&[f32]; 6], x: [&[f32]; 7], g: [f32; 3], out: &mut [f32]) {
+    let n = out.len();
+    let [aw, ae, a_s, an, ad, au] = a.map(|v| &v[..n]);
+    let [xc, xw, xe, xs, xn, xb, xa] = x.map(|v| &v[..n]);
+    let [gc, gd, gu] = g;
+    for q in 0..n {
+        let dc = xc[q] - gc;
+        let s = aw[q] * (xw[q] - gc - dc)
+            + ae[q] * (xe[q] - gc - dc)
+            + a_s[q] * (xs[q] - gc - dc)
+            + an[q] * (xn[q] - gc - dc)
+            + ad[q] * (xb[q] - gd - dc)
+            + au[q] * (xa[q] - gu - dc);
+        out[q] += s;
+    }
+}
+
+/// Rows per block of the fused scalar diffusion's passes (see `diffuse_conservative_fields`):
+/// 8 rows of the 7 coefficient arrays are about 100 kB at 448 cells a row, well inside L2.
+const ROW_BLOCK: usize = 8;
+
 /// One row of a conservative red-black half-sweep: from the face numbers `a` (west, east,
 /// south, north, below, above, and the reciprocal diagonal) and the neighbours `x` (same order,
 /// then the right-hand side), the Gauss-Seidel value of each cell where `mask` is 1, written
@@ -660,37 +686,43 @@ pub fn diffuse_conservative_fields(
                     }
                     let base = pk * sz;
                     let mut own = vec![0.0f32; nx + 2];
-                    // Row by row, then field by field: the coefficient rows stay in L1.
-                    for pj in 1..d.ny + 1 {
-                        // The first cell of the row with this colour, as an offset from pi = 1.
-                        let mask = &masks[(1 + pj + pk + colour) % 2][..nx];
-                        let r = pj * sy + 1;
-                        let c0 = base + r;
-                        let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
-                        let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
-                        let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
-                        let rdr = &rd[c0..c0 + nx];
+                    // Blocks of rows, field by field within a block, row by row within the
+                    // field: a block's coefficient rows stay in L2 across the fields, and each
+                    // field is read as a few long streams the prefetcher follows.
+                    for pj0 in (1..d.ny + 1).step_by(ROW_BLOCK) {
+                        let rows = pj0..(pj0 + ROW_BLOCK).min(d.ny + 1);
                         for (f, x) in l.iter_mut().enumerate() {
                             let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
-                            // A cell of this colour reads only cells of the other colour: the
-                            // row's old values from a copy, its neighbours in place.
-                            own.copy_from_slice(&x[r - 1..r + 1 + nx]);
-                            let (xw, xe) = (&own[..nx], &own[2..nx + 2]);
-                            let (below, rest) = x.split_at_mut(r);
-                            let (xr, above) = rest.split_at_mut(nx);
-                            let xr = &mut xr[..nx];
-                            let xs_ = &below[r - sy..r - sy + nx];
-                            let xn = &above[sy - nx..sy];
-                            let (xb, xa) =
-                                (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
-                            let x0r = &x0[f][c0..c0 + nx];
-                            gs_row(
-                                [aw, ae, a_s, an, ad, au, rdr],
-                                [xw, xe, xs_, xn, xb, xa, x0r],
-                                [gc, gd, gu],
-                                mask,
-                                xr,
-                            );
+                            for pj in rows.clone() {
+                                // The first cell of the row with this colour, as an offset from
+                                // pi = 1.
+                                let mask = &masks[(1 + pj + pk + colour) % 2][..nx];
+                                let r = pj * sy + 1;
+                                let c0 = base + r;
+                                let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
+                                let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
+                                let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+                                let rdr = &rd[c0..c0 + nx];
+                                // A cell of this colour reads only cells of the other colour:
+                                // the row's old values from a copy, its neighbours in place.
+                                own.copy_from_slice(&x[r - 1..r + 1 + nx]);
+                                let (xw, xe) = (&own[..nx], &own[2..nx + 2]);
+                                let (below, rest) = x.split_at_mut(r);
+                                let (xr, above) = rest.split_at_mut(nx);
+                                let xr = &mut xr[..nx];
+                                let xs_ = &below[r - sy..r - sy + nx];
+                                let xn = &above[sy - nx..sy];
+                                let (xb, xa) =
+                                    (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
+                                let x0r = &x0[f][c0..c0 + nx];
+                                gs_row(
+                                    [aw, ae, a_s, an, ad, au, rdr],
+                                    [xw, xe, xs_, xn, xb, xa, x0r],
+                                    [gc, gd, gu],
+                                    mask,
+                                    xr,
+                                );
+                            }
                         }
                     }
                 });
@@ -706,29 +738,37 @@ pub fn diffuse_conservative_fields(
             return;
         }
         let base = pk * sz;
-        for pj in 1..d.ny + 1 {
-            let r = pj * sy + 1;
-            let c0 = base + r;
-            let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
-            let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
-            let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
+        // Blocks of rows, then field by field, as the half-sweeps.
+        for pj0 in (1..d.ny + 1).step_by(ROW_BLOCK) {
             for (f, o) in l.iter_mut().enumerate() {
                 let x = xs[f];
                 let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
-                let xc = &x[c0..c0 + nx];
-                let (xw, xe) = (&x[c0 - 1..c0 - 1 + nx], &x[c0 + 1..c0 + 1 + nx]);
-                let (xs_, xn) = (&x[c0 - sy..c0 - sy + nx], &x[c0 + sy..c0 + sy + nx]);
-                let (xb, xa) = (&x[c0 - sz..c0 - sz + nx], &x[c0 + sz..c0 + sz + nx]);
-                let orow = &mut o[r..r + nx];
-                for q in 0..nx {
-                    let dc = xc[q] - gc;
-                    let s = aw[q] * (xw[q] - gc - dc)
-                        + ae[q] * (xe[q] - gc - dc)
-                        + a_s[q] * (xs_[q] - gc - dc)
-                        + an[q] * (xn[q] - gc - dc)
-                        + ad[q] * (xb[q] - gd - dc)
-                        + au[q] * (xa[q] - gu - dc);
-                    orow[q] += s;
+                for pj in pj0..(pj0 + ROW_BLOCK).min(d.ny + 1) {
+                    let r = pj * sy + 1;
+                    let c0 = base + r;
+                    let line = |f, o| crate::grid::line(f, c0, o, nx);
+                    let (syi, szi) = (sy as isize, sz as isize);
+                    flux_form_row(
+                        [
+                            line(fw, 0),
+                            line(fw, 1),
+                            line(fs, 0),
+                            line(fs, syi),
+                            line(fb, 0),
+                            line(fb, szi),
+                        ],
+                        [
+                            line(x, 0),
+                            line(x, -1),
+                            line(x, 1),
+                            line(x, -syi),
+                            line(x, syi),
+                            line(x, -szi),
+                            line(x, szi),
+                        ],
+                        [gc, gd, gu],
+                        &mut o[r..r + nx],
+                    );
                 }
             }
         }
