@@ -66,9 +66,14 @@ pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
     ((c / COURANT_MAX).ceil() as usize).clamp(1, 10_000)
 }
 
-/// Layers per rayon task of [`substep`]: fixed, so that which z-face fluxes a task computes
-/// afresh, and the order of every sum, do not depend on the thread count.
-const CHUNK: usize = 4;
+/// Layers per rayon task of [`substep`]: enough tasks for two per thread, at least 4 layers.
+/// A task reads its layers' z-stencils two layers beyond each end, so longer chunks read less
+/// twice. Which faces a task computes afresh and which it carries do not change any value,
+/// and the boundary sums are kept per layer, so results do not depend on the chunk length.
+fn chunk_layers(nz: usize) -> usize {
+    let tasks = 2 * rayon::current_num_threads().max(1);
+    nz.div_ceil(tasks).max(4)
+}
 
 /// Velocity terms of a line of faces for one velocity factor: the face velocity u k and the
 /// correction weight (1 - c) / 2 of its Courant number c.
@@ -146,7 +151,7 @@ struct RowFaces {
 /// copied. Returns, per field, the net amount that entered through the domain's boundary
 /// faces, and whether every value written is finite.
 ///
-/// A rayon task takes [`CHUNK`] layers and walks them row by row, layer by layer within the
+/// A rayon task takes [`chunk_layers`] layers and walks them row by row, layer by layer within the
 /// row, field by field within the layer: the velocity terms of a row's faces are computed once
 /// per distinct factor, each face's flux once per field (a row's north fluxes are the next
 /// row's south ones, a layer's top fluxes the next layer's bottom ones), and every inner loop
@@ -177,11 +182,12 @@ pub fn substep(
         .collect();
     let mut layers = layers_mut(dst, sz);
     let mut chunks: Vec<(usize, Vec<Vec<&mut [f32]>>)> = Vec::new();
+    let chunk = chunk_layers(nz);
     let mut k0 = 0;
     while !layers.is_empty() {
-        let rest = layers.split_off(CHUNK.min(layers.len()));
+        let rest = layers.split_off(chunk.min(layers.len()));
         chunks.push((k0, std::mem::replace(&mut layers, rest)));
-        k0 += CHUNK;
+        k0 += chunk;
     }
     // Layers of the z-stencils, clamped into the array (an edge takes the upwind cell).
     let lay = |q: isize| -> usize { (q.clamp(0, (nz + 1) as isize)) as usize * sz };
