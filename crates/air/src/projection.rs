@@ -728,7 +728,7 @@ fn apply(l: &Level, x: &[f32], out: &mut [f32]) {
 }
 
 /// out = A x, or with `minus_from` = b, out = b - A x (the residual), layer by layer.
-fn apply_impl(l: &Level, x: &[f32], minus_from: Option<&[f32]>, out: &mut [f32]) {
+fn apply_impl<'l>(l: &'l Level, x: &'l [f32], minus_from: Option<&[f32]>, out: &mut [f32]) {
     let d = l.d;
     let (sy, sz) = (d.sy(), d.sz());
     let (cw, cs, cb, diag) = (&l.cw, &l.cs, &l.cb, &l.diag);
@@ -773,9 +773,30 @@ fn apply_impl(l: &Level, x: &[f32], minus_from: Option<&[f32]>, out: &mut [f32])
                     }
                     general(ol, nx);
                 } else {
-                    for pi in 1..=nx {
-                        general(ol, pi);
-                    }
+                    let c0 = base + pj * sy + 1;
+                    let at = |f: &'l [f32], o: isize| crate::grid::line(f, c0, o, nx);
+                    let (syi, szi) = (sy as isize, sz as isize);
+                    operator_row(
+                        [
+                            at(diag, 0),
+                            at(cw, 0),
+                            at(cw, 1),
+                            at(cs, 0),
+                            at(cs, syi),
+                            at(cb, 0),
+                            at(cb, szi),
+                        ],
+                        [
+                            at(x, 0),
+                            at(x, -1),
+                            at(x, 1),
+                            at(x, -syi),
+                            at(x, syi),
+                            at(x, -szi),
+                            at(x, szi),
+                        ],
+                        &mut ol[c0 - base..c0 - base + nx],
+                    );
                 }
             }
             if let Some(b) = minus_from {
@@ -784,6 +805,27 @@ fn apply_impl(l: &Level, x: &[f32], minus_from: Option<&[f32]>, out: &mut [f32])
                 }
             }
         });
+}
+
+/// One row of the operator in general form: where the diagonal is positive, diag x - sum of
+/// coupling x neighbour (`c` = the diagonal, then the west, east, south, north, lower and upper
+/// couplings; `x` = the cell, then its neighbours in the same order); elsewhere the value is
+/// left as it is.
+#[inline(never)]
+fn operator_row(c: [&[f32]; 7], x: [&[f32]; 7], out: &mut [f32]) {
+    let n = out.len();
+    let [dg, cw, ce, cs, cn, cb, ca] = c.map(|v| &v[..n]);
+    let [xc, xw, xe, xs, xn, xb, xa] = x.map(|v| &v[..n]);
+    for q in 0..n {
+        let v = dg[q] * xc[q]
+            - cw[q] * xw[q]
+            - ce[q] * xe[q]
+            - cs[q] * xs[q]
+            - cn[q] * xn[q]
+            - cb[q] * xb[q]
+            - ca[q] * xa[q];
+        out[q] = if dg[q] > 0.0 { v } else { out[q] };
+    }
 }
 
 /// Dot product over interior cells: per-layer f64 sums, then summed in layer order.
@@ -857,17 +899,34 @@ fn prolong_add(coarse: &Level, fine: &mut Level) {
             }
             let base = pk * f.sz();
             let ck = (pk - 1) / r[2] + 1;
+            let nx = f.nx;
+            // A coarse row spread over the fine row, then added where the cell is active.
+            let mut spread = vec![0.0f32; nx];
             for pj in 1..=f.ny {
                 let cj = (pj - 1) / r[1] + 1;
-                for pi in 1..=f.nx {
-                    let c = base + pj * f.sy() + pi;
-                    if diag[c] > 0.0 {
-                        let ci = (pi - 1) / r[0] + 1;
-                        xl[c - base] += cx[d.pidx(ci, cj, ck)];
-                    }
+                let crow = &cx[d.pidx(1, cj, ck)..d.pidx(1, cj, ck) + d.nx];
+                for (t, &v) in spread.chunks_mut(r[0]).zip(crow) {
+                    t.fill(v);
                 }
+                let c0 = base + pj * f.sy() + 1;
+                add_active(
+                    &diag[c0..c0 + nx],
+                    &spread,
+                    &mut xl[c0 - base..c0 - base + nx],
+                );
             }
         });
+}
+
+/// out += add where the diagonal is positive.
+#[inline(never)]
+fn add_active(diag: &[f32], add: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let (diag, add) = (&diag[..n], &add[..n]);
+    for q in 0..n {
+        let v = out[q] + add[q];
+        out[q] = if diag[q] > 0.0 { v } else { out[q] };
+    }
 }
 
 #[cfg(test)]
