@@ -562,10 +562,10 @@ pub fn face_coefficients(
     });
 }
 
-/// One row of the flux-form result: out += sum over the open faces of alpha_f ((x_nb - bg_nb)
-/// - (x_c - bg_c)). `a` = west, east, south, north, lower and upper face numbers; `x` = the
-/// cell, then its neighbours in the same order; `g` = the layer's, the lower and the upper
-/// background.
+/// One row of the flux-form result: out += the sum over the open faces of
+/// alpha_f ((x_nb - bg_nb) minus (x_c - bg_c)). `a` = west, east, south, north, lower and upper
+/// face numbers; `x` = the cell, then its neighbours in the same order; `g` = the layer's, the
+/// lower and the upper background.
 #[inline(never)]
 fn flux_form_row(a: [&[f32]; 6], x: [&[f32]; 7], g: [f32; 3], out: &mut [f32]) {
     let n = out.len();
