@@ -247,16 +247,13 @@ impl Projection {
                     break;
                 }
                 let alpha = (rz / pq) as f32;
+                const C: usize = 1 << 15;
                 let rm = s
                     .psi
-                    .par_iter_mut()
-                    .zip(r.par_iter_mut())
-                    .zip(pdir.par_iter().zip(q.par_iter()))
-                    .map(|((xi, ri), (&pi, &qi))| {
-                        *xi += alpha * pi;
-                        *ri -= alpha * qi;
-                        ri.abs()
-                    })
+                    .par_chunks_mut(C)
+                    .zip(r.par_chunks_mut(C))
+                    .zip(pdir.par_chunks(C).zip(q.par_chunks(C)))
+                    .map(|((x, r), (p, q))| step_psi_r(alpha, p, q, x, r))
                     .reduce(|| 0.0, f32::max) as f64;
                 report.iterations = it;
                 report.final_divergence = rm / u_ref;
@@ -269,9 +266,9 @@ impl Projection {
                 let rz_new = dot(d, &r, &z);
                 let beta = (rz_new / rz) as f32;
                 rz = rz_new;
-                pdir.par_iter_mut()
-                    .zip(z.par_iter())
-                    .for_each(|(pi, &zi)| *pi = zi + beta * *pi);
+                pdir.par_chunks_mut(C)
+                    .zip(z.par_chunks(C))
+                    .for_each(|(p, z)| next_direction(beta, z, p));
             }
             self.z = z;
             self.p = pdir;
@@ -828,20 +825,75 @@ fn operator_row(c: [&[f32]; 7], x: [&[f32]; 7], out: &mut [f32]) {
     }
 }
 
+/// psi += alpha p and r -= alpha q over a chunk; returns the largest |r| (a NaN is passed
+/// over, as `f32::max` does).
+#[inline(never)]
+fn step_psi_r(alpha: f32, p: &[f32], q: &[f32], x: &mut [f32], r: &mut [f32]) -> f32 {
+    const L: usize = 8;
+    let n = x.len();
+    let (p, q, r) = (&p[..n], &q[..n], &mut r[..n]);
+    for i in 0..n {
+        x[i] += alpha * p[i];
+        r[i] -= alpha * q[i];
+    }
+    // The maximum in eight interleaved lanes (a maximum does not depend on the order).
+    let mut m = [0.0f32; L];
+    let rc = r.chunks_exact(L);
+    for &a in rc.remainder() {
+        let a = a.abs();
+        m[0] = if a > m[0] { a } else { m[0] };
+    }
+    for c in rc {
+        for k in 0..L {
+            let a = c[k].abs();
+            m[k] = if a > m[k] { a } else { m[k] };
+        }
+    }
+    m.iter()
+        .fold(0.0f32, |acc, &v| if v > acc { v } else { acc })
+}
+
+/// p = z + beta p over a chunk.
+#[inline(never)]
+fn next_direction(beta: f32, z: &[f32], p: &mut [f32]) {
+    let n = p.len();
+    let z = &z[..n];
+    for i in 0..n {
+        p[i] = z[i] + beta * p[i];
+    }
+}
+
 /// Dot product over interior cells: per-layer f64 sums, then summed in layer order.
 fn dot(d: Dims3, a: &[f32], b: &[f32]) -> f64 {
     let sz = d.sz();
     let parts: Vec<f64> = a
         .par_chunks(sz)
         .zip(b.par_chunks(sz))
-        .map(|(x, y)| {
-            x.iter()
-                .zip(y)
-                .map(|(&p, &q)| p as f64 * q as f64)
-                .sum::<f64>()
-        })
+        .map(|(x, y)| dot_layer(x, y))
         .collect();
     parts.iter().sum()
+}
+
+/// Sum of x y in f64 over one layer, in eight interleaved partial sums (lane i % 8) added in
+/// a fixed order at the end: independent of the thread count like a single sum, and free of
+/// its chain of dependent additions, so it vectorises.
+#[inline(never)]
+fn dot_layer(x: &[f32], y: &[f32]) -> f64 {
+    const L: usize = 8;
+    let n = x.len().min(y.len());
+    let (x, y) = (&x[..n], &y[..n]);
+    let mut acc = [0.0f64; L];
+    let (xc, yc) = (x.chunks_exact(L), y.chunks_exact(L));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for k in 0..L {
+            acc[k] += a[k] as f64 * b[k] as f64;
+        }
+    }
+    for (k, (&p, &q)) in xr.iter().zip(yr).enumerate() {
+        acc[k] += p as f64 * q as f64;
+    }
+    acc.iter().sum()
 }
 
 /// Coarse right-hand side: the sum of the children's residuals.
