@@ -226,6 +226,35 @@ pub fn line(f: &[f32], c0: usize, o: isize, n: usize) -> &[f32] {
     &f[a..a + n]
 }
 
+/// The largest |x| of a field (parallel over chunks; a maximum does not depend on the order,
+/// so neither does the result; a NaN is passed over, as `f32::max` does).
+pub fn max_abs(f: &[f32]) -> f32 {
+    use rayon::prelude::*;
+    f.par_chunks(1 << 15)
+        .map(max_abs_chunk)
+        .reduce(|| 0.0, |a, b| if b > a { b } else { a })
+}
+
+/// The largest |x| of a chunk, in eight interleaved lanes so that it vectorises.
+#[inline(never)]
+pub fn max_abs_chunk(f: &[f32]) -> f32 {
+    const L: usize = 8;
+    let mut m = [0.0f32; L];
+    let c = f.chunks_exact(L);
+    for &a in c.remainder() {
+        let a = a.abs();
+        m[0] = if a > m[0] { a } else { m[0] };
+    }
+    for c in c {
+        for k in 0..L {
+            let a = c[k].abs();
+            m[k] = if a > m[k] { a } else { m[k] };
+        }
+    }
+    m.iter()
+        .fold(0.0f32, |acc, &v| if v > acc { v } else { acc })
+}
+
 /// Split each field into its z-layers and regroup them layer by layer, so one rayon task can
 /// write layer pk of every field: `result[pk][field]`.
 pub fn layers_mut<'a>(fields: Vec<&'a mut [f32]>, sz: usize) -> Vec<Vec<&'a mut [f32]>> {

@@ -216,7 +216,7 @@ impl Projection {
         // Warm start from the last step's psi: r = b - A psi.
         let mut r = std::mem::take(&mut self.res);
         apply(fine, &s.psi, &mut r);
-        let rmax0 = fine.b.par_iter().map(|&x| x.abs()).reduce(|| 0.0, f32::max) as f64;
+        let rmax0 = crate::grid::max_abs(&fine.b) as f64;
         let rmax = r
             .par_iter_mut()
             .zip(fine.b.par_iter())
@@ -829,28 +829,13 @@ fn operator_row(c: [&[f32]; 7], x: [&[f32]; 7], out: &mut [f32]) {
 /// over, as `f32::max` does).
 #[inline(never)]
 fn step_psi_r(alpha: f32, p: &[f32], q: &[f32], x: &mut [f32], r: &mut [f32]) -> f32 {
-    const L: usize = 8;
     let n = x.len();
     let (p, q, r) = (&p[..n], &q[..n], &mut r[..n]);
     for i in 0..n {
         x[i] += alpha * p[i];
         r[i] -= alpha * q[i];
     }
-    // The maximum in eight interleaved lanes (a maximum does not depend on the order).
-    let mut m = [0.0f32; L];
-    let rc = r.chunks_exact(L);
-    for &a in rc.remainder() {
-        let a = a.abs();
-        m[0] = if a > m[0] { a } else { m[0] };
-    }
-    for c in rc {
-        for k in 0..L {
-            let a = c[k].abs();
-            m[k] = if a > m[k] { a } else { m[k] };
-        }
-    }
-    m.iter()
-        .fold(0.0f32, |acc, &v| if v > acc { v } else { acc })
+    crate::grid::max_abs_chunk(r)
 }
 
 /// p = z + beta p over a chunk.

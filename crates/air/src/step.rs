@@ -596,7 +596,6 @@ fn advect_scalars_fv(
 
 /// Largest |u|, |v|, |w| on any face (a max is exact and order-independent).
 fn max_speeds(s: &State, p: &Params) -> [f64; 3] {
-    use rayon::prelude::*;
-    let m = |f: &[f32]| f.par_iter().map(|x| x.abs()).reduce(|| 0.0, f32::max) as f64;
+    let m = |f: &[f32]| crate::grid::max_abs(f) as f64;
     [m(&s.u), if p.is_2d() { 0.0 } else { m(&s.v) }, m(&s.w)]
 }
