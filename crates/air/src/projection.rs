@@ -218,13 +218,15 @@ impl Projection {
         apply(fine, &s.psi, &mut r);
         let rmax0 = crate::grid::max_abs(&fine.b) as f64;
         let rmax = r
-            .par_iter_mut()
-            .zip(fine.b.par_iter())
-            .map(|(ri, &bi)| {
-                *ri = bi - *ri;
-                ri.abs()
+            .par_chunks_mut(1 << 15)
+            .zip(fine.b.par_chunks(1 << 15))
+            .map(|(r, b)| {
+                for (ri, &bi) in r.iter_mut().zip(b) {
+                    *ri = bi - *ri;
+                }
+                crate::grid::max_abs_chunk(r)
             })
-            .reduce(|| 0.0, f32::max) as f64;
+            .reduce(|| 0.0, |a, b| if b > a { b } else { a }) as f64;
         let mut report = ProjectionReport {
             iterations: 0,
             initial_divergence: rmax0 / u_ref,
@@ -344,7 +346,13 @@ impl Projection {
         self.count(l, streams);
         let lev = &mut self.levels[l];
         let ml = min_len(lev.d);
-        lev.x.par_iter_mut().with_min_len(ml).for_each(|x| *x = 0.0);
+        // One task for a small level, chunks of 2^15 values for a large one.
+        let chunk = if ml == usize::MAX {
+            lev.x.len().max(1)
+        } else {
+            1 << 15
+        };
+        lev.x.par_chunks_mut(chunk).for_each(|x| x.fill(0.0));
         if last {
             for _ in 0..30 {
                 lev.smooth(0);
