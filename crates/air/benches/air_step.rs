@@ -4,9 +4,13 @@
 //! Prints cell-steps per second and the fraction of the roofline: the bytes the step's passes
 //! must move (each pass's arrays read and written once, counted by `Scratch::traffic_bytes`)
 //! divided by the step time, over a STREAM-triad bandwidth (a[i] = b[i] + s c[i], 3 arrays of
-//! 2^25 f32, rayon over all threads, best of 5) measured in the same run, then the mean wall
+//! 2^25 f32, rayon over all threads, best of 6) measured in the same run, then the mean wall
 //! time, bytes and roofline fraction of each stage of the step (`StepReport::phase_s`,
-//! `StepReport::phase_bytes`).
+//! `StepReport::phase_bytes`). It measures twice: 5 steps while the plume forms (after 10
+//! steps of warm-up, t = 10-15 s), and 5 steps after criterion's (the plume grown: more
+//! projection iterations, more transport substeps, more diffusion iterations). The STREAM
+//! figure of this shared virtual machine varies by +-15 % from run to run, and the fraction
+//! with it.
 
 #![allow(missing_docs)] // reason: criterion's macros generate undocumented items.
 
