@@ -60,80 +60,10 @@ fn limited_flux(u: f32, h: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
     u * (up + h * lim)
 }
 
-/// Substeps needed for a step of `s` = dt / a with the largest face speeds `vmax` (a bound on
-/// every cell's summed speed: see [`substeps_for`]).
+/// Substeps needed for a step of `s` = dt / a with the largest face speeds `vmax`.
 pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
-    substeps_for(s, vmax[0] + vmax[1] + vmax[2])
-}
-
-/// Substeps needed for a step of `s` = dt / a when no cell's summed speed (per axis the larger
-/// of its two faces' |u|, summed over the axes: [`max_cell_speed_sum`]) exceeds
-/// `speed_sum_mps`: the unsplit scheme's stability condition is per cell, summed Courant
-/// number <= 1, and each substep keeps it below [`COURANT_MAX`].
-pub fn substeps_for(s: f64, speed_sum_mps: f64) -> usize {
-    let c = s * speed_sum_mps;
+    let c = s * (vmax[0] + vmax[1] + vmax[2]);
     ((c / COURANT_MAX).ceil() as usize).clamp(1, 10_000)
-}
-
-/// The largest summed speed of any interior cell, m/s: per axis the larger |u| of the cell's
-/// two faces, summed over the axes (y left out in the 2-D case). At most the sum of the
-/// per-axis maxima, and usually well below it: the fastest updraft is not where the fastest
-/// wind is. A maximum, so it does not depend on the thread count.
-pub fn max_cell_speed_sum(d: Dims3, vel: Vel) -> f32 {
-    let (sy, sz) = (d.sy(), d.sz());
-    let nx = d.nx;
-    (1..=d.nz)
-        .into_par_iter()
-        .map(|pk| {
-            let mut m = 0.0f32;
-            for pj in 1..=d.ny {
-                let c0 = pk * sz + pj * sy + 1;
-                let v = if vel.has_v {
-                    Some((&vel.v[c0..c0 + nx], &vel.v[c0 + sy..c0 + sy + nx]))
-                } else {
-                    None
-                };
-                let r = cell_speed_row(
-                    (&vel.u[c0..c0 + nx], &vel.u[c0 + 1..c0 + 1 + nx]),
-                    v,
-                    (&vel.w[c0..c0 + nx], &vel.w[c0 + sz..c0 + sz + nx]),
-                );
-                m = if r > m { r } else { m };
-            }
-            m
-        })
-        .reduce(|| 0.0, |a, b| if b > a { b } else { a })
-}
-
-/// The largest summed speed of a row of cells from their west/east, south/north (if any) and
-/// bottom/top face velocities.
-#[inline(never)]
-fn cell_speed_row(u: (&[f32], &[f32]), v: Option<(&[f32], &[f32])>, w: (&[f32], &[f32])) -> f32 {
-    const L: usize = 8;
-    let n = u.0.len();
-    let big = |a: f32, b: f32| if a > b { a } else { b };
-    let (uw, ue, wb, wt) = (&u.0[..n], &u.1[..n], &w.0[..n], &w.1[..n]);
-    let mut sum = vec![0.0f32; n];
-    for q in 0..n {
-        sum[q] = big(uw[q].abs(), ue[q].abs()) + big(wb[q].abs(), wt[q].abs());
-    }
-    if let Some((vs, vn)) = v {
-        let (vs, vn) = (&vs[..n], &vn[..n]);
-        for q in 0..n {
-            sum[q] += big(vs[q].abs(), vn[q].abs());
-        }
-    }
-    let mut m = [0.0f32; L];
-    let c = sum.chunks_exact(L);
-    for &a in c.remainder() {
-        m[0] = big(a, m[0]);
-    }
-    for c in c {
-        for k in 0..L {
-            m[k] = big(c[k], m[k]);
-        }
-    }
-    m.iter().fold(0.0f32, |acc, &x| big(x, acc))
 }
 
 /// Layers per rayon task of [`substep`]: enough tasks for two per thread, at least 4 layers.
@@ -650,33 +580,6 @@ mod tests {
         assert!((gained - inflow[0]).abs() < 1e-4);
         assert_eq!(substeps(0.1, [6.0, 0.0, 2.0]), 1);
         assert_eq!(substeps(1.0, [6.0, 0.0, 2.0]), 10);
-    }
-
-    #[test]
-    fn cell_speed_sum_takes_each_cells_faces_and_stays_below_the_sum_of_axis_maxima() {
-        let d = Dims3::new(6, 5, 4);
-        let (mut u, mut v, mut w) = (d.zeros(), d.zeros(), d.zeros());
-        // The fastest wind and the fastest updraft in different cells.
-        u[d.pidx(2, 2, 2)] = -7.0; // west face of cell (2, 2, 2) (padded)
-        w[d.pidx(5, 4, 3)] = 9.0; // bottom face of cell (5, 4, 3)
-        v[d.pidx(5, 4, 3)] = 1.5; // south face of the same cell
-        let vel = Vel {
-            u: &u,
-            v: &v,
-            w: &w,
-            has_v: true,
-        };
-        assert_eq!(max_cell_speed_sum(d, vel), 10.5);
-        let axis_max = 7.0 + 1.5 + 9.0;
-        assert_eq!(substeps_for(0.1, 10.5), 2);
-        assert_eq!(substeps(0.1, [7.0, 1.5, 9.0]), 3);
-        assert!((max_cell_speed_sum(d, vel) as f64) < axis_max);
-        // Without y (2-D), v is not read.
-        let vel2 = Vel {
-            has_v: false,
-            ..vel
-        };
-        assert_eq!(max_cell_speed_sum(d, vel2), 9.0);
     }
 
     fn noise(d: Dims3, seed: u32, lo: f32, hi: f32) -> Vec<f32> {

@@ -555,15 +555,9 @@ fn advect_scalars_fv(
 ) -> bool {
     let d = p.dims;
     w.ensure(d, NS + 1);
-    let vel = Vel {
-        u: &s.u,
-        v: &s.v,
-        w: &s.w,
-        has_v: !p.is_2d(),
-    };
-    let speed = crate::finite_volume::max_cell_speed_sum(d, vel) as f64;
-    w.traffic_bytes += bytes(d, if p.is_2d() { 2 } else { 3 });
-    let n = crate::finite_volume::substeps_for(dt / p.cell_m(), speed);
+    let vmax = max_speeds(s, p);
+    w.traffic_bytes += bytes(d, 3);
+    let n = crate::finite_volume::substeps(dt / p.cell_m(), vmax);
     report.scalar_substeps = n;
     let sub = (dt / p.cell_m() / n as f64) as f32;
     let mut factor = vec![1.0f32; NS + 1];
@@ -598,4 +592,10 @@ fn advect_scalars_fv(
         boundary::scalars(s, p);
     }
     ok
+}
+
+/// Largest |u|, |v|, |w| on any face (a max is exact and order-independent).
+fn max_speeds(s: &State, p: &Params) -> [f64; 3] {
+    let m = |f: &[f32]| crate::grid::max_abs(f) as f64;
+    [m(&s.u), if p.is_2d() { 0.0 } else { m(&s.v) }, m(&s.w)]
 }
