@@ -151,8 +151,8 @@ struct RowFaces {
 /// copied. Returns, per field, the net amount that entered through the domain's boundary
 /// faces, and whether every value written is finite.
 ///
-/// A rayon task takes [`chunk_layers`] layers and walks them row by row, layer by layer within the
-/// row, field by field within the layer: the velocity terms of a row's faces are computed once
+/// A rayon task takes a chunk of layers (nz over twice the thread count, at least 4) and
+/// walks it row by row, layer by layer within the row, field by field within the layer: the velocity terms of a row's faces are computed once
 /// per distinct factor, each face's flux once per field (a row's north fluxes are the next
 /// row's south ones, a layer's top fluxes the next layer's bottom ones), and every inner loop
 /// is a straight line over slices that vectorises. The update is the same expression, face for
