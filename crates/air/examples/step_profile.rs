@@ -1,7 +1,8 @@
 //! A fixed air workload for instruction-count profiling (`valgrind --tool=callgrind`), whose
 //! counts do not depend on what else the machine is doing: the benchmark's burning band on a
 //! smaller grid (default 160 x 160 x 32), a few steps to form the plume, then the measured ones;
-//! prints each phase's wall time and a hash of the final state's bits.
+//! prints the step time, bytes moved, solver iterations and transport substeps, each phase's
+//! wall time, and a hash of the final state's bits.
 //!
 //! `cargo run --release -p airattack-air --example step_profile -- [NX] [STEPS]`
 
@@ -31,15 +32,30 @@ fn main() {
         }
     }
     let mut sc = Scratch::new(&p);
-    let mut phases = [0.0f64; 9];
-    for n in 0..5 + steps {
+    for _ in 0..5 {
+        step(&mut s, &p, &inp, &mut sc, 1.0).expect("step");
+    }
+    let t0 = std::time::Instant::now();
+    let (mut bytes, mut iters, mut substeps, mut phases) = (0u64, 0usize, 0usize, [0.0f64; 9]);
+    for _ in 0..steps {
         let r = step(&mut s, &p, &inp, &mut sc, 1.0).expect("step");
-        if n >= 5 {
-            for (a, b) in phases.iter_mut().zip(r.phase_s) {
-                *a += b;
-            }
+        bytes += sc.traffic_bytes;
+        iters += r.projection.iterations;
+        substeps += r.scalar_substeps;
+        for (a, b) in phases.iter_mut().zip(r.phase_s) {
+            *a += b;
         }
     }
+    let (per, n) = (t0.elapsed().as_secs_f64() / steps as f64, steps as f64);
+    println!(
+        "{nx}x{nx}x32: {per:.3} s/step, {:.2e} cell-steps/s, {:.2} GB/step, {:.2} GB/s, \
+         {:.1} PCG iterations and {:.1} scalar substeps per step",
+        p.dims.cells() as f64 / per,
+        bytes as f64 / n / 1e9,
+        bytes as f64 / n / per / 1e9,
+        iters as f64 / n,
+        substeps as f64 / n
+    );
     for (name, t) in airattack_air::step::PHASES.iter().zip(phases) {
         println!("{name:<18} {:>8.4} s/step", t / steps as f64);
     }

@@ -352,7 +352,8 @@ fn velocity_at_samples<const S: usize>(
         let (f0, f1) = (&f[c0 - a..c0 - a + m], &f[c0 - a + b..c0 - a + b + m]);
         mean4(f0, f1, &f[c0..c0 + m], &f[c0 + b..c0 + b + m], o);
     };
-    let pair = |f: &[f32], b: usize, o: &mut [f32]| mean2(&f[c0..c0 + m], &f[c0 + b..], o);
+    let pair =
+        |f: &[f32], b: usize, o: &mut [f32]| crate::grid::mean2(&f[c0..c0 + m], &f[c0 + b..], o);
     let own = |f: &[f32], o: &mut [f32]| o.copy_from_slice(&f[c0..c0 + m]);
     let hv = vel.has_v;
     match S {
@@ -402,16 +403,6 @@ fn mean4(a: &[f32], b: &[f32], c: &[f32], d: &[f32], o: &mut [f32]) {
     let (a, b, c, d) = (&a[..n], &b[..n], &c[..n], &d[..n]);
     for l in 0..n {
         o[l] = 0.25 * (a[l] + b[l] + c[l] + d[l]);
-    }
-}
-
-/// o = (a + b) / 2 over a line.
-#[inline(never)]
-fn mean2(a: &[f32], b: &[f32], o: &mut [f32]) {
-    let n = o.len();
-    let (a, b) = (&a[..n], &b[..n]);
-    for l in 0..n {
-        o[l] = 0.5 * (a[l] + b[l]);
     }
 }
 
@@ -727,7 +718,7 @@ mod tests {
             let xd = vel.trace_from(d, x, vel.at_sample(d, off, c), s);
             let (v, l, h) = interp_minmax(src, d, off, xd);
             (hat[c], lo[c], hi[c]) = (v, l, h);
-            debug_assert_eq!(v, interp(src, d, off, xd));
+            assert_eq!(v.to_bits(), interp(src, d, off, xd).to_bits());
         };
         each(&mut sl);
         let mut mc = |x: [f32; 3], c: usize| {

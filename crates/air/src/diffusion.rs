@@ -60,11 +60,7 @@ pub fn half_sweep(
     // Which cells of a row of the range have the colour: masks[first][q] = 1 for q = first,
     // first + 2, ... (q from range.lo[0]).
     let m = range.hi[0] + 1 - range.lo[0];
-    let masks: [Vec<f32>; 2] = [0, 1].map(|first| {
-        (0..m)
-            .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
-            .collect()
-    });
+    let masks = crate::grid::colour_masks(m);
     let layers = layers_mut(dst, sz);
     layers
         .into_par_iter()
@@ -671,11 +667,7 @@ pub fn diffuse_conservative_fields(
     let x0: Vec<&[f32]> = fields.iter().map(|f| f.as_slice()).collect();
     let nx = d.nx;
     // Which cells of a row the half-sweep writes: mask[first][q] = 1 for q = first, first + 2, ...
-    let masks: [Vec<f32>; 2] = [0, 1].map(|first| {
-        (0..nx)
-            .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
-            .collect()
-    });
+    let masks = crate::grid::colour_masks(nx);
     for _ in 0..iters {
         for colour in 0..2 {
             for parity in 0..2 {

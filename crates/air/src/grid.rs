@@ -226,6 +226,26 @@ pub fn line(f: &[f32], c0: usize, o: isize, n: usize) -> &[f32] {
     &f[a..a + n]
 }
 
+/// o = (a + b) / 2 over a line.
+#[inline(never)]
+pub fn mean2(a: &[f32], b: &[f32], o: &mut [f32]) {
+    let n = o.len();
+    let (a, b) = (&a[..n], &b[..n]);
+    for q in 0..n {
+        o[q] = 0.5 * (a[q] + b[q]);
+    }
+}
+
+/// The cells of a row of `n` that a red-black half-sweep writes, as select masks:
+/// `masks[first][q]` = 1 for q = first, first + 2, ..., else 0.
+pub fn colour_masks(n: usize) -> [Vec<f32>; 2] {
+    [0, 1].map(|first| {
+        (0..n)
+            .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
+            .collect()
+    })
+}
+
 /// The largest |x| of a field (parallel over chunks; a maximum does not depend on the order,
 /// so neither does the result; a NaN is passed over, as `f32::max` does).
 pub fn max_abs(f: &[f32]) -> f32 {

@@ -531,16 +531,8 @@ impl Level {
         let plain = &self.plain;
         // masks[first][q] = 1 for q = first, first + 2, ...: the cells a row's sweep writes.
         let nm = d.nx.saturating_sub(2);
-        let masks: [Vec<f32>; 2] = [0, 1].map(|first| {
-            (0..nm)
-                .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
-                .collect()
-        });
-        let full_masks: [Vec<f32>; 2] = [0, 1].map(|first| {
-            (0..d.nx)
-                .map(|q| if q % 2 == first { 1.0 } else { 0.0 })
-                .collect()
-        });
+        let masks = crate::grid::colour_masks(nm);
+        let full_masks = crate::grid::colour_masks(d.nx);
         for parity in 0..2 {
             let mut mine: Vec<(usize, &mut [f32])> = Vec::new();
             let mut other: Vec<Option<&[f32]>> = vec![None; d.nz + 2];

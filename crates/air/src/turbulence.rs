@@ -145,19 +145,9 @@ pub fn at_faces(p: &Params, nu: &[f32], out: &mut [Vec<f32>]) {
             let k = offs[a].saturating_sub(base).min(sz);
             o[..k].copy_from_slice(&nu[base..base + k]);
             let c = base + k;
-            mean_pair(&nu[c..base + sz], &nu[c - offs[a]..], &mut o[k..]);
+            crate::grid::mean2(&nu[c..base + sz], &nu[c - offs[a]..], &mut o[k..]);
         }
     });
-}
-
-/// o = (a + b) / 2 over a line.
-#[inline(never)]
-fn mean_pair(a: &[f32], b: &[f32], o: &mut [f32]) {
-    let n = o.len();
-    let (a, b) = (&a[..n], &b[..n]);
-    for q in 0..n {
-        o[q] = 0.5 * (a[q] + b[q]);
-    }
 }
 
 /// One row of the Smagorinsky viscosity bg + (C a)^2 |S|: `f` are the 30 velocity lines of the
