@@ -17,7 +17,7 @@
 //! old values and its colour written back, with the face diffusion numbers computed once per
 //! step ([`face_coefficients`]).
 
-use crate::grid::{layers_mut, Range3};
+use crate::grid::{layers_mut, row_blocks, Range3, RowBlock, SWEEP_BLOCK_ROWS};
 use airattack_core::Dims3;
 use rayon::prelude::*;
 
@@ -607,34 +607,12 @@ fn gs_row(a: [&[f32]; 7], x: [&[f32]; 7], g: [f32; 3], mask: &[f32], out: &mut [
     }
 }
 
-/// The field's layers split by parity for an in-place red-black half-sweep: the layers of
-/// parity `parity` mutable, `(pk, [field])`, and every other layer readable, `[pk][field]`.
-type ParitySplit<'a> = (Vec<(usize, Vec<&'a mut [f32]>)>, Vec<Vec<&'a [f32]>>);
-
-fn split_parity<'a>(fields: &'a mut [Vec<f32>], sz: usize, parity: usize) -> ParitySplit<'a> {
-    let nl = fields.first().map_or(0, |f| f.len() / sz);
-    let mut mine: Vec<(usize, Vec<&'a mut [f32]>)> = (0..nl)
-        .filter(|pk| pk % 2 == parity)
-        .map(|pk| (pk, Vec::with_capacity(fields.len())))
-        .collect();
-    let mut other: Vec<Vec<&'a [f32]>> = (0..nl).map(|_| Vec::new()).collect();
-    for f in fields.iter_mut() {
-        for (pk, ch) in f.chunks_mut(sz).enumerate() {
-            if pk % 2 == parity {
-                mine[pk / 2].1.push(ch);
-            } else {
-                other[pk].push(ch);
-            }
-        }
-    }
-    (mine, other)
-}
-
 /// [`diffuse_conservative`] for several fields at once with the face coefficients of
 /// [`face_coefficients`] (`face`): the red-black iterations run in place on one copy of each
-/// field (a half-sweep updates the layers of one parity in parallel while the others are only
-/// read; a cell of the sweep's colour reads only cells of the other colour, so the result is
-/// that of a sequential sweep whatever the thread count), and the flux-form result is written
+/// field (a half-sweep updates the blocks of rows of one parity, [`row_blocks`], in parallel
+/// while the others are only read, each block walking its layers in order; a cell of the
+/// sweep's colour reads only cells of the other colour, so the result is that of a sequential
+/// sweep whatever the thread count), and the flux-form result is written
 /// into the fields. `bg[f]` is field f's ambient profile; `active` as in
 /// [`diffuse_conservative`]. `tmp` holds one scratch array per field.
 #[allow(clippy::too_many_arguments)] // reason: see `half_sweep`.
@@ -671,41 +649,63 @@ pub fn diffuse_conservative_fields(
     for _ in 0..iters {
         for colour in 0..2 {
             for parity in 0..2 {
-                let (mine, other) = split_parity(xs, sz, parity);
-                mine.into_par_iter().for_each(|(pk, mut l)| {
-                    if !on(pk) {
-                        return;
+                // Blocks of rows of this parity, every field's: `blocks[b][field]`.
+                let mut blocks: Vec<Vec<RowBlock>> = Vec::new();
+                for x in xs.iter_mut() {
+                    for (b, blk) in row_blocks(x, d, SWEEP_BLOCK_ROWS, parity)
+                        .into_iter()
+                        .enumerate()
+                    {
+                        if blocks.len() <= b {
+                            blocks.push(Vec::with_capacity(nf));
+                        }
+                        blocks[b].push(blk);
                     }
-                    let base = pk * sz;
+                }
+                blocks.into_par_iter().for_each(|mut blks| {
+                    let (j0, j1) = (blks[0].j0, blks[0].j1);
                     let mut own = vec![0.0f32; nx + 2];
-                    // Blocks of rows, field by field within a block, row by row within the
-                    // field: a block's coefficient rows stay in L2 across the fields, and each
-                    // field is read as a few long streams the prefetcher follows.
-                    for pj0 in (1..d.ny + 1).step_by(ROW_BLOCK) {
-                        let rows = pj0..(pj0 + ROW_BLOCK).min(d.ny + 1);
-                        for (f, x) in l.iter_mut().enumerate() {
+                    // Layer by layer (the layers above and below a row were read for the layer
+                    // before), field by field within a layer (the block's coefficient rows stay
+                    // in cache across the fields), row by row within the field.
+                    for pk in 1..d.nz + 1 {
+                        if !on(pk) {
+                            continue;
+                        }
+                        let base = pk * sz;
+                        for (f, blk) in blks.iter_mut().enumerate() {
                             let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
-                            for pj in rows.clone() {
-                                // The first cell of the row with this colour, as an offset from
-                                // pi = 1.
+                            let (lo, hi) = blk.rows.split_at_mut(pk);
+                            let (cur, hi) = hi.split_at_mut(1);
+                            let (xl, below, above) = (&mut *cur[0], &*lo[pk - 1], &*hi[0]);
+                            for pj in j0..j1 {
+                                // The first cell of the row with this colour, as an
+                                // offset from pi = 1.
                                 let mask = &masks[(1 + pj + pk + colour) % 2][..nx];
-                                let r = pj * sy + 1;
-                                let c0 = base + r;
+                                let lr = (pj - j0) * sy + 1;
+                                let c0 = base + pj * sy + 1;
                                 let (aw, ae) = (&fw[c0..c0 + nx], &fw[c0 + 1..c0 + 1 + nx]);
                                 let (a_s, an) = (&fs[c0..c0 + nx], &fs[c0 + sy..c0 + sy + nx]);
                                 let (ad, au) = (&fb[c0..c0 + nx], &fb[c0 + sz..c0 + sz + nx]);
                                 let rdr = &rd[c0..c0 + nx];
-                                // A cell of this colour reads only cells of the other colour:
-                                // the row's old values from a copy, its neighbours in place.
-                                own.copy_from_slice(&x[r - 1..r + 1 + nx]);
+                                // A cell of this colour reads only cells of the other
+                                // colour: the row's old values from a copy, its
+                                // neighbours in place.
+                                own.copy_from_slice(&xl[lr - 1..lr + 1 + nx]);
                                 let (xw, xe) = (&own[..nx], &own[2..nx + 2]);
-                                let (below, rest) = x.split_at_mut(r);
-                                let (xr, above) = rest.split_at_mut(nx);
-                                let xr = &mut xr[..nx];
-                                let xs_ = &below[r - sy..r - sy + nx];
-                                let xn = &above[sy - nx..sy];
-                                let (xb, xa) =
-                                    (&other[pk - 1][f][r..r + nx], &other[pk + 1][f][r..r + nx]);
+                                let (before, rest) = xl.split_at_mut(lr);
+                                let (xr, after) = rest.split_at_mut(nx);
+                                let xs_ = if pj > j0 {
+                                    &before[lr - sy..lr - sy + nx]
+                                } else {
+                                    &blk.south[pk][1..1 + nx]
+                                };
+                                let xn = if pj + 1 < j1 {
+                                    &after[sy - nx..sy]
+                                } else {
+                                    &blk.north[pk][1..1 + nx]
+                                };
+                                let (xb, xa) = (&below[lr..lr + nx], &above[lr..lr + nx]);
                                 let x0r = &x0[f][c0..c0 + nx];
                                 gs_row(
                                     [aw, ae, a_s, an, ad, au, rdr],

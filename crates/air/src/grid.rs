@@ -275,6 +275,85 @@ pub fn max_abs_chunk(f: &[f32]) -> f32 {
         .fold(0.0f32, |acc, &v| if v > acc { v } else { acc })
 }
 
+/// Rows per block of the red-black half-sweeps' parallel split ([`row_blocks`]): 56 rows make
+/// 8 blocks of the benchmark's 448 rows, 2 per thread and phase on 2 threads, and the 2 rows
+/// around a block that it reads from its neighbours add under 4 % to its reads. The split
+/// does not change the result.
+pub const SWEEP_BLOCK_ROWS: usize = 56;
+
+/// One block of rows of a padded field for an in-place red-black half-sweep over row blocks
+/// (see [`row_blocks`]): the block's rows of every layer, writable, and the rows just outside
+/// it, read only.
+pub struct RowBlock<'a> {
+    /// First padded row of the block (>= 1).
+    pub j0: usize,
+    /// One past the block's last padded row (<= ny + 1).
+    pub j1: usize,
+    /// Per padded layer pk: rows j0..j1 of the layer; padded cell (pi, pj) at
+    /// `(pj - j0) * sy + pi`.
+    pub rows: Vec<&'a mut [f32]>,
+    /// Per padded layer: row j0 - 1 (the block below's last row, or the ghost row).
+    pub south: Vec<&'a [f32]>,
+    /// Per padded layer: row j1 (the block above's first row, or the ghost row).
+    pub north: Vec<&'a [f32]>,
+}
+
+/// Split a padded field's interior rows (pj = 1..=ny) into blocks of `rows` rows and return
+/// those of parity `parity` (block b with b % 2 == parity), each with the rows around it read
+/// only from the blocks of the other parity and the ghost rows. A red-black half-sweep writes
+/// only its colour and reads only the other, so updating the blocks of one parity in parallel
+/// and then the others gives a sequential sweep's result, and a block walks its layers in
+/// order, so the layers above and below a row are still in cache when it is updated.
+pub fn row_blocks<'a>(f: &'a mut [f32], d: Dims3, rows: usize, parity: usize) -> Vec<RowBlock<'a>> {
+    let (sy, sz) = (d.sy(), d.sz());
+    debug_assert!(rows >= 1 && f.len() % sz == 0);
+    let nl = f.len() / sz;
+    let bounds: Vec<(usize, usize)> = (1..=d.ny)
+        .step_by(rows.max(1))
+        .map(|j0| (j0, (j0 + rows).min(d.ny + 1)))
+        .collect();
+    let mut out: Vec<RowBlock<'a>> = bounds
+        .iter()
+        .enumerate()
+        .filter(|(b, _)| b % 2 == parity)
+        .map(|(_, &(j0, j1))| RowBlock {
+            j0,
+            j1,
+            rows: Vec::with_capacity(nl),
+            south: Vec::with_capacity(nl),
+            north: Vec::with_capacity(nl),
+        })
+        .collect();
+    for layer in f.chunks_mut(sz) {
+        let (g0, mut rest) = layer.split_at_mut(sy);
+        // The last row of the block below the next one, and the block of ours waiting for
+        // the row above it.
+        let mut below: &'a [f32] = g0;
+        let mut pending: Option<usize> = None;
+        let mut mine = 0;
+        for (b, &(j0, j1)) in bounds.iter().enumerate() {
+            let (seg, r) = std::mem::take(&mut rest).split_at_mut((j1 - j0) * sy);
+            rest = r;
+            if b % 2 == parity {
+                out[mine].south.push(below);
+                out[mine].rows.push(seg);
+                pending = Some(mine);
+                mine += 1;
+            } else {
+                let seg: &'a [f32] = seg;
+                if let Some(m) = pending.take() {
+                    out[m].north.push(&seg[..sy]);
+                }
+                below = &seg[seg.len() - sy..];
+            }
+        }
+        if let Some(m) = pending {
+            out[m].north.push(&rest[..sy]);
+        }
+    }
+    out
+}
+
 /// Split each field into its z-layers and regroup them layer by layer, so one rayon task can
 /// write layer pk of every field: `result[pk][field]`.
 pub fn layers_mut<'a>(fields: Vec<&'a mut [f32]>, sz: usize) -> Vec<Vec<&'a mut [f32]>> {
@@ -357,6 +436,38 @@ mod tests {
                 assert!((a[k] - b[k]).abs() < 1e-5, "{off:?} {a:?} {b:?}");
             }
         }
+    }
+
+    #[test]
+    fn row_blocks_cover_every_row_once_with_the_rows_around_each_block_read_only() {
+        let d = Dims3::new(3, 7, 2);
+        let (sy, sz) = (d.sy(), d.sz());
+        // Each value says where it sits: pk * 100 + pj * 10 + pi.
+        let mut f: Vec<f32> = (0..d.len())
+            .map(|c| ((c / sz) * 100 + (c % sz) / sy * 10 + c % sy) as f32)
+            .collect();
+        let mut seen = vec![0; d.ny + 2];
+        for parity in 0..2 {
+            for blk in row_blocks(&mut f, d, 3, parity) {
+                assert_eq!(blk.rows.len(), d.nz + 2);
+                for pk in 0..d.nz + 2 {
+                    let at = |row: &[f32], pj: usize| {
+                        assert_eq!(row.len() % sy, 0);
+                        assert_eq!(row[1], (pk * 100 + pj * 10 + 1) as f32);
+                    };
+                    at(&blk.rows[pk][..], blk.j0);
+                    at(&blk.rows[pk][(blk.j1 - blk.j0 - 1) * sy..], blk.j1 - 1);
+                    at(blk.south[pk], blk.j0 - 1);
+                    at(blk.north[pk], blk.j1);
+                    assert_eq!(blk.rows[pk].len(), (blk.j1 - blk.j0) * sy);
+                }
+                for s in &mut seen[blk.j0..blk.j1] {
+                    *s += 1;
+                }
+            }
+        }
+        // Rows 1..=7 in blocks [1, 4), [4, 7), [7, 8), each once; the ghost rows in none.
+        assert_eq!(seen, vec![0, 1, 1, 1, 1, 1, 1, 1, 0]);
     }
 
     #[test]

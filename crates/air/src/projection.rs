@@ -15,6 +15,7 @@
 //! coarsening ratio). Every reduction is summed per layer and then in layer order in f64, and
 //! red-black sweeps are order-independent, so the result does not depend on the thread count.
 
+use crate::grid::{row_blocks, RowBlock, SWEEP_BLOCK_ROWS};
 use crate::params::Params;
 use crate::state::State;
 use airattack_core::Dims3;
@@ -521,10 +522,11 @@ impl Level {
         c
     }
 
-    /// One red-black half-sweep of colour `colour`, in place. Layers of one parity are updated
-    /// in parallel while the other parity's layers are only read; a cell of the sweep's colour
-    /// reads only cells of the other colour, so the result is that of a sequential sweep.
-    fn smooth<'s>(&'s mut self, colour: usize) {
+    /// One red-black half-sweep of colour `colour`, in place, over blocks of rows
+    /// ([`row_blocks`]): the blocks of one parity in parallel while the others are only read;
+    /// a cell of the sweep's colour reads only cells of the other colour, so the result is
+    /// that of a sequential sweep whatever the thread count.
+    fn smooth(&mut self, colour: usize) {
         let d = self.d;
         let (sy, sz) = (d.sy(), d.sz());
         let (cw, cs, cb, diag, b) = (&self.cw, &self.cs, &self.cb, &self.diag, &self.b);
@@ -534,95 +536,106 @@ impl Level {
         let masks = crate::grid::colour_masks(nm);
         let full_masks = crate::grid::colour_masks(d.nx);
         for parity in 0..2 {
-            let mut mine: Vec<(usize, &mut [f32])> = Vec::new();
-            let mut other: Vec<Option<&[f32]>> = vec![None; d.nz + 2];
-            for (pk, ch) in self.x.chunks_mut(sz).enumerate() {
-                if pk % 2 == parity {
-                    mine.push((pk, ch));
-                } else {
-                    other[pk] = Some(ch);
-                }
-            }
-            mine.into_par_iter()
+            row_blocks(&mut self.x, d, SWEEP_BLOCK_ROWS, parity)
+                .into_par_iter()
                 .with_min_len(min_len(d))
-                .for_each(|(pk, xl)| {
-                    if pk < 1 || pk > d.nz {
-                        return;
-                    }
-                    let below = other[pk - 1].expect("other parity");
-                    let above = other[pk + 1].expect("other parity");
-                    let base = pk * sz;
+                .for_each(|blk| {
+                    let RowBlock {
+                        j0,
+                        j1,
+                        mut rows,
+                        south,
+                        north,
+                    } = blk;
                     let nx = d.nx;
                     let mut t = vec![0.0f32; nx];
                     let mut t_full = vec![0.0f32; nx + 2];
-                    for pj in 1..d.ny + 1 {
-                        let start = 1 + (1 + pj + pk + colour) % 2;
-                        let fast = plain[pk * (d.ny + 2) + pj];
-                        let general = |xl: &mut [f32], pi: usize| {
-                            let c = base + pj * sy + pi;
-                            let dg = diag[c];
-                            if dg <= 0.0 {
-                                return;
-                            }
-                            let i = c - base;
-                            let s = b[c]
-                                + cw[c] * xl[i - 1]
-                                + cw[c + 1] * xl[i + 1]
-                                + cs[c] * xl[i - sy]
-                                + cs[c + sy] * xl[i + sy]
-                                + cb[c] * below[i]
-                                + cb[c + sz] * above[i];
-                            xl[i] = s / dg;
-                        };
-                        if fast && nx >= 3 {
-                            // Cells 2..nx-1: the whole line from the old values (a cell of this
-                            // colour reads only the other colour), then this colour written
-                            // back; the end cells take the general form.
-                            let (r, m) = (pj * sy + 2, nx - 2);
-                            // The row's old values from a copy, its neighbours in place.
-                            t.copy_from_slice(&xl[r - 1..r + 1 + m]);
-                            {
+                    // Layer by layer: the layers above and below a row were read for the
+                    // layer before.
+                    for pk in 1..d.nz + 1 {
+                        let base = pk * sz;
+                        let (lo, hi) = rows.split_at_mut(pk);
+                        let (cur, hi) = hi.split_at_mut(1);
+                        let (xl, below, above) = (&mut *cur[0], &*lo[pk - 1], &*hi[0]);
+                        for pj in j0..j1 {
+                            let start = 1 + (1 + pj + pk + colour) % 2;
+                            let fast = plain[pk * (d.ny + 2) + pj];
+                            // Row pj (padded pi = 0..nx+1) and its four neighbour rows.
+                            let lr = (pj - j0) * sy;
+                            let (before, rest) = xl.split_at_mut(lr);
+                            let (xr, after) = rest.split_at_mut(sy);
+                            let srow = if pj > j0 {
+                                &before[lr - sy..lr]
+                            } else {
+                                &south[pk][..sy]
+                            };
+                            let nrow = if pj + 1 < j1 {
+                                &after[..sy]
+                            } else {
+                                &north[pk][..sy]
+                            };
+                            let (brow, arow) = (&below[lr..lr + sy], &above[lr..lr + sy]);
+                            let c_row = base + pj * sy;
+                            let general = |xr: &mut [f32], pi: usize| {
+                                let c = c_row + pi;
+                                let dg = diag[c];
+                                if dg <= 0.0 {
+                                    return;
+                                }
+                                let s = b[c]
+                                    + cw[c] * xr[pi - 1]
+                                    + cw[c + 1] * xr[pi + 1]
+                                    + cs[c] * srow[pi]
+                                    + cs[c + sy] * nrow[pi]
+                                    + cb[c] * brow[pi]
+                                    + cb[c + sz] * arow[pi];
+                                xr[pi] = s / dg;
+                            };
+                            if fast && nx >= 3 {
+                                // Cells 2..nx-1: the whole line from the old values (a cell of
+                                // this colour reads only the other colour), then this colour
+                                // written back; the end cells take the general form.
+                                let m = nx - 2;
+                                // The row's old values from a copy, its neighbours in place.
+                                t.copy_from_slice(&xr[1..m + 3]);
                                 let (xw, xe) = (&t[..m], &t[2..m + 2]);
-                                let (lower, rest) = xl.split_at_mut(r);
-                                let (xr, upper) = rest.split_at_mut(m);
-                                let xs = &lower[r - sy..r - sy + m];
-                                let xn = &upper[sy - m..sy];
-                                let bl = &b[base + r..base + r + m];
-                                let (xb, xa) = (&below[r..r + m], &above[r..r + m]);
+                                let at = |row| crate::grid::line(row, 2, 0, m);
+                                let bl = &b[c_row + 2..c_row + 2 + m];
                                 // pi = 2 + q has this colour when q has start's parity.
                                 let mask = &masks[start % 2][..m];
-                                smooth_plain_row(bl, [xw, xe, xs, xn, xb, xa], mask, xr);
+                                smooth_plain_row(
+                                    bl,
+                                    [xw, xe, at(srow), at(nrow), at(brow), at(arow)],
+                                    mask,
+                                    &mut xr[2..2 + m],
+                                );
+                                if start == 1 {
+                                    general(xr, 1);
+                                }
+                                if (nx - start) % 2 == 0 {
+                                    general(xr, nx);
+                                }
+                            } else {
+                                let c0 = c_row + 1;
+                                t_full.copy_from_slice(xr);
+                                let (xw, xe) = (&t_full[..nx], &t_full[2..nx + 2]);
+                                let at = |f, o: usize| crate::grid::line(f, c0, o as isize, nx);
+                                let mid = |row| crate::grid::line(row, 1, 0, nx);
+                                smooth_row(
+                                    [at(b, 0), at(diag, 0)],
+                                    [
+                                        at(cw, 0),
+                                        at(cw, 1),
+                                        at(cs, 0),
+                                        at(cs, sy),
+                                        at(cb, 0),
+                                        at(cb, sz),
+                                    ],
+                                    [xw, xe, mid(srow), mid(nrow), mid(brow), mid(arow)],
+                                    &full_masks[start - 1][..nx],
+                                    &mut xr[1..1 + nx],
+                                );
                             }
-                            if start == 1 {
-                                general(xl, 1);
-                            }
-                            if (nx - start) % 2 == 0 {
-                                general(xl, nx);
-                            }
-                        } else {
-                            let (r, c0) = (pj * sy + 1, base + pj * sy + 1);
-                            t_full.copy_from_slice(&xl[r - 1..r + 1 + nx]);
-                            let (xw, xe) = (&t_full[..nx], &t_full[2..nx + 2]);
-                            let (lower, rest) = xl.split_at_mut(r);
-                            let (xr, upper) = rest.split_at_mut(nx);
-                            let xs = &lower[r - sy..r - sy + nx];
-                            let xn = &upper[sy - nx..sy];
-                            let (xb, xa) = (&below[r..r + nx], &above[r..r + nx]);
-                            let at = |f: &'s [f32], o: usize| &f[c0 + o..c0 + o + nx];
-                            smooth_row(
-                                [at(b, 0), at(diag, 0)],
-                                [
-                                    at(cw, 0),
-                                    at(cw, 1),
-                                    at(cs, 0),
-                                    at(cs, sy),
-                                    at(cb, 0),
-                                    at(cb, sz),
-                                ],
-                                [xw, xe, xs, xn, xb, xa],
-                                &full_masks[start - 1][..nx],
-                                &mut xr[..nx],
-                            );
                         }
                     }
                 });
