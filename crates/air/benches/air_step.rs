@@ -4,13 +4,15 @@
 //! Prints cell-steps per second and the fraction of the roofline: the bytes the step's passes
 //! must move (each pass's arrays read and written once, counted by `Scratch::traffic_bytes`)
 //! divided by the step time, over a STREAM-triad bandwidth (a[i] = b[i] + s c[i], 3 arrays of
-//! 2^25 f32, rayon over all threads, best of 6) measured in the same run, then the mean wall
-//! time, bytes and roofline fraction of each stage of the step (`StepReport::phase_s`,
-//! `StepReport::phase_bytes`). It measures twice: 5 steps while the plume forms (after 10
-//! steps of warm-up, t = 10-15 s), and 5 steps after criterion's (the plume grown: more
-//! projection iterations, more transport substeps, more diffusion iterations). The STREAM
-//! figure of this shared virtual machine varies by +-15 % from run to run, and the fraction
-//! with it.
+//! 2^25 f32, rayon over all threads) measured in the same run: the best of 3 passes right
+//! before each measured step, since the bandwidth of this shared virtual machine drifts by
+//! tens of per cent within minutes (29-53 GB/s seen in one afternoon) and a figure taken
+//! once per block set the fraction more than the code did. The fraction is the median over
+//! the steps, with its range. Then the mean wall time, bytes and roofline fraction of each
+//! stage of the step (`StepReport::phase_s`, `StepReport::phase_bytes`). It measures twice:
+//! 7 steps while the plume forms (after 10 steps of warm-up, t = 10-17 s), and 7 steps after
+//! criterion's (the plume grown: more projection iterations, more transport substeps, more
+//! diffusion iterations).
 
 #![allow(missing_docs)] // reason: criterion's macros generate undocumented items.
 
@@ -19,27 +21,58 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rayon::prelude::*;
 use std::time::Instant;
 
-fn triad_bandwidth() -> f64 {
-    let n = 1usize << 25;
-    let b = vec![1.0f32; n];
-    let c = vec![2.0f32; n];
-    let mut a = vec![0.0f32; n];
-    let s = 0.5f32;
-    let mut best = f64::MAX;
-    for _ in 0..6 {
+/// STREAM-triad arrays (a[i] = b[i] + s c[i], 3 arrays of 2^25 f32, 384 MB: far larger than
+/// any cache), allocated and touched once so that each measurement is one clean pass.
+struct Triad {
+    a: Vec<f32>,
+    b: Vec<f32>,
+    c: Vec<f32>,
+}
+
+impl Triad {
+    fn new() -> Self {
+        let n = 1usize << 25;
+        let mut t = Self {
+            a: vec![0.0; n],
+            b: vec![1.0; n],
+            c: vec![2.0; n],
+        };
+        t.pass();
+        t
+    }
+
+    /// One triad pass over all threads: bytes per second by the STREAM convention (3 arrays
+    /// of 4 bytes; the write-allocate read is not counted).
+    fn pass(&mut self) -> f64 {
+        let s = 0.5f32;
         let t = Instant::now();
-        a.par_chunks_mut(1 << 16)
-            .zip(b.par_chunks(1 << 16).zip(c.par_chunks(1 << 16)))
+        self.a
+            .par_chunks_mut(1 << 16)
+            .zip(self.b.par_chunks(1 << 16).zip(self.c.par_chunks(1 << 16)))
             .for_each(|(a, (b, c))| {
                 for ((x, y), z) in a.iter_mut().zip(b).zip(c) {
                     *x = y + s * z;
                 }
             });
-        best = best.min(t.elapsed().as_secs_f64());
+        let secs = t.elapsed().as_secs_f64();
+        assert!(self.a[self.a.len() / 2] == 2.0);
+        (3 * 4 * self.a.len()) as f64 / secs
     }
-    assert!(a[n / 2] == 2.0);
-    // STREAM convention: 3 arrays of 4 bytes (the write-allocate read is not counted).
-    (3 * 4 * n) as f64 / best
+
+    /// The best of `n` passes.
+    fn best(&mut self, n: usize) -> f64 {
+        (0..n).map(|_| self.pass()).fold(0.0, f64::max)
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn setup() -> (State, Params, Inputs, Scratch) {
@@ -67,27 +100,37 @@ fn setup() -> (State, Params, Inputs, Scratch) {
     (s, p, inp, sc)
 }
 
-/// Run `n` steps and print the step time, cell-steps per second, the bytes moved and the
-/// fraction of the roofline `bw`, then the per-stage split.
+/// Run `n` steps, each right after the best of 3 triad passes (the bandwidth of this shared
+/// virtual machine drifts by tens of per cent within minutes, so each step is set against the
+/// bandwidth measured next to it), and print the median step time, cell-steps per second, the
+/// bytes moved, the median triad bandwidth and the roofline fraction (the median over the
+/// steps of bytes / time / adjacent bandwidth, with its range), then the per-stage split
+/// (mean times, bytes, and the fraction against the median bandwidth).
 fn measure(
     label: &str,
     n: usize,
     (s, p, inp, sc): (&mut State, &Params, &Inputs, &mut Scratch),
-    bw: f64,
+    triad: &mut Triad,
 ) {
     let dt = 1.0;
     let cells = p.dims.cells() as f64;
-    let t = Instant::now();
     let mut bytes = 0u64;
     let mut iters = 0;
     let mut substeps = 0;
     let mut phases = [0.0f64; 9];
     let mut phase_bytes = [0.0f64; 9];
+    let (mut times, mut bws, mut fractions) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..n {
+        let bw = triad.best(3);
+        let t = Instant::now();
         let r = step(s, p, inp, sc, dt).expect("step");
+        let secs = t.elapsed().as_secs_f64();
         bytes += sc.traffic_bytes;
         iters += r.projection.iterations;
         substeps += r.scalar_substeps;
+        times.push(secs);
+        bws.push(bw);
+        fractions.push(sc.traffic_bytes as f64 / secs / bw);
         for (a, b) in phases.iter_mut().zip(r.phase_s) {
             *a += b / n as f64;
         }
@@ -95,25 +138,40 @@ fn measure(
             *a += b as f64 / n as f64;
         }
     }
-    let secs = t.elapsed().as_secs_f64() / n as f64;
+    let secs = median(&mut times);
+    let bw = median(&mut bws);
+    let (lo, hi) = (
+        fractions.iter().copied().fold(f64::MAX, f64::min),
+        fractions.iter().copied().fold(0.0, f64::max),
+    );
+    let fraction = median(&mut fractions);
     let per_step = bytes as f64 / n as f64;
     println!(
-        "air_step 448x448x32 ({label}, {n} steps to t = {:.0} s): {:.3} s/step, {:.3e} cell-steps/s, \
-         {:.2} GB moved per step, {:.2} GB/s achieved, STREAM triad {:.2} GB/s, roofline fraction \
-         {:.1} %, {} threads, {:.1} PCG iterations and {:.1} scalar substeps per step",
+        "air_step 448x448x32 ({label}, {n} steps to t = {:.0} s): {:.3} s/step (median), \
+         {:.3e} cell-steps/s, {:.2} GB moved per step, {:.2} GB/s achieved, STREAM triad \
+         {:.2} GB/s (median of the {n} measured next to the steps, {:.2}-{:.2}), roofline \
+         fraction {:.1} % (median of the steps; {:.1}-{:.1} %), {} threads, {:.1} PCG \
+         iterations and {:.1} scalar substeps per step",
         s.time_s,
         secs,
         cells / secs,
         per_step / 1e9,
         per_step / secs / 1e9,
         bw / 1e9,
-        100.0 * per_step / secs / bw,
+        bws[0] / 1e9,
+        bws[n - 1] / 1e9,
+        100.0 * fraction,
+        100.0 * lo,
+        100.0 * hi,
         rayon::current_num_threads(),
         iters as f64 / n as f64,
         substeps as f64 / n as f64,
     );
     let total: f64 = phases.iter().sum();
-    println!("  per-stage split: time, share of the step, bytes moved, fraction of the roofline");
+    println!(
+        "  per-stage split: mean time, share of the step, bytes moved, fraction of the \
+         roofline (against the median triad)"
+    );
     for ((name, t), b) in airattack_air::step::PHASES
         .iter()
         .zip(phases)
@@ -129,14 +187,14 @@ fn measure(
 }
 
 fn bench(c: &mut Criterion) {
-    let bw = triad_bandwidth();
+    let mut triad = Triad::new();
     let (mut s, p, inp, mut sc) = setup();
     let dt = 1.0;
     // Let the plume form so that every stage has work.
     for _ in 0..10 {
         step(&mut s, &p, &inp, &mut sc, dt).expect("step");
     }
-    measure("plume forming", 5, (&mut s, &p, &inp, &mut sc), bw);
+    measure("plume forming", 7, (&mut s, &p, &inp, &mut sc), &mut triad);
     let mut g = c.benchmark_group("air");
     g.sample_size(10);
     g.measurement_time(std::time::Duration::from_secs(20));
@@ -145,8 +203,7 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
     // The same after criterion's steps: the plume has grown (more substeps, more iterations).
-    let bw = triad_bandwidth();
-    measure("plume grown", 5, (&mut s, &p, &inp, &mut sc), bw);
+    measure("plume grown", 7, (&mut s, &p, &inp, &mut sc), &mut triad);
 }
 
 criterion_group!(benches, bench);
