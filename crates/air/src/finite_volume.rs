@@ -120,18 +120,49 @@ fn flux_line(u: &[f32], h: &[f32], st: [&[f32]; 4], out: &mut [f32]) {
     }
 }
 
-/// The update of a row of cells: x - s (net outward flux) from the fluxes through the west and
-/// east, south and north, bottom and top faces (`f` in that order).
+/// The north and top fluxes of a row and the row's update in one pass (fewer loads than
+/// separate flux lines and an update pass): from the x-face fluxes `fx` (nx + 1), the north
+/// faces' stencil `yn` (rows pj - 1, pj, pj + 1 and the far one; `yn[1]` is the row itself) and
+/// velocity terms `vn` (u k, (1 - c) / 2), the top faces' `zt` and `vt` likewise, the row's
+/// `south` and `bottom` fluxes are read and replaced by its north and top ones (the next row's
+/// south, the next layer's bottom), and x - s (net outward flux) is written into `out`. `Y`
+/// false (the 2-D case): no y-faces, `yn[1]` still the row. The same expressions, face for face,
+/// as [`limited_flux`] and x - s (east - west + north - south + top - bottom). True if every value written into `out` is finite.
 #[inline(never)]
-fn update_row(x: &[f32], s: f32, f: [&[f32]; 6], out: &mut [f32]) -> bool {
+#[allow(clippy::too_many_arguments)] // reason: a kernel over plain slices; the arguments are the stencil.
+fn fluxes_and_update<const Y: bool>(
+    fx: &[f32],
+    yn: [&[f32]; 4],
+    vn: [&[f32]; 2],
+    zt: [&[f32]; 4],
+    vt: [&[f32]; 2],
+    s: f32,
+    south: &mut [f32],
+    bottom: &mut [f32],
+    out: &mut [f32],
+) -> bool {
     let n = out.len();
-    let x = &x[..n];
-    let [fw, fe, fs, fnn, fb, ft] = f.map(|v| &v[..n]);
+    let (fw, fe) = (&fx[..n], &fx[1..n + 1]);
+    let [ym2, x, yp0, yp1] = yn.map(|v| &v[..n]);
+    let [un, hn] = vn.map(|v| &v[..n]);
+    let [zm2, zm1, zp0, zp1] = zt.map(|v| &v[..n]);
+    let [ut, ht] = vt.map(|v| &v[..n]);
+    let (south, bottom) = (&mut south[..n], &mut bottom[..n]);
     let mut ok = true;
     for q in 0..n {
-        let v = x[q] - s * (fe[q] - fw[q] + fnn[q] - fs[q] + ft[q] - fb[q]);
+        let fnn = if Y {
+            limited_flux(un[q], hn[q], ym2[q], x[q], yp0[q], yp1[q])
+        } else {
+            0.0
+        };
+        let ft = limited_flux(ut[q], ht[q], zm2[q], zm1[q], zp0[q], zp1[q]);
+        let v = x[q] - s * (fe[q] - fw[q] + fnn - south[q] + ft - bottom[q]);
         ok &= v.is_finite();
         out[q] = v;
+        if Y {
+            south[q] = fnn;
+        }
+        bottom[q] = ft;
     }
     ok
 }
@@ -200,8 +231,7 @@ pub fn substep(
             let mut south = vec![vec![0.0f32; nx]; nl * nf];
             let mut bottom = vec![vec![0.0f32; nx]; nf];
             let mut faces: Vec<RowFaces> = (0..kinds.len()).map(|_| RowFaces::default()).collect();
-            let (mut fx, mut fnn, mut ft) =
-                (vec![0.0f32; nx + 1], vec![0.0f32; nx], vec![0.0f32; nx]);
+            let mut fx = vec![0.0f32; nx + 1];
             let mut ok = true;
             for (l, o) in out.iter_mut().enumerate() {
                 let (pk, base) = (k0 + l, (k0 + l) * sz);
@@ -275,55 +305,62 @@ pub fn substep(
                             let st = [&x[b - 2..], &x[b - 1..], &x[b..], &x[b + 1..]];
                             fc.x.fluxes(1, st, &mut fx[1..nx]);
                         }
-                        // y-faces: south (the previous row's north, or the domain's edge), north.
+                        // y-faces: south (the previous row's north, or the domain's edge).
                         let sf = &mut south[l * nf + f];
-                        if vel.has_v {
-                            if pj == 1 {
-                                let st = [&x[a - sy..], &x[a - sy..], &x[a..], &x[a + sy..]];
-                                fc.south.fluxes(0, st, sf);
-                            }
-                            let an = a + sy;
-                            let far = if pj < ny { an + sy } else { an };
-                            let st = [&x[an - 2 * sy..], &x[an - sy..], &x[an..], &x[far..]];
-                            fc.north.fluxes(0, st, &mut fnn);
+                        if vel.has_v && pj == 1 {
+                            let st = [&x[a - sy..], &x[a - sy..], &x[a..], &x[a + sy..]];
+                            fc.south.fluxes(0, st, sf);
                         }
-                        // z-faces: bottom (the layer below's top, or afresh) and top.
+                        // z-faces: bottom (the layer below's top, or afresh).
                         let bf = &mut bottom[f];
                         let at = |z: [usize; 4]| z.map(|zl| &x[zl + r0 + 1..]);
                         if pk == first {
                             fc.bottom.fluxes(0, at(zb), bf);
                         }
-                        fc.top.fluxes(0, at(zt), &mut ft);
-                        // Update the row.
-                        let xr = &x[a..a + nx];
+                        // Boundary fluxes in (west in, east out; south; ground), then the north
+                        // and top fluxes with the row's update (they replace the south and bottom
+                        // ones: the next row's south, the next layer's bottom), then those out
+                        // (north; top).
+                        let sum = |v: &[f32]| v.iter().map(|&v| v as f64).sum::<f64>();
+                        let south_in = (vel.has_v && pj == 1).then(|| sum(sf));
+                        let bottom_in = (pk == 1).then(|| sum(bf));
+                        let an = a + sy;
+                        let far = if pj < ny { an + sy } else { an };
+                        let yn = if vel.has_v {
+                            [&x[a - sy..], &x[a..], &x[an..], &x[far..]]
+                        } else {
+                            [&x[a..], &x[a..], &x[a..], &x[a..]]
+                        };
+                        let r = 0..nx;
+                        let vt = [&fc.top.u[r.clone()], &fc.top.h[r.clone()]];
+                        // In the 2-D case the north terms are not set (and not read).
+                        let vn = if vel.has_v {
+                            [&fc.north.u[r.clone()], &fc.north.h[r]]
+                        } else {
+                            vt
+                        };
                         let orow = &mut out[l][f][r0 + 1..r0 + 1 + nx];
-                        let (fw, fe) = (&fx[..nx], &fx[1..nx + 1]);
-                        let (fs_, fb) = (&sf[..nx], &bf[..nx]);
-                        // In the 2-D case the y-fluxes are zero lines.
-                        ok &= update_row(xr, s, [fw, fe, fs_, &fnn, fb, &ft], orow);
-                        // Boundary fluxes (west in, east out; south and north; ground and top).
+                        ok &= if vel.has_v {
+                            fluxes_and_update::<true>(&fx, yn, vn, at(zt), vt, s, sf, bf, orow)
+                        } else {
+                            fluxes_and_update::<false>(&fx, yn, vn, at(zt), vt, s, sf, bf, orow)
+                        };
                         let b = &mut bnd[l * nf + f];
                         *b += fx[0] as f64 - fx[nx] as f64;
                         if vel.has_v {
-                            if pj == 1 {
-                                *b += sf.iter().map(|&v| v as f64).sum::<f64>();
+                            if let Some(v) = south_in {
+                                *b += v;
                             }
                             if pj == ny {
-                                *b -= fnn.iter().map(|&v| v as f64).sum::<f64>();
+                                *b -= sum(sf);
                             }
                         }
-                        if pk == 1 {
-                            *b += bf.iter().map(|&v| v as f64).sum::<f64>();
+                        if let Some(v) = bottom_in {
+                            *b += v;
                         }
                         if pk == nz {
-                            *b -= ft.iter().map(|&v| v as f64).sum::<f64>();
+                            *b -= sum(bf);
                         }
-                        // Carry: this row's north faces are the next row's south ones, this
-                        // layer's top faces the next layer's bottom ones.
-                        if vel.has_v {
-                            std::mem::swap(sf, &mut fnn);
-                        }
-                        std::mem::swap(bf, &mut ft);
                     }
                 }
             }
