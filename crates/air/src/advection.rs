@@ -225,7 +225,7 @@ fn correct(
 ) -> bool {
     let m = out.len();
     let (hat, src, back, lo, hi) = (&hat[..m], &src[..m], &back[..m], &lo[..m], &hi[..m]);
-    let mut ok = true;
+    let mut bad = 0u32;
     for l in 0..m {
         let x = hat[l] + 0.5 * (src[l] - back[l]);
         let v = if x < lo[l] {
@@ -235,10 +235,10 @@ fn correct(
         } else {
             x
         };
-        ok &= v.is_finite();
+        bad |= crate::grid::nonfinite_bits(v);
         out[l] = v;
     }
-    ok
+    crate::grid::all_finite(bad)
 }
 
 /// Work arrays of one row of samples (one per rayon worker).
@@ -552,17 +552,17 @@ fn interp_run(r: [&[f32]; 4], t: [&[f32]; 3], out: &mut [f32]) -> bool {
     let (b0, b1) = (&r[1][..m], &r[1][1..m + 1]);
     let (c0, c1) = (&r[2][..m], &r[2][1..m + 1]);
     let (d0, d1) = (&r[3][..m], &r[3][1..m + 1]);
-    let mut ok = true;
+    let mut bad = 0u32;
     for l in 0..m {
         let v = lerp(
             lerp(lerp(a0[l], a1[l], tx[l]), lerp(b0[l], b1[l], tx[l]), ty[l]),
             lerp(lerp(c0[l], c1[l], tx[l]), lerp(d0[l], d1[l], tx[l]), ty[l]),
             tz[l],
         );
-        ok &= v.is_finite();
+        bad |= crate::grid::nonfinite_bits(v);
         out[l] = v;
     }
-    ok
+    crate::grid::all_finite(bad)
 }
 
 /// As [`interp_run`], also the least and greatest of the eight corners (plain comparisons, as
@@ -582,7 +582,7 @@ fn interp_run_minmax(
     let (b0, b1) = (&r[1][..m], &r[1][1..m + 1]);
     let (c0, c1) = (&r[2][..m], &r[2][1..m + 1]);
     let (d0, d1) = (&r[3][..m], &r[3][1..m + 1]);
-    let mut ok = true;
+    let mut bad = 0u32;
     for l in 0..m {
         let v = [a0[l], a1[l], b0[l], b1[l], c0[l], c1[l], d0[l], d1[l]];
         let val = lerp(
@@ -600,12 +600,12 @@ fn interp_run_minmax(
                 mx = x;
             }
         }
-        ok &= val.is_finite();
+        bad |= crate::grid::nonfinite_bits(val);
         out[l] = val;
         lo[l] = mn;
         hi[l] = mx;
     }
-    ok
+    crate::grid::all_finite(bad)
 }
 
 #[cfg(test)]

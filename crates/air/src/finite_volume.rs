@@ -148,7 +148,7 @@ fn fluxes_and_update<const Y: bool>(
     let [zm2, zm1, zp0, zp1] = zt.map(|v| &v[..n]);
     let [ut, ht] = vt.map(|v| &v[..n]);
     let (south, bottom) = (&mut south[..n], &mut bottom[..n]);
-    let mut ok = true;
+    let mut bad = 0u32;
     for q in 0..n {
         let fnn = if Y {
             limited_flux(un[q], hn[q], ym2[q], x[q], yp0[q], yp1[q])
@@ -157,14 +157,14 @@ fn fluxes_and_update<const Y: bool>(
         };
         let ft = limited_flux(ut[q], ht[q], zm2[q], zm1[q], zp0[q], zp1[q]);
         let v = x[q] - s * (fe[q] - fw[q] + fnn - south[q] + ft - bottom[q]);
-        ok &= v.is_finite();
+        bad |= crate::grid::nonfinite_bits(v);
         out[q] = v;
         if Y {
             south[q] = fnn;
         }
         bottom[q] = ft;
     }
-    ok
+    crate::grid::all_finite(bad)
 }
 
 /// The face lines of one row (x-faces, north faces, top and bottom faces) for one factor.

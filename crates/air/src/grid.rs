@@ -246,6 +246,22 @@ pub fn colour_masks(n: usize) -> [Vec<f32>; 2] {
     })
 }
 
+/// A row kernel's finiteness probe: OR `nonfinite_bits(v)` over the row's values into a u32,
+/// then [`all_finite`] tells whether every value was finite. Bit 31 of the result is set
+/// exactly when v's exponent is all ones (an infinity or a NaN). An integer OR reduction
+/// vectorises into three integer operations a lane, where `ok &= v.is_finite()` packs a
+/// compare mask into booleans lane by lane.
+#[inline(always)]
+pub fn nonfinite_bits(v: f32) -> u32 {
+    (v.to_bits() & 0x7f80_0000) + 0x0080_0000
+}
+
+/// True when no value ORed into `acc` by [`nonfinite_bits`] was an infinity or a NaN.
+#[inline(always)]
+pub fn all_finite(acc: u32) -> bool {
+    acc & 0x8000_0000 == 0
+}
+
 /// The largest |x| of a field (parallel over chunks; a maximum does not depend on the order,
 /// so neither does the result; a NaN is passed over, as `f32::max` does).
 pub fn max_abs(f: &[f32]) -> f32 {
@@ -468,6 +484,17 @@ mod tests {
         }
         // Rows 1..=7 in blocks [1, 4), [4, 7), [7, 8), each once; the ghost rows in none.
         assert_eq!(seen, vec![0, 1, 1, 1, 1, 1, 1, 1, 0]);
+    }
+
+    #[test]
+    fn finiteness_probe_flags_exactly_infinities_and_nans() {
+        let finite = [0.0, -0.0, 1.0, -3.0e38, f32::MAX, f32::MIN_POSITIVE, 1e-45, -1e-45];
+        for v in finite {
+            assert!(all_finite(nonfinite_bits(v)), "{v}");
+        }
+        for v in [f32::INFINITY, f32::NEG_INFINITY, f32::NAN, -f32::NAN] {
+            assert!(!all_finite(nonfinite_bits(v) | nonfinite_bits(1.0)), "{v}");
+        }
     }
 
     #[test]

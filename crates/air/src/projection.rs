@@ -669,14 +669,14 @@ fn divergence_row(f: [&[f32]; 6], diag: &[f32], out: &mut [f32]) {
 fn correct_row(c: &[f32], x: &[f32], x_nb: &[f32], u: &mut [f32]) -> bool {
     let n = u.len();
     let (c, x, x_nb) = (&c[..n], &x[..n], &x_nb[..n]);
-    let mut ok = true;
+    let mut bad = 0u32;
     for q in 0..n {
         let v = u[q] - c[q] * (x[q] - x_nb[q]);
         let v = if c[q] > 0.0 { v } else { u[q] };
-        ok &= v.is_finite();
+        bad |= crate::grid::nonfinite_bits(v);
         u[q] = v;
     }
-    ok
+    crate::grid::all_finite(bad)
 }
 
 /// One row of a red-black half-sweep where every coupling is 1 and the diagonal 6: the
