@@ -514,10 +514,13 @@ impl RowStencil {
 /// saturation, does not): the position clamped into [0, n + 1], its lower corner min(floor, n)
 /// and the weight, the same values as [`crate::grid::axis`] gives for every finite position. A NaN gives
 /// corner n and a NaN weight (so an in-bounds stencil and a NaN result, which is reported).
-/// Needs n < 2^22 (the grid has at most 4096 cells along an axis).
+/// Needs n < 2^22 (the grid has at most 4096 cells along an axis). The floor is one rounding
+/// instruction a vector on x86-64-v3 (SSE4.1's roundps; a baseline x86-64 build calls floorf
+/// per lane instead: the same values, slower); the corner's integer comes from the bits of
+/// corner + 2^23.
 #[inline(always)]
 fn axis_row(x: f32, off: f32, n: f32) -> (i32, f32) {
-    /// 2^23: adding and subtracting it rounds a float in [0, 2^22] to the nearest integer.
+    /// 2^23: a whole number k below 2^22 added to it gives a float whose bits are its own plus k.
     const M: f32 = 8_388_608.0;
     let hi = n + 1.0;
     let q = x - off;
@@ -528,8 +531,7 @@ fn axis_row(x: f32, off: f32, n: f32) -> (i32, f32) {
     } else {
         q
     };
-    let r = (q + M) - M;
-    let fl = if r > q { r - 1.0 } else { r };
+    let fl = q.floor();
     let i0 = if fl < n { fl } else { n };
     // The bits of 2^23 + k are those of 2^23 plus k for a whole k below 2^23.
     let k = (i0 + M).to_bits() as i32 - M.to_bits() as i32;
