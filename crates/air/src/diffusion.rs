@@ -17,7 +17,7 @@
 //! old values and its colour written back, with the face diffusion numbers computed once per
 //! step ([`face_coefficients`]).
 
-use crate::grid::{layers_mut, row_blocks, Range3, RowBlock, SWEEP_BLOCK_ROWS};
+use crate::grid::{layers_mut, row_block_rows, row_blocks, sweep_block_rows, Range3, RowBlock};
 use airattack_core::Dims3;
 use rayon::prelude::*;
 
@@ -580,20 +580,23 @@ fn flux_form_row(a: [&[f32]; 6], x: [&[f32]; 7], g: [f32; 3], out: &mut [f32]) {
     }
 }
 
-/// Rows per block of the fused scalar diffusion's passes (see `diffuse_conservative_fields`):
-/// 8 rows of the 7 coefficient arrays are about 100 kB at 448 cells a row, well inside L2.
-const ROW_BLOCK: usize = 8;
-
 /// One row of a conservative red-black half-sweep: from the face numbers `a` (west, east,
 /// south, north, below, above, and the reciprocal diagonal) and the neighbours `x` (same order,
 /// then the right-hand side), the Gauss-Seidel value of each cell where `mask` is 1, written
-/// into `out`; the other cells keep theirs.
+/// into `out`; the other cells take `keep` (the row's old values).
 #[inline(never)]
-fn gs_row(a: [&[f32]; 7], x: [&[f32]; 7], g: [f32; 3], mask: &[f32], out: &mut [f32]) {
+fn gs_row(
+    a: [&[f32]; 7],
+    x: [&[f32]; 7],
+    g: [f32; 3],
+    mask: &[f32],
+    keep: &[f32],
+    out: &mut [f32],
+) {
     let n = out.len();
     let [aw, ae, a_s, an, ad, au, rd] = a.map(|v| &v[..n]);
     let [xw, xe, xs, xn, xb, xa, x0] = x.map(|v| &v[..n]);
-    let mask = &mask[..n];
+    let (mask, keep) = (&mask[..n], &keep[..n]);
     let [gc, gd, gu] = g;
     for q in 0..n {
         let s = aw[q] * (xw[q] - gc)
@@ -603,8 +606,32 @@ fn gs_row(a: [&[f32]; 7], x: [&[f32]; 7], g: [f32; 3], mask: &[f32], out: &mut [
             + ad[q] * (xb[q] - gd)
             + au[q] * (xa[q] - gu);
         let t = gc + (x0[q] - gc + s) * rd[q];
-        out[q] = if mask[q] > 0.0 { t } else { out[q] };
+        out[q] = if mask[q] > 0.0 { t } else { keep[q] };
     }
+}
+
+/// A block of rows of several fields ([`row_block_rows`]): its first padded row, one past its
+/// last, and per field its rows of every layer.
+type FieldBlock<'a> = (usize, usize, Vec<Vec<&'a mut [f32]>>);
+
+/// The fields' rows in the blocks of [`sweep_block_rows`], regrouped block by block.
+fn field_row_blocks<'a>(
+    fields: impl Iterator<Item = &'a mut [f32]>,
+    d: Dims3,
+) -> Vec<FieldBlock<'a>> {
+    let mut blocks: Vec<FieldBlock<'a>> = Vec::new();
+    for f in fields {
+        for (b, (j0, j1, rows)) in row_block_rows(f, d, sweep_block_rows(d.ny))
+            .into_iter()
+            .enumerate()
+        {
+            if blocks.len() <= b {
+                blocks.push((j0, j1, Vec::new()));
+            }
+            blocks[b].2.push(rows);
+        }
+    }
+    blocks
 }
 
 /// [`diffuse_conservative`] for several fields at once with the face coefficients of
@@ -633,11 +660,8 @@ pub fn diffuse_conservative_fields(
         tmp.push(d.zeros());
     }
     let xs = &mut tmp[..nf];
-    for (t, f) in xs.iter_mut().zip(fields.iter()) {
+    for t in xs.iter_mut() {
         t.resize(d.len(), 0.0);
-        t.par_chunks_mut(1 << 16)
-            .zip(f.par_chunks(1 << 16))
-            .for_each(|(a, b)| a.copy_from_slice(b));
     }
     let (sy, sz) = (d.sy(), d.sz());
     let [fw, fs, fb, rd] = face;
@@ -646,13 +670,76 @@ pub fn diffuse_conservative_fields(
     let nx = d.nx;
     // Which cells of a row the half-sweep writes: mask[first][q] = 1 for q = first, first + 2, ...
     let masks = crate::grid::colour_masks(nx);
-    for _ in 0..iters {
+    // The first half-sweep straight from the fields into the iterates (every value it reads is
+    // still the field's own, so no copy of the fields is made first): the Gauss-Seidel value
+    // in the cells of colour 0 of the active layers, the field's value everywhere else.
+    {
+        let blocks = field_row_blocks(xs.iter_mut().map(|x| x.as_mut_slice()), d);
+        blocks.into_par_iter().for_each(|(j0, j1, mut rows_f)| {
+            for pk in 0..d.nz + 2 {
+                let base = pk * sz;
+                for (f, rows) in rows_f.iter_mut().enumerate() {
+                    let (o, x) = (&mut rows[pk], x0[f]);
+                    if !on(pk) {
+                        o.copy_from_slice(&x[base + j0 * sy..base + j1 * sy]);
+                        continue;
+                    }
+                    let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
+                    for pj in j0..j1 {
+                        let (lr, c) = ((pj - j0) * sy, base + pj * sy);
+                        o[lr] = x[c];
+                        o[lr + nx + 1] = x[c + nx + 1];
+                        let c0 = c + 1;
+                        let at = |f, o| crate::grid::line(f, c0, o, nx);
+                        let (syi, szi) = (sy as isize, sz as isize);
+                        gs_row(
+                            [
+                                at(fw, 0),
+                                at(fw, 1),
+                                at(fs, 0),
+                                at(fs, syi),
+                                at(fb, 0),
+                                at(fb, szi),
+                                at(rd, 0),
+                            ],
+                            [
+                                at(x, -1),
+                                at(x, 1),
+                                at(x, -syi),
+                                at(x, syi),
+                                at(x, -szi),
+                                at(x, szi),
+                                at(x, 0),
+                            ],
+                            [gc, gd, gu],
+                            &masks[(1 + pj + pk) % 2][..nx],
+                            at(x, 0),
+                            &mut o[lr + 1..lr + 1 + nx],
+                        );
+                    }
+                }
+            }
+        });
+        // The ghost rows, in no block.
+        for (t, x) in xs.iter_mut().zip(&x0) {
+            for pk in 0..d.nz + 2 {
+                for pj in [0, d.ny + 1] {
+                    let c = pk * sz + pj * sy;
+                    t[c..c + sy].copy_from_slice(&x[c..c + sy]);
+                }
+            }
+        }
+    }
+    for it in 0..iters {
         for colour in 0..2 {
+            if it == 0 && colour == 0 {
+                continue;
+            }
             for parity in 0..2 {
                 // Blocks of rows of this parity, every field's: `blocks[b][field]`.
                 let mut blocks: Vec<Vec<RowBlock>> = Vec::new();
                 for x in xs.iter_mut() {
-                    for (b, blk) in row_blocks(x, d, SWEEP_BLOCK_ROWS, parity)
+                    for (b, blk) in row_blocks(x, d, sweep_block_rows(d.ny), parity)
                         .into_iter()
                         .enumerate()
                     {
@@ -712,6 +799,7 @@ pub fn diffuse_conservative_fields(
                                     [xw, xe, xs_, xn, xb, xa, x0r],
                                     [gc, gd, gu],
                                     mask,
+                                    &own[1..nx + 1],
                                     xr,
                                 );
                             }
@@ -722,22 +810,24 @@ pub fn diffuse_conservative_fields(
         }
     }
     drop(x0);
-    // Flux form: x = x0 + sum_open(alpha_f ((x*_nb - bg_nb) - (x*_c - bg_c))), in place.
+    // Flux form: x = x0 + sum_open(alpha_f ((x*_nb - bg_nb) - (x*_c - bg_c))), in place, over
+    // blocks of rows through all layers (as the half-sweeps: each layer of the iterate read
+    // once, not again by the layers above and below).
     let xs: Vec<&[f32]> = xs.iter().map(|v| v.as_slice()).collect();
-    let layers = layers_mut(fields.iter_mut().map(|f| f.as_mut_slice()).collect(), sz);
-    layers.into_par_iter().enumerate().for_each(|(pk, mut l)| {
-        if !on(pk) {
-            return;
-        }
-        let base = pk * sz;
-        // Blocks of rows, then field by field, as the half-sweeps.
-        for pj0 in (1..d.ny + 1).step_by(ROW_BLOCK) {
-            for (f, o) in l.iter_mut().enumerate() {
+    let blocks = field_row_blocks(fields.iter_mut().map(|f| f.as_mut_slice()), d);
+    blocks.into_par_iter().for_each(|(j0, j1, mut fb_rows)| {
+        for pk in 1..d.nz + 1 {
+            if !on(pk) {
+                continue;
+            }
+            let base = pk * sz;
+            for (f, rows) in fb_rows.iter_mut().enumerate() {
                 let x = xs[f];
                 let (gc, gd, gu) = (bg[f][pk], bg[f][pk - 1], bg[f][pk + 1]);
-                for pj in pj0..(pj0 + ROW_BLOCK).min(d.ny + 1) {
-                    let r = pj * sy + 1;
-                    let c0 = base + r;
+                let o = &mut rows[pk];
+                for pj in j0..j1 {
+                    let lr = (pj - j0) * sy + 1;
+                    let c0 = base + pj * sy + 1;
                     let line = |f, o| crate::grid::line(f, c0, o, nx);
                     let (syi, szi) = (sy as isize, sz as isize);
                     flux_form_row(
@@ -759,7 +849,7 @@ pub fn diffuse_conservative_fields(
                             line(x, szi),
                         ],
                         [gc, gd, gu],
-                        &mut o[r..r + nx],
+                        &mut o[lr..lr + nx],
                     );
                 }
             }

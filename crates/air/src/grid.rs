@@ -291,11 +291,15 @@ pub fn max_abs_chunk(f: &[f32]) -> f32 {
         .fold(0.0f32, |acc, &v| if v > acc { v } else { acc })
 }
 
-/// Rows per block of the red-black half-sweeps' parallel split ([`row_blocks`]): 56 rows make
-/// 8 blocks of the benchmark's 448 rows, 2 per thread and phase on 2 threads, and the 2 rows
-/// around a block that it reads from its neighbours add under 4 % to its reads. The split
-/// does not change the result.
-pub const SWEEP_BLOCK_ROWS: usize = 56;
+/// Rows per block of the red-black half-sweeps' parallel split ([`row_blocks`]) and of the
+/// passes that walk the same blocks, for `ny` rows: four blocks per thread (two in each
+/// parity's phase), at most 56 rows (8 blocks of the benchmark's 448 rows on 2 threads; the 2
+/// rows around a block that it reads from its neighbours then add under 4 % to its reads) and
+/// at least 4. The split does not change any result.
+pub fn sweep_block_rows(ny: usize) -> usize {
+    ny.div_ceil(4 * rayon::current_num_threads().max(1))
+        .clamp(4, 56)
+}
 
 /// One block of rows of a padded field for an in-place red-black half-sweep over row blocks
 /// (see [`row_blocks`]): the block's rows of every layer, writable, and the rows just outside
@@ -365,6 +369,36 @@ pub fn row_blocks<'a>(f: &'a mut [f32], d: Dims3, rows: usize, parity: usize) ->
         }
         if let Some(m) = pending {
             out[m].north.push(&rest[..sy]);
+        }
+    }
+    out
+}
+
+/// Split a padded field's interior rows (pj = 1..=ny) into blocks of `rows` rows through all
+/// layers, for a pass that writes each cell from other arrays only: per block its first padded
+/// row j0, one past its last, and per padded layer the block's rows (padded cell (pi, pj) at
+/// `(pj - j0) * sy + pi`). A block walks its layers in order, so stencils reaching the layers
+/// above and below read them from cache. The ghost rows are in no block.
+pub fn row_block_rows<'a>(
+    f: &'a mut [f32],
+    d: Dims3,
+    rows: usize,
+) -> Vec<(usize, usize, Vec<&'a mut [f32]>)> {
+    let (sy, sz) = (d.sy(), d.sz());
+    let bounds: Vec<(usize, usize)> = (1..=d.ny)
+        .step_by(rows.max(1))
+        .map(|j0| (j0, (j0 + rows).min(d.ny + 1)))
+        .collect();
+    let mut out: Vec<(usize, usize, Vec<&'a mut [f32]>)> = bounds
+        .iter()
+        .map(|&(j0, j1)| (j0, j1, Vec::with_capacity(f.len() / sz)))
+        .collect();
+    for layer in f.chunks_mut(sz) {
+        let mut rest = &mut layer[sy..];
+        for (b, &(j0, j1)) in bounds.iter().enumerate() {
+            let (seg, r) = std::mem::take(&mut rest).split_at_mut((j1 - j0) * sy);
+            rest = r;
+            out[b].2.push(seg);
         }
     }
     out
@@ -488,7 +522,16 @@ mod tests {
 
     #[test]
     fn finiteness_probe_flags_exactly_infinities_and_nans() {
-        let finite = [0.0, -0.0, 1.0, -3.0e38, f32::MAX, f32::MIN_POSITIVE, 1e-45, -1e-45];
+        let finite = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.0e38,
+            f32::MAX,
+            f32::MIN_POSITIVE,
+            1e-45,
+            -1e-45,
+        ];
         for v in finite {
             assert!(all_finite(nonfinite_bits(v)), "{v}");
         }

@@ -15,7 +15,7 @@
 //! coarsening ratio). Every reduction is summed per layer and then in layer order in f64, and
 //! red-black sweeps are order-independent, so the result does not depend on the thread count.
 
-use crate::grid::{row_blocks, RowBlock, SWEEP_BLOCK_ROWS};
+use crate::grid::{row_blocks, sweep_block_rows, RowBlock};
 use crate::params::Params;
 use crate::state::State;
 use airattack_core::Dims3;
@@ -536,7 +536,7 @@ impl Level {
         let masks = crate::grid::colour_masks(nm);
         let full_masks = crate::grid::colour_masks(d.nx);
         for parity in 0..2 {
-            row_blocks(&mut self.x, d, SWEEP_BLOCK_ROWS, parity)
+            row_blocks(&mut self.x, d, sweep_block_rows(d.ny), parity)
                 .into_par_iter()
                 .with_min_len(min_len(d))
                 .for_each(|blk| {

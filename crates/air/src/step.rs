@@ -378,7 +378,12 @@ fn diffuse_scalars(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
         &mut w.diff,
     );
     let nf = 1 + NS;
-    w.traffic_bytes += bytes(d, 8 + 5 * nf + 3 + it * 2 * (3 * nf + 4));
+    // Face coefficients (nu read, three face arrays written; those read, the diagonal
+    // written: 8), the half-sweeps (each field's iterate read and written and its right-hand
+    // side read, 3 a field, the 4 coefficient arrays: the first half-sweep reads the field for
+    // both, 2 a field), the flux form (iterate read, field read and written, 3 coefficient
+    // arrays).
+    w.traffic_bytes += bytes(d, 8 + (3 * nf + 3) + it * 2 * (3 * nf + 4) - nf);
 }
 
 /// Advect `fields` (all at stagger `off`) by `vel` with factor `s` = dt / a, results swapped
