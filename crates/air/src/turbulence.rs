@@ -77,9 +77,17 @@ pub fn eddy_viscosity(
                 .par_chunks_mut(sz)
                 .enumerate()
                 .map(|(pk, l)| {
-                    l.fill(bg);
                     if pk < 1 || pk > d.nz {
+                        l.fill(bg);
                         return bg;
+                    }
+                    // The ghost rows and columns take the background; the rows' kernel
+                    // writes every interior cell.
+                    l[..sy].fill(bg);
+                    l[(d.ny + 1) * sy..].fill(bg);
+                    for pj in 1..d.ny + 1 {
+                        l[pj * sy] = bg;
+                        l[pj * sy + nx + 1] = bg;
                     }
                     let base = pk * sz;
                     let mut m = bg;
@@ -116,9 +124,8 @@ pub fn eddy_viscosity(
                             [inv, inv2, l2, bg],
                             o,
                         );
-                        for &x in o.iter() {
-                            m = m.max(x);
-                        }
+                        // Every value is >= bg >= 0, so the largest |x| is the largest x.
+                        m = m.max(crate::grid::max_abs_chunk(o));
                     }
                     m
                 })
