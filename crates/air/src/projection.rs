@@ -60,6 +60,15 @@ impl Level {
     }
 }
 
+/// Where a half-sweep starts ([`Level::sweep`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum From {
+    /// From the level's current x.
+    Current,
+    /// From x = 0 (the V-cycle's start on each level).
+    Zero,
+}
+
 /// What one projection did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct ProjectionReport {
@@ -334,11 +343,14 @@ impl Projection {
         const PRE: usize = 2;
         let last = l + 1 == self.levels.len();
         let sweeps = if last { 120 } else { 4 * PRE };
-        // x zeroed, the half-sweeps, then the residual (the operator plus b read), the
+        // The half-sweeps from x = 0, then the residual (the operator plus b read), the
         // restriction (r read) and the prolongation (x read and written, the coarse x read).
         let lev = &self.levels[l];
-        let streams = 1.0
-            + sweeps as f64 * lev.sweep_streams()
+        // The first half-sweep starts from zero: b read and x written (no x zeroed first, no x
+        // read).
+        let streams = 2.0
+            + 4.0 * lev.general
+            + (sweeps - 1) as f64 * lev.sweep_streams()
             + if last {
                 0.0
             } else {
@@ -346,16 +358,11 @@ impl Projection {
             };
         self.count(l, streams);
         let lev = &mut self.levels[l];
-        let ml = min_len(lev.d);
-        // One task for a small level, chunks of 2^15 values for a large one.
-        let chunk = if ml == usize::MAX {
-            lev.x.len().max(1)
-        } else {
-            1 << 15
-        };
-        lev.x.par_chunks_mut(chunk).for_each(|x| x.fill(0.0));
+        // x = 0 and the first half-sweep in one pass.
+        lev.sweep(0, From::Zero);
+        lev.smooth(1);
         if last {
-            for _ in 0..30 {
+            for _ in 1..30 {
                 lev.smooth(0);
                 lev.smooth(1);
             }
@@ -365,7 +372,7 @@ impl Projection {
             }
             return;
         }
-        for _ in 0..PRE {
+        for _ in 1..PRE {
             lev.smooth(0);
             lev.smooth(1);
         }
@@ -527,6 +534,14 @@ impl Level {
     /// a cell of the sweep's colour reads only cells of the other colour, so the result is
     /// that of a sequential sweep whatever the thread count.
     fn smooth(&mut self, colour: usize) {
+        self.sweep(colour, From::Current);
+    }
+
+    /// [`Level::smooth`] from the current x, or from x = 0 (`From::Zero`: every value of x is
+    /// written, zero outside the sweep's colour, and the neighbours read as zero: the same
+    /// arithmetic as zeroing x first, in one pass).
+    fn sweep(&mut self, colour: usize, from: From) {
+        let zero = from == From::Zero;
         let d = self.d;
         let (sy, sz) = (d.sy(), d.sz());
         let (cw, cs, cb, diag, b) = (&self.cw, &self.cs, &self.cb, &self.diag, &self.b);
@@ -550,13 +565,22 @@ impl Level {
                     let nx = d.nx;
                     let mut t = vec![0.0f32; nx];
                     let mut t_full = vec![0.0f32; nx + 2];
+                    let zrow = vec![0.0f32; sy];
+                    if zero {
+                        rows[0].fill(0.0);
+                        rows[d.nz + 1].fill(0.0);
+                    }
                     // Layer by layer: the layers above and below a row were read for the
                     // layer before.
                     for pk in 1..d.nz + 1 {
                         let base = pk * sz;
                         let (lo, hi) = rows.split_at_mut(pk);
                         let (cur, hi) = hi.split_at_mut(1);
-                        let (xl, below, above) = (&mut *cur[0], &*lo[pk - 1], &*hi[0]);
+                        let (xl, below, above) = if zero {
+                            (&mut *cur[0], &zrow[..], &zrow[..])
+                        } else {
+                            (&mut *cur[0], &*lo[pk - 1], &*hi[0])
+                        };
                         for pj in j0..j1 {
                             let start = 1 + (1 + pj + pk + colour) % 2;
                             let fast = plain[pk * (d.ny + 2) + pj];
@@ -564,17 +588,22 @@ impl Level {
                             let lr = (pj - j0) * sy;
                             let (before, rest) = xl.split_at_mut(lr);
                             let (xr, after) = rest.split_at_mut(sy);
-                            let srow = if pj > j0 {
-                                &before[lr - sy..lr]
+                            let (srow, nrow, brow, arow) = if zero {
+                                xr.fill(0.0);
+                                (&zrow[..], &zrow[..], &zrow[..], &zrow[..])
                             } else {
-                                &south[pk][..sy]
+                                let srow = if pj > j0 {
+                                    &before[lr - sy..lr]
+                                } else {
+                                    &south[pk][..sy]
+                                };
+                                let nrow = if pj + 1 < j1 {
+                                    &after[..sy]
+                                } else {
+                                    &north[pk][..sy]
+                                };
+                                (srow, nrow, &below[lr..lr + sy], &above[lr..lr + sy])
                             };
-                            let nrow = if pj + 1 < j1 {
-                                &after[..sy]
-                            } else {
-                                &north[pk][..sy]
-                            };
-                            let (brow, arow) = (&below[lr..lr + sy], &above[lr..lr + sy]);
                             let c_row = base + pj * sy;
                             let general = |xr: &mut [f32], pi: usize| {
                                 let c = c_row + pi;
@@ -639,6 +668,13 @@ impl Level {
                         }
                     }
                 });
+        }
+        if zero {
+            // The ghost rows, in no block.
+            for layer in self.x.chunks_mut(sz) {
+                layer[..sy].fill(0.0);
+                layer[(d.ny + 1) * sy..].fill(0.0);
+            }
         }
     }
 
