@@ -66,13 +66,14 @@ pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
     ((c / COURANT_MAX).ceil() as usize).clamp(1, 10_000)
 }
 
-/// Layers per rayon task of [`substep`]: enough tasks for two per thread, at least 4 layers.
-/// A task reads its layers' z-stencils two layers beyond each end, so longer chunks read less
-/// twice. Which faces a task computes afresh and which it carries do not change any value,
-/// and the boundary sums are kept per layer, so results do not depend on the chunk length.
-fn chunk_layers(nz: usize) -> usize {
-    let tasks = 2 * rayon::current_num_threads().max(1);
-    nz.div_ceil(tasks).max(4)
+/// Layers per rayon task of [`substep`] for `nl` padded layers: one task per thread (at least
+/// 4 layers). A task reads its layers' z-stencils two layers beyond each end, so longer chunks
+/// read less twice: on the benchmark's state one task per thread took 0.059 s a substep where
+/// two took 0.065 and four 0.070 (2 threads; medians of 6, alternated in one process). Which faces a task computes
+/// afresh and which it carries do not change any value, and the boundary sums are kept per
+/// layer, so results do not depend on the chunk length.
+fn chunk_layers(nl: usize) -> usize {
+    nl.div_ceil(rayon::current_num_threads().max(1)).max(4)
 }
 
 /// Velocity terms of a line of faces for one velocity factor: the face velocity u k and the
@@ -182,7 +183,7 @@ struct RowFaces {
 /// copied. Returns, per field, the net amount that entered through the domain's boundary
 /// faces, and whether every value written is finite.
 ///
-/// A rayon task takes a chunk of layers (nz over twice the thread count, at least 4) and
+/// A rayon task takes a chunk of layers (nz + 2 over the thread count, at least 4) and
 /// walks it row by row, layer by layer within the row, field by field within the layer: the velocity terms of a row's faces are computed once
 /// per distinct factor, each face's flux once per field (a row's north fluxes are the next
 /// row's south ones, a layer's top fluxes the next layer's bottom ones), and every inner loop
@@ -213,7 +214,7 @@ pub fn substep(
         .collect();
     let mut layers = layers_mut(dst, sz);
     let mut chunks: Vec<(usize, Vec<Vec<&mut [f32]>>)> = Vec::new();
-    let chunk = chunk_layers(nz);
+    let chunk = chunk_layers(nz + 2);
     let mut k0 = 0;
     while !layers.is_empty() {
         let rest = layers.split_off(chunk.min(layers.len()));
