@@ -10,9 +10,10 @@
 //! once per block set the fraction more than the code did. The fraction is the median over
 //! the steps, with its range. Then the mean wall time, bytes and roofline fraction of each
 //! stage of the step (`StepReport::phase_s`, `StepReport::phase_bytes`). It measures twice:
-//! 7 steps while the plume forms (after 10 steps of warm-up, t = 10-17 s), and 7 steps after
-//! criterion's (the plume grown: more projection iterations, more transport substeps, more
-//! diffusion iterations).
+//! 7 steps while the plume forms (after 10 steps of warm-up, t = 10-17 s), and 7 steps once it
+//! has grown (t = 50-57 s: more projection iterations, more transport substeps, more diffusion
+//! iterations), both at fixed times so that every run measures the same steps; criterion's
+//! samples follow (from t = 57 s on).
 
 #![allow(missing_docs)] // reason: criterion's macros generate undocumented items.
 
@@ -195,6 +196,12 @@ fn bench(c: &mut Criterion) {
         step(&mut s, &p, &inp, &mut sc, dt).expect("step");
     }
     measure("plume forming", 7, (&mut s, &p, &inp, &mut sc), &mut triad);
+    // The grown plume at a fixed time (t = 50-57 s: more substeps, more iterations), so that
+    // every run measures the same steps.
+    while s.time_s < 49.5 {
+        step(&mut s, &p, &inp, &mut sc, dt).expect("step");
+    }
+    measure("plume grown", 7, (&mut s, &p, &inp, &mut sc), &mut triad);
     let mut g = c.benchmark_group("air");
     g.sample_size(10);
     g.measurement_time(std::time::Duration::from_secs(20));
@@ -202,8 +209,6 @@ fn bench(c: &mut Criterion) {
         b.iter(|| step(&mut s, &p, &inp, &mut sc, dt).expect("step"))
     });
     g.finish();
-    // The same after criterion's steps: the plume has grown (more substeps, more iterations).
-    measure("plume grown", 7, (&mut s, &p, &inp, &mut sc), &mut triad);
 }
 
 criterion_group!(benches, bench);
