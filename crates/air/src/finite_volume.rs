@@ -69,9 +69,9 @@ pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
 /// Layers per rayon task of [`substep`] for `nl` padded layers: one task per thread (at least
 /// 4 layers). A task reads its layers' z-stencils two layers beyond each end, so longer chunks
 /// read less twice: on the benchmark's state one task per thread took 0.059 s a substep where
-/// two took 0.065 and four 0.070 (2 threads; medians of 6, alternated in one process). Which faces a task computes
-/// afresh and which it carries do not change any value, and the boundary sums are kept per
-/// layer, so results do not depend on the chunk length.
+/// two took 0.065 and four 0.070 (2 threads; medians of 6, alternated in one process). Which
+/// faces a task computes afresh and which it carries do not change any value, and the boundary
+/// sums are kept per layer, so the state does not depend on the chunk length.
 fn chunk_layers(nl: usize) -> usize {
     nl.div_ceil(rayon::current_num_threads().max(1)).max(4)
 }
@@ -127,8 +127,9 @@ fn flux_line(u: &[f32], h: &[f32], st: [&[f32]; 4], out: &mut [f32]) {
 /// velocity terms `vn` (u k, (1 - c) / 2), the top faces' `zt` and `vt` likewise, the row's
 /// `south` and `bottom` fluxes are read and replaced by its north and top ones (the next row's
 /// south, the next layer's bottom), and x - s (net outward flux) is written into `out`. `Y`
-/// false (the 2-D case): no y-faces, `yn[1]` still the row. The same expressions, face for face,
-/// as [`limited_flux`] and x - s (east - west + north - south + top - bottom). True if every value written into `out` is finite.
+/// false (the 2-D case): no y-faces, `yn[1]` still the row. The same expressions, face for
+/// face, as [`limited_flux`] and x - s (east - west + north - south + top - bottom). True if
+/// every value written into `out` is finite.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)] // reason: a kernel over plain slices; the arguments are the stencil.
 fn fluxes_and_update<const Y: bool>(
@@ -183,8 +184,9 @@ struct RowFaces {
 /// copied. Returns, per field, the net amount that entered through the domain's boundary
 /// faces, and whether every value written is finite.
 ///
-/// A rayon task takes a chunk of layers (nz + 2 over the thread count, at least 4) and
-/// walks it row by row, layer by layer within the row, field by field within the layer: the velocity terms of a row's faces are computed once
+/// A rayon task takes a chunk of layers (nz + 2 over the thread count, at least 4) and walks
+/// it row by row, layer by layer within the row, field by field within the layer: the velocity
+/// terms of a row's faces are computed once
 /// per distinct factor, each face's flux once per field (a row's north fluxes are the next
 /// row's south ones, a layer's top fluxes the next layer's bottom ones), and every inner loop
 /// is a straight line over slices that vectorises. The update is the same expression, face for
