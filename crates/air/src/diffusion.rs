@@ -640,8 +640,9 @@ fn field_row_blocks<'a>(
 /// place: a half-sweep updates the blocks of rows of one parity, [`row_blocks`], in parallel
 /// while the others are only read, each block walking its layers in order; a cell of the
 /// sweep's colour reads only cells of the other colour, so the result is that of a sequential
-/// sweep whatever the thread count), and the flux-form result is written into the fields. `bg[f]` is field f's ambient profile; `active` as in
-/// [`diffuse_conservative`]. `tmp` holds one scratch array per field.
+/// sweep whatever the thread count), and the flux-form result is written into the fields.
+/// `bg[f]` is field f's ambient profile; `active` as in [`diffuse_conservative`]. `tmp` holds
+/// one scratch array per field.
 #[allow(clippy::too_many_arguments)] // reason: see `half_sweep`.
 pub fn diffuse_conservative_fields(
     d: Dims3,
