@@ -691,30 +691,16 @@ pub fn diffuse_conservative_fields(
                         o[lr] = x[c];
                         o[lr + nx + 1] = x[c + nx + 1];
                         let c0 = c + 1;
-                        let at = |f, o| crate::grid::line(f, c0, o, nx);
-                        let (syi, szi) = (sy as isize, sz as isize);
+                        let [aw, ae, a_s, an, ad, au] =
+                            crate::grid::face_lines([fw, fs, fb], c0, sy, sz, nx);
+                        let [xc, xw, xe, xs_, xn, xb, xa] =
+                            crate::grid::stencil_lines(x, c0, sy, sz, nx);
                         gs_row(
-                            [
-                                at(fw, 0),
-                                at(fw, 1),
-                                at(fs, 0),
-                                at(fs, syi),
-                                at(fb, 0),
-                                at(fb, szi),
-                                at(rd, 0),
-                            ],
-                            [
-                                at(x, -1),
-                                at(x, 1),
-                                at(x, -syi),
-                                at(x, syi),
-                                at(x, -szi),
-                                at(x, szi),
-                                at(x, 0),
-                            ],
+                            [aw, ae, a_s, an, ad, au, &rd[c0..c0 + nx]],
+                            [xw, xe, xs_, xn, xb, xa, xc],
                             [gc, gd, gu],
                             &masks[(1 + pj + pk) % 2][..nx],
-                            at(x, 0),
+                            xc,
                             &mut o[lr + 1..lr + 1 + nx],
                         );
                     }
@@ -829,26 +815,9 @@ pub fn diffuse_conservative_fields(
                 for pj in j0..j1 {
                     let lr = (pj - j0) * sy + 1;
                     let c0 = base + pj * sy + 1;
-                    let line = |f, o| crate::grid::line(f, c0, o, nx);
-                    let (syi, szi) = (sy as isize, sz as isize);
                     flux_form_row(
-                        [
-                            line(fw, 0),
-                            line(fw, 1),
-                            line(fs, 0),
-                            line(fs, syi),
-                            line(fb, 0),
-                            line(fb, szi),
-                        ],
-                        [
-                            line(x, 0),
-                            line(x, -1),
-                            line(x, 1),
-                            line(x, -syi),
-                            line(x, syi),
-                            line(x, -szi),
-                            line(x, szi),
-                        ],
+                        crate::grid::face_lines([fw, fs, fb], c0, sy, sz, nx),
+                        crate::grid::stencil_lines(x, c0, sy, sz, nx),
                         [gc, gd, gu],
                         &mut o[lr..lr + nx],
                     );

@@ -226,6 +226,36 @@ pub fn line(f: &[f32], c0: usize, o: isize, n: usize) -> &[f32] {
     &f[a..a + n]
 }
 
+/// The `n`-long lines of a 7-point stencil around the line from padded `c0` on: the line
+/// itself, then its west, east, south, north, lower and upper neighbours.
+#[inline(always)]
+pub fn stencil_lines(f: &[f32], c0: usize, sy: usize, sz: usize, n: usize) -> [&[f32]; 7] {
+    let (sy, sz) = (sy as isize, sz as isize);
+    [0, -1, 1, -sy, sy, -sz, sz].map(|o| line(f, c0, o, n))
+}
+
+/// The `n`-long lines of the six face arrays around the cells from padded `c0` on, west, east,
+/// south, north, lower and upper, from the arrays `fx`, `fy`, `fz` of each cell's west, south
+/// and lower face.
+#[inline(always)]
+pub fn face_lines(
+    [fx, fy, fz]: [&[f32]; 3],
+    c0: usize,
+    sy: usize,
+    sz: usize,
+    n: usize,
+) -> [&[f32]; 6] {
+    let (sy, sz) = (sy as isize, sz as isize);
+    [
+        line(fx, c0, 0, n),
+        line(fx, c0, 1, n),
+        line(fy, c0, 0, n),
+        line(fy, c0, sy, n),
+        line(fz, c0, 0, n),
+        line(fz, c0, sz, n),
+    ]
+}
+
 /// o = (a + b) / 2 over a line.
 #[inline(never)]
 pub fn mean2(a: &[f32], b: &[f32], o: &mut [f32]) {

@@ -652,14 +652,7 @@ impl Level {
                                 let mid = |row| crate::grid::line(row, 1, 0, nx);
                                 smooth_row(
                                     [at(b, 0), at(diag, 0)],
-                                    [
-                                        at(cw, 0),
-                                        at(cw, 1),
-                                        at(cs, 0),
-                                        at(cs, sy),
-                                        at(cb, 0),
-                                        at(cb, sz),
-                                    ],
+                                    crate::grid::face_lines([cw, cs, cb], c0, sy, sz, nx),
                                     [xw, xe, mid(srow), mid(nrow), mid(brow), mid(arow)],
                                     &full_masks[start - 1][..nx],
                                     &mut xr[1..1 + nx],
@@ -820,27 +813,11 @@ fn apply_impl<'l>(l: &'l Level, x: &'l [f32], minus_from: Option<&[f32]>, out: &
                     general(ol, nx);
                 } else {
                     let c0 = base + pj * sy + 1;
-                    let at = |f: &'l [f32], o: isize| crate::grid::line(f, c0, o, nx);
-                    let (syi, szi) = (sy as isize, sz as isize);
+                    let [cw0, cw1, cs0, cs1, cb0, cb1] =
+                        crate::grid::face_lines([cw, cs, cb], c0, sy, sz, nx);
                     operator_row(
-                        [
-                            at(diag, 0),
-                            at(cw, 0),
-                            at(cw, 1),
-                            at(cs, 0),
-                            at(cs, syi),
-                            at(cb, 0),
-                            at(cb, szi),
-                        ],
-                        [
-                            at(x, 0),
-                            at(x, -1),
-                            at(x, 1),
-                            at(x, -syi),
-                            at(x, syi),
-                            at(x, -szi),
-                            at(x, szi),
-                        ],
+                        [&diag[c0..c0 + nx], cw0, cw1, cs0, cs1, cb0, cb1],
+                        crate::grid::stencil_lines(x, c0, sy, sz, nx),
                         &mut ol[c0 - base..c0 - base + nx],
                     );
                 }
