@@ -455,13 +455,28 @@ impl RowStencil {
             self.runs.push((0, m, r0 as isize));
             return;
         }
-        let mut a = 0;
-        for l in 1..=m {
-            if l == m || rel[l] != rel[a] {
-                self.runs.push((a, l, rel[a] as isize));
-                a = l;
+        // Otherwise the runs, skipping 8 lanes at a time where they keep the current offset
+        // (a lane-by-lane scan of every row cost more than interpolating it: in a grown plume
+        // the near-zero velocities of either sign split most rows).
+        let (mut a, mut cur) = (0, r0);
+        let mut l = 1;
+        while l < m {
+            let end = (l + 8).min(m);
+            if let Ok(c) = <&[i32; 8]>::try_from(&rel[l..end]) {
+                if c.iter().fold(0, |acc, &r| acc | (r ^ cur)) == 0 {
+                    l = end;
+                    continue;
+                }
             }
+            for (q, &r) in rel.iter().enumerate().take(end).skip(l) {
+                if r != cur {
+                    self.runs.push((a, q, cur as isize));
+                    (a, cur) = (q, r);
+                }
+            }
+            l = end;
         }
+        self.runs.push((a, m, cur as isize));
     }
 
     /// Interpolate `f` at the points into `out` (lane l's own sample at padded index c0 + l).
