@@ -18,19 +18,29 @@
 use crate::params::{Formulation, Params};
 use crate::state::State;
 use airattack_core::Dims3;
+use rayon::prelude::*;
 
 /// Apply the velocity boundary conditions to `s.u`, `s.v`, `s.w`.
 pub fn velocity(s: &mut State, p: &Params) {
     velocity_fields(&mut s.u, &mut s.v, &mut s.w, p);
 }
 
-/// Apply the velocity boundary conditions to separate velocity arrays.
+/// Apply the velocity boundary conditions to separate velocity arrays. The three components'
+/// conditions are independent, so they run side by side on rayon (the strided walks along the
+/// ghost columns wait on memory; serial, they left the other threads idle).
 pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) {
+    rayon::join(
+        || velocity_u(u, p),
+        || rayon::join(|| velocity_v(v, p), || velocity_w(w, p)),
+    );
+}
+
+/// The x-velocity's boundary conditions.
+fn velocity_u(u: &mut [f32], p: &Params) {
     let d = p.dims;
     let paper = p.config().formulation == Formulation::PaperNoProjection;
-    let walls = p.y_walls();
     let sides = p.inflow_sides();
-    let (amb_u, amb_v) = (&p.ambient.u_mps, &p.ambient.v_mps);
+    let amb_u = &p.ambient.u_mps;
     let fluid = &p.geometry.fluid;
     let (nx, ny, nz) = (d.nx, d.ny, d.nz);
     let sy = d.sy();
@@ -75,6 +85,22 @@ pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) 
     } else {
         copy_perturbation(u, d, nz, nz + 1, amb_u[nz], amb_u[nz + 1]);
     }
+    // Terrain faces.
+    for &f in &p.geometry.closed_u {
+        u[f as usize] = 0.0;
+    }
+}
+
+/// The y-velocity's boundary conditions.
+fn velocity_v(v: &mut [f32], p: &Params) {
+    let d = p.dims;
+    let paper = p.config().formulation == Formulation::PaperNoProjection;
+    let walls = p.y_walls();
+    let sides = p.inflow_sides();
+    let amb_v = &p.ambient.v_mps;
+    let fluid = &p.geometry.fluid;
+    let (nx, ny, nz) = (d.nx, d.ny, d.nz);
+    let sy = d.sy();
     // y-velocity.
     for (pk, &va) in amb_v.iter().enumerate().take(nz + 2) {
         for pi in 0..nx + 2 {
@@ -114,6 +140,19 @@ pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) 
     } else {
         copy_perturbation(v, d, nz, nz + 1, amb_v[nz], amb_v[nz + 1]);
     }
+    // Terrain faces.
+    for &f in &p.geometry.closed_v {
+        v[f as usize] = 0.0;
+    }
+}
+
+/// The z-velocity's boundary conditions.
+fn velocity_w(w: &mut [f32], p: &Params) {
+    let d = p.dims;
+    let paper = p.config().formulation == Formulation::PaperNoProjection;
+    let sides = p.inflow_sides();
+    let (nx, ny, nz) = (d.nx, d.ny, d.nz);
+    let sy = d.sy();
     // z-velocity: zero (the ambient) beyond inflow sides, zero gradient beyond open ones.
     for pk in 0..nz + 2 {
         for pj in 0..ny + 2 {
@@ -148,12 +187,6 @@ pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) 
         }
     }
     // Terrain faces.
-    for &f in &p.geometry.closed_u {
-        u[f as usize] = 0.0;
-    }
-    for &f in &p.geometry.closed_v {
-        v[f as usize] = 0.0;
-    }
     for &f in &p.geometry.closed_w {
         w[f as usize] = 0.0;
     }
@@ -177,16 +210,24 @@ fn fill_layer(f: &mut [f32], d: Dims3, pk: usize, v: f32) {
     f[pk * sz..(pk + 1) * sz].fill(v);
 }
 
-/// Apply the scalar boundary conditions to temperature and every gas.
+/// Apply the scalar boundary conditions to temperature and every gas, the fields side by side
+/// on rayon.
 pub fn scalars(s: &mut State, p: &Params) {
     let (u, v, w) = (&s.u, &s.v, &s.w);
-    scalar_field(&mut s.theta, &p.ambient.theta_k, u, v, w, p);
-    for (g, amb) in s.gas.iter_mut().zip(&p.ambient.gas_mol) {
-        scalar_field(g, amb, u, v, w, p);
-    }
+    let mut fields: Vec<(&mut Vec<f32>, &[f32])> = vec![(&mut s.theta, &p.ambient.theta_k)];
+    fields.extend(
+        s.gas
+            .iter_mut()
+            .zip(p.ambient.gas_mol.iter().map(|a| a.as_slice())),
+    );
+    fields
+        .into_par_iter()
+        .for_each(|(f, amb)| scalar_field(f, amb, u, v, w, p));
 }
 
-/// Boundary values of one cell-centred scalar `f` with ambient profile `amb` (per layer).
+/// Boundary values of one cell-centred scalar `f` with ambient profile `amb` (per layer). The
+/// lateral ghosts of the interior layers are set layer by layer in parallel (each layer's
+/// west and east ghosts are a strided walk that waits on memory), then the ground and top.
 pub fn scalar_field(f: &mut [f32], amb: &[f32], u: &[f32], v: &[f32], w: &[f32], p: &Params) {
     let d = p.dims;
     let paper = p.config().formulation == Formulation::PaperNoProjection;
@@ -200,32 +241,33 @@ pub fn scalar_field(f: &mut [f32], amb: &[f32], u: &[f32], v: &[f32], w: &[f32],
         f[c] = amb[c / sz] + (f[g] - amb[g / sz]);
     }
     let sides = p.inflow_sides();
-    for (pk, &a) in amb.iter().enumerate().take(nz + 1).skip(1) {
-        for pj in 1..=ny {
-            let west = d.pidx(0, pj, pk);
-            let entering = sides.west || u[west + 1] > 0.0;
-            f[west] = if paper || entering { a } else { f[west + 1] };
-            let east = d.pidx(nx + 1, pj, pk);
-            let entering = sides.east || u[east] < 0.0;
-            f[east] = if paper || entering {
-                amb[pk]
-            } else {
-                f[east - 1]
-            };
-        }
-        for pi in 0..nx + 2 {
-            let (s0, n1) = (d.pidx(pi, 0, pk), d.pidx(pi, ny + 1, pk));
-            if walls {
-                f[s0] = f[s0 + sy];
-                f[n1] = f[n1 - sy];
-            } else {
-                let in_s = sides.south || v[s0 + sy] > 0.0;
-                let in_n = sides.north || v[n1] < 0.0;
-                f[s0] = if paper || in_s { amb[pk] } else { f[s0 + sy] };
-                f[n1] = if paper || in_n { amb[pk] } else { f[n1 - sy] };
+    f[sz..(nz + 1) * sz]
+        .par_chunks_mut(sz)
+        .enumerate()
+        .for_each(|(k, l)| {
+            let (pk, base) = (k + 1, (k + 1) * sz);
+            let a = amb[pk];
+            for pj in 1..=ny {
+                let west = pj * sy;
+                let entering = sides.west || u[base + west + 1] > 0.0;
+                l[west] = if paper || entering { a } else { l[west + 1] };
+                let east = pj * sy + nx + 1;
+                let entering = sides.east || u[base + east] < 0.0;
+                l[east] = if paper || entering { a } else { l[east - 1] };
             }
-        }
-    }
+            for pi in 0..nx + 2 {
+                let (s0, n1) = (pi, (ny + 1) * sy + pi);
+                if walls {
+                    l[s0] = l[s0 + sy];
+                    l[n1] = l[n1 - sy];
+                } else {
+                    let in_s = sides.south || v[base + s0 + sy] > 0.0;
+                    let in_n = sides.north || v[base + n1] < 0.0;
+                    l[s0] = if paper || in_s { a } else { l[s0 + sy] };
+                    l[n1] = if paper || in_n { a } else { l[n1 - sy] };
+                }
+            }
+        });
     // Ground: zero gradient of the departure from the ambient (no flux). Top: ambient where
     // air enters, else zero gradient of the departure.
     copy_perturbation(f, d, 1, 0, amb[1], amb[0]);
