@@ -169,6 +169,31 @@ fn fluxes_and_update<const Y: bool>(
     crate::grid::all_finite(bad)
 }
 
+/// True when every value of `row` is +0 (all bits zero).
+#[inline(never)]
+fn all_zero(row: &[f32]) -> bool {
+    row.iter().fold(0u32, |acc, v| acc | v.to_bits()) == 0
+}
+
+/// True when the rows a row's fluxes read are all +0 (`zero[pk][pj]` from [`all_zero`], set
+/// for layers `zlo..=zhi`): the row and the rows one south, one and two north in its layer, and
+/// the rows one and two below and above in its column (clamped to the padded grid).
+fn quiet(zero: &[Vec<bool>], pj: usize, pk: usize, ny: usize, zlo: usize, zhi: usize) -> bool {
+    let zl = &zero[pk];
+    let rows = zl[pj - 1] && zl[pj] && zl[pj + 1] && zl[(pj + 2).min(ny + 1)];
+    rows && (pk.saturating_sub(2).max(zlo)..=(pk + 2).min(zhi)).all(|k| zero[k][pj])
+}
+
+/// The flux of every face of a line whose stencil is all +0: u (0 + h 0) = u 0, sign of zero
+/// included, as [`limited_flux`] gives for h > 0.
+#[inline(never)]
+fn zero_flux(u: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    for (o, &u) in out.iter_mut().zip(&u[..n]) {
+        *o = u * 0.0;
+    }
+}
+
 /// The face lines of one row (x-faces, north faces, top and bottom faces) for one factor.
 #[derive(Default)]
 struct RowFaces {
@@ -191,6 +216,10 @@ struct RowFaces {
 /// row's south ones, a layer's top fluxes the next layer's bottom ones), and every inner loop
 /// is a straight line over slices that vectorises. The update is the same expression, face for
 /// face, as the per-cell form [`face_flux`], so results do not depend on the thread count.
+/// A field's row whose stencil reads only +0 (a gas the fire has not reached: in the grown
+/// benchmark plume CO and CH4 everywhere, water vapour and smoke in 60 % of the rows) is not
+/// computed: its fluxes are u 0 and it stays +0, which the kernels would give bit for bit
+/// (a substep on the benchmark's t = 50 s state: 0.071 -> 0.062 s).
 pub fn substep(
     d: Dims3,
     vel: Vel,
@@ -258,7 +287,26 @@ pub fn substep(
             if first > last {
                 return (vec![0.0; nf], true);
             }
+            // Which padded rows of each field are all +0 (`zero[f][pk][pj]`), for the layers
+            // the chunk's stencils reach, found a row ahead of the walk (each row is about to
+            // be read anyway).
+            let (zlo, zhi) = (first.saturating_sub(2), (last + 2).min(nz + 1));
+            let mut zero = vec![vec![vec![false; ny + 2]; nz + 2]; nf];
+            let mark = |zero: &mut Vec<Vec<Vec<bool>>>, pj: usize| {
+                for (f, z) in zero.iter_mut().enumerate() {
+                    for (pk, zl) in z.iter_mut().enumerate().take(zhi + 1).skip(zlo) {
+                        let c = pk * sz + pj * sy;
+                        zl[pj] = all_zero(&src[f][c..c + sy]);
+                    }
+                }
+            };
+            for pj in 0..=2.min(ny + 1) {
+                mark(&mut zero, pj);
+            }
             for pj in 1..=ny {
+                if pj + 2 <= ny + 1 {
+                    mark(&mut zero, pj + 2);
+                }
                 for pk in first..=last {
                     let l = pk - k0;
                     let row = pk * sz + pj * sy;
@@ -292,6 +340,20 @@ pub fn substep(
                     for f in 0..nf {
                         let (x, fc) = (src[f], &mut faces[group[f]]);
                         let a = row + 1;
+                        if quiet(&zero[f], pj, pk, ny, zlo, zhi) {
+                            // Every value the row's fluxes read is +0: each flux is u 0 (the
+                            // limiter 0 / 1, the upwind value 0), the update leaves +0, and
+                            // the boundary sums gain only zeros. The carried north and top
+                            // fluxes are set as the full kernel sets them.
+                            let r = 0..nx;
+                            let (sf, bf) = (&mut south[l * nf + f], &mut bottom[f]);
+                            if vel.has_v {
+                                zero_flux(&fc.north.u[r.clone()], sf);
+                            }
+                            zero_flux(&fc.top.u[r], bf);
+                            out[l][f][r0 + 1..r0 + 1 + nx].fill(0.0);
+                            continue;
+                        }
                         // x-faces p = 1..=nx+1 at fx[p - 1]; at the domain's sides the
                         // missing far value is the upwind cell itself.
                         fx[0] = {
@@ -654,6 +716,56 @@ mod tests {
             assert!(oka && okb);
             assert!(a == c && b == e, "fields differ");
             for (x, y) in ia.iter().zip(&ib) {
+                assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "{x} {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn rows_in_an_all_zero_neighbourhood_are_skipped_with_the_same_bits() {
+        // A field that is zero everywhere, and one that is zero but for a small blob, so that
+        // skipped rows border computed ones in every direction.
+        for (d, has_v) in [
+            (Dims3::new(16, 14, 12), true),
+            (Dims3::new(16, 1, 12), false),
+        ] {
+            let (u, v, w) = (
+                noise(d, 1, -3.0, 3.0),
+                noise(d, 2, -3.0, 3.0),
+                noise(d, 3, -3.0, 3.0),
+            );
+            let vel = Vel {
+                u: &u,
+                v: &v,
+                w: &w,
+                has_v,
+            };
+            let none = d.zeros();
+            let mut blob = d.zeros();
+            let dense = noise(d, 6, 1.0, 5.0);
+            for pk in 5..8 {
+                for pj in (d.ny / 2)..(d.ny / 2 + 2) {
+                    for pi in 6..9 {
+                        let c = d.pidx(pi, pj, pk);
+                        blob[c] = dense[c];
+                    }
+                }
+            }
+            let src = [&none[..], &blob[..], &dense[..]];
+            let k = [1.0, 0.8, 1.0];
+            let mut got = [d.zeros(), d.zeros(), d.zeros()];
+            let mut want = [d.zeros(), d.zeros(), d.zeros()];
+            let [g0, g1, g2] = &mut got;
+            let (ig, okg) = substep(d, vel, 0.1, &k, &src, vec![g0, g1, g2]);
+            let [w0, w1, w2] = &mut want;
+            let (iw, okw) = substep_reference(d, vel, 0.1, &k, &src, vec![w0, w1, w2]);
+            assert!(okg && okw);
+            for (a, b) in got.iter().zip(&want) {
+                assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+            }
+            assert!(got[1].iter().any(|&x| x > 0.0) && got[0].iter().all(|&x| x == 0.0));
+            assert_eq!(ig[0], 0.0);
+            for (x, y) in ig.iter().zip(&iw) {
                 assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "{x} {y}");
             }
         }
