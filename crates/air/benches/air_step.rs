@@ -168,10 +168,12 @@ fn measure(
         iters as f64 / n as f64,
         substeps as f64 / n as f64,
     );
-    let total: f64 = phases.iter().sum();
+    let total = times.iter().sum::<f64>() / n as f64;
     println!(
-        "  per-stage split: mean time, share of the step, bytes moved, fraction of the \
-         roofline (against the median triad)"
+        "  per-stage split: mean time, share of the mean step, bytes moved, fraction of the \
+         roofline (against the median triad); advect velocity and projection run beside fire \
+         sources and diffuse scalars, so those four overlap (their shares add up to more than \
+         their part of the step) and each one's fraction is over a machine it shares"
     );
     for ((name, t), b) in airattack_air::step::PHASES
         .iter()

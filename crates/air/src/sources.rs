@@ -27,8 +27,17 @@ pub struct HeatAdded {
     pub fuel_carbon_mol: f64,
 }
 
-/// Add the fire's gases and heat to the lowest fluid cell above each ground cell.
-pub fn fire(s: &mut State, p: &Params, inp: &Inputs, dt: f64) -> HeatAdded {
+/// Add the fire's gases and heat to the lowest fluid cell above each ground cell: the
+/// temperature `theta` (K, potential) and the gas amounts `gas` (mol per cell) of the state.
+/// Reads nothing else of the state (the step runs it beside the velocity's advection and
+/// projection).
+pub fn fire(
+    theta: &mut [f32],
+    gas: &mut [Vec<f32>; NS],
+    p: &Params,
+    inp: &Inputs,
+    dt: f64,
+) -> HeatAdded {
     let d = p.dims;
     let cfg = p.config();
     let heat = &cfg.fire_heating;
@@ -57,17 +66,17 @@ pub fn fire(s: &mut State, p: &Params, inp: &Inputs, dt: f64) -> HeatAdded {
             let t_fire = inp.fire_temperature_k[g] as f64;
             if fuel > 0.0 {
                 let carbon = fuel * h2 * wood_carbon_mol_per_kg();
-                let mut gas: [f64; NS] = std::array::from_fn(|k| s.gas[k][c] as f64);
-                chem.burn_wood(&mut gas, carbon, t_fire);
+                let mut amounts: [f64; NS] = std::array::from_fn(|k| gas[k][c] as f64);
+                chem.burn_wood(&mut amounts, carbon, t_fire);
                 // The flames burn what they can of the CO and CH4 they make at their own
                 // temperature; that heat is part of the fuel's heat release below.
-                chem.burn_gases(&mut gas, t_fire);
-                for (k, x) in gas.iter().enumerate() {
-                    s.gas[k][c] = x.max(0.0) as f32;
+                chem.burn_gases(&mut amounts, t_fire);
+                for (k, x) in amounts.iter().enumerate() {
+                    gas[k][c] = x.max(0.0) as f32;
                 }
                 out.fuel_carbon_mol += carbon;
             }
-            let t_air = s.theta[c] as f64 * exner;
+            let t_air = theta[c] as f64 * exner;
             let mut q = 0.0;
             if burning && t_fire > 0.0 && heat.air_fire_ratio > 0.0 {
                 // eq 37-38: dT/dt = (kT - T_air)(kT / T_c), integrated exactly over the step.
@@ -88,7 +97,7 @@ pub fn fire(s: &mut State, p: &Params, inp: &Inputs, dt: f64) -> HeatAdded {
                 out.flux_j += qf;
                 q += qf;
             }
-            s.theta[c] = (s.theta[c] as f64 + q / (cap * exner)) as f32;
+            theta[c] = (theta[c] as f64 + q / (cap * exner)) as f32;
         }
     }
     out

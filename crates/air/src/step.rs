@@ -2,6 +2,13 @@
 //! advection, each followed by the boundary constraints - then the projection, then
 //! temperature and gases in the new velocity field.
 //!
+//! The fire sources and the scalar diffusion run beside the velocity's advection and
+//! projection (`rayon::join`): they read nothing those write and write nothing those read
+//! (the diffusion reads no ghost value and no velocity; the scalars' boundary constraints, which
+//! do read the velocity, wait for both), so the result is the paper's order bit for bit, and the
+//! compute-bound back-trace overlaps the memory-bound relaxation (on the benchmark's grown plume
+//! the step took 0.73-0.85 s instead of 0.90-0.96 s, alternated).
+//!
 //! The projection runs once per step, after advection (Stam 1999 projects before and after
 //! advecting; projecting only at the end advects with the forced, not yet solenoidal velocity,
 //! an O(dt^2) difference, and halves the solver's cost).
@@ -133,31 +140,38 @@ pub fn step(
     diffuse_velocity(s, p, w, dt); // nu laplacian(u) of eq 24, Gauss-Seidel
     boundary::velocity(s, p);
     clock.lap(&mut report, w, 2);
-    if !advect_velocity(s, p, w, dt) {
-        return Err(nonfinite("velocity")); // -(u . grad) u of eq 24, back-trace
-    }
-    boundary::velocity(s, p);
-    clock.lap(&mut report, w, 3);
-    if p.projected() {
-        if !w.projection.matches(p) {
-            // The inflow moved to other sides (`Params::set_inflow`): rebuild the operator.
-            w.projection = Projection::new(p);
-        }
-        report.projection = w.projection.project(s, p); // the pressure term of eq 23
-        w.traffic_bytes += w.projection.last_traffic_bytes();
-        if !report.projection.final_divergence.is_finite() {
-            return Err(nonfinite("velocity"));
-        }
-        boundary::velocity(s, p);
-    }
-    clock.lap(&mut report, w, 4);
-    // 2. Temperature, density and gases in the new velocity field (eqs 31-32).
-    report.heat = sources::fire(s, p, inp, dt); // eqs 36-38, wood combustion
+    // 2. The velocity's advection and projection, and beside them (rayon::join) the fire
+    // sources and the scalar diffusion, which the paper's order puts after them: neither half
+    // reads what the other writes (the velocity half takes u, v, w and psi; the scalar half
+    // temperature, the gases and the eddy viscosity, and the diffusion reads no ghost value,
+    // every edge face being closed), so the result is the same bits as in sequence, while the
+    // compute-bound advection overlaps the memory-bound diffusion. The scalars' boundary
+    // constraints need the new velocity: after both.
+    let mut half = ScalarHalf::take(s, w);
+    let (velocity, scalars) = rayon::join(
+        || velocity_half(s, p, w, dt),
+        || scalar_half(&mut half, p, inp, dt),
+    );
+    half.put_back(s, w);
+    let (projection, vel_s, vel_bytes) = velocity.map_err(nonfinite)?;
+    let (heat, scal_s, scal_bytes) = scalars;
+    report.projection = projection;
+    report.heat = heat; // eqs 36-38, wood combustion
+    let t = std::time::Instant::now();
     boundary::scalars(s, p);
-    clock.lap(&mut report, w, 5);
-    diffuse_scalars(s, p, w, dt); // kappa laplacian of eqs 31-32
-    boundary::scalars(s, p);
-    clock.lap(&mut report, w, 6);
+    for (k, (t, b)) in [(3, (vel_s[0], vel_bytes[0])), (4, (vel_s[1], vel_bytes[1]))]
+        .into_iter()
+        .chain([
+            (5, (scal_s[0], scal_bytes[0])),
+            (6, (scal_s[1], scal_bytes[1])),
+        ])
+    {
+        report.phase_s[k] = t;
+        report.phase_bytes[k] = b;
+    }
+    report.phase_s[6] += t.elapsed().as_secs_f64();
+    w.traffic_bytes += scal_bytes[0] + scal_bytes[1];
+    clock.skip(w);
     if !advect_scalars(s, p, w, dt, &mut report) {
         return Err(nonfinite("temperature or gas")); // -(u . grad) of eqs 31-32
     }
@@ -195,6 +209,12 @@ impl Laps {
         Self(std::time::Instant::now(), 0)
     }
 
+    /// Start the next phase now, the phases since the last lap being timed elsewhere.
+    fn skip(&mut self, w: &Scratch) {
+        self.0 = std::time::Instant::now();
+        self.1 = w.traffic_bytes;
+    }
+
     fn lap(&mut self, r: &mut StepReport, w: &Scratch, k: usize) {
         let now = std::time::Instant::now();
         r.phase_s[k] = (now - self.0).as_secs_f64();
@@ -202,6 +222,89 @@ impl Laps {
         self.0 = now;
         self.1 = w.traffic_bytes;
     }
+}
+
+/// The velocity half of the step's second part: advection (-(u . grad) u of eq 24, back-trace)
+/// and the projection (the pressure term of eq 23), each followed by the boundary constraints.
+/// Returns the projection's report and, for the two phases, their wall times and bytes (also
+/// added to `w.traffic_bytes`), or the name of the field that went non-finite.
+#[allow(clippy::type_complexity)] // reason: a private helper's tuple of the two phases' figures.
+fn velocity_half(
+    s: &mut State,
+    p: &Params,
+    w: &mut Scratch,
+    dt: f64,
+) -> Result<(ProjectionReport, [f64; 2], [u64; 2]), &'static str> {
+    let (t0, b0) = (std::time::Instant::now(), w.traffic_bytes);
+    if !advect_velocity(s, p, w, dt) {
+        return Err("velocity");
+    }
+    boundary::velocity(s, p);
+    let (t1, b1) = (std::time::Instant::now(), w.traffic_bytes);
+    let mut report = ProjectionReport::default();
+    if p.projected() {
+        if !w.projection.matches(p) {
+            // The inflow moved to other sides (`Params::set_inflow`): rebuild the operator.
+            w.projection = Projection::new(p);
+        }
+        report = w.projection.project(s, p);
+        w.traffic_bytes += w.projection.last_traffic_bytes();
+        if !report.final_divergence.is_finite() {
+            return Err("velocity");
+        }
+        boundary::velocity(s, p);
+    }
+    let times = [(t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64()];
+    Ok((report, times, [b1 - b0, w.traffic_bytes - b1]))
+}
+
+/// What the scalar half of the step's second part takes out of the state and the work arrays
+/// while the velocity half runs beside it (moved out and back, not copied).
+struct ScalarHalf {
+    theta: Vec<f32>,
+    gas: [Vec<f32>; NS],
+    nu: Vec<f32>,
+    nu_max: f32,
+    nu_layer_max: Vec<f32>,
+    face: [Vec<f32>; 4],
+    diff: Vec<Vec<f32>>,
+}
+
+impl ScalarHalf {
+    fn take(s: &mut State, w: &mut Scratch) -> Self {
+        use std::mem::take;
+        Self {
+            theta: take(&mut s.theta),
+            gas: take(&mut s.gas),
+            nu: take(&mut w.nu),
+            nu_max: w.nu_max,
+            nu_layer_max: take(&mut w.nu_layer_max),
+            face: take(&mut w.face),
+            diff: take(&mut w.diff),
+        }
+    }
+
+    fn put_back(self, s: &mut State, w: &mut Scratch) {
+        (s.theta, s.gas) = (self.theta, self.gas);
+        (w.nu, w.nu_layer_max, w.face, w.diff) = (self.nu, self.nu_layer_max, self.face, self.diff);
+    }
+}
+
+/// The scalar half: the fire's sources (eqs 36-38, wood combustion), then the scalar
+/// diffusion (the kappa laplacian of eqs 31-32). Returns the heat added and the two phases'
+/// wall times and bytes.
+fn scalar_half(
+    h: &mut ScalarHalf,
+    p: &Params,
+    inp: &Inputs,
+    dt: f64,
+) -> (HeatAdded, [f64; 2], [u64; 2]) {
+    let t0 = std::time::Instant::now();
+    let heat = sources::fire(&mut h.theta, &mut h.gas, p, inp, dt);
+    let t1 = std::time::Instant::now();
+    let b = diffuse_scalars(h, p, dt);
+    let times = [(t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64()];
+    (heat, times, [0, b])
 }
 
 fn eddy_viscosity(s: &State, p: &Params, w: &mut Scratch) {
@@ -343,39 +446,41 @@ fn diffuse_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
     }
 }
 
-fn diffuse_scalars(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
+/// The scalar diffusion of `h`'s temperature and gases with its eddy viscosity; returns the
+/// bytes its passes had to move.
+fn diffuse_scalars(h: &mut ScalarHalf, p: &Params, dt: f64) -> u64 {
     let d = p.dims;
     // kappa_1 = kappa_2 = nu_t / Pr_t (eqs 31-32).
     let scale = dt / (p.cell_m() * p.cell_m() * p.config().turbulent_prandtl);
     let nnb = if p.is_2d() { 4 } else { 6 };
     // The flux-form result amplifies the iterate's error by up to 1 + n alpha: tighten for it.
-    let amax = scale * w.nu_max as f64;
+    let amax = scale * h.nu_max as f64;
     let it = iterations(amax, nnb, 1e-2 / (1.0 + nnb as f64 * amax));
     if it == 0 {
-        return;
+        return 0;
     }
     let fluid = (!p.geometry.solid_cells.is_empty()).then_some(p.geometry.fluid.as_slice());
     let use_y = !p.is_2d();
-    let lm = &w.nu_layer_max;
+    let lm = &h.nu_layer_max;
     let active: Vec<bool> = (0..d.nz + 2)
         .map(|k| {
             (k.saturating_sub(1)..=(k + 1).min(d.nz + 1))
                 .any(|q| lm.get(q).is_none_or(|&m| m > 0.0))
         })
         .collect();
-    crate::diffusion::face_coefficients(d, scale as f32, &w.nu, fluid, use_y, &mut w.face);
-    let mut fields: Vec<&mut Vec<f32>> = vec![&mut s.theta];
-    fields.extend(s.gas.iter_mut());
+    crate::diffusion::face_coefficients(d, scale as f32, &h.nu, fluid, use_y, &mut h.face);
+    let mut fields: Vec<&mut Vec<f32>> = vec![&mut h.theta];
+    fields.extend(h.gas.iter_mut());
     let mut bg: Vec<&[f32]> = vec![&p.ambient.theta_k];
     bg.extend(p.ambient.gas_mol.iter().map(|g| g.as_slice()));
     crate::diffusion::diffuse_conservative_fields(
         d,
-        &w.face,
+        &h.face,
         Some(&active),
         it,
         &bg,
         &mut fields,
-        &mut w.diff,
+        &mut h.diff,
     );
     let nf = 1 + NS;
     // Face coefficients (nu read, three face arrays written; those read, the diagonal
@@ -383,7 +488,7 @@ fn diffuse_scalars(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
     // side read, 3 a field, the 4 coefficient arrays: the first half-sweep reads the field for
     // both, 2 a field), the flux form (iterate read, field read and written, 3 coefficient
     // arrays).
-    w.traffic_bytes += bytes(d, 8 + (3 * nf + 3) + it * 2 * (3 * nf + 4) - nf);
+    bytes(d, 8 + (3 * nf + 3) + it * 2 * (3 * nf + 4) - nf)
 }
 
 /// Advect `fields` (all at stagger `off`) by `vel` with factor `s` = dt / a, results swapped
