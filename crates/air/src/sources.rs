@@ -129,10 +129,15 @@ pub fn gas_phase(s: &mut State, p: &Params) -> (f64, bool) {
             let mut heat = 0.0;
             let mut ok = true;
             for pj in 1..d.ny + 1 {
+                let r = pj * d.sy() + 1;
+                let (bad, hot) = scan_row(&l[0][r..r + d.nx], ex, t_min);
+                ok &= bad == 0;
+                if hot == 0 {
+                    continue;
+                }
                 for pi in 1..d.nx + 1 {
                     let i = pj * d.sy() + pi;
                     let th = l[0][i];
-                    ok &= th.is_finite() && th > 0.0;
                     let t = th * ex;
                     if t < t_min || fluid[base + i] == 0 {
                         continue;
@@ -159,4 +164,39 @@ pub fn gas_phase(s: &mut State, p: &Params) -> (f64, bool) {
         ok &= o;
     }
     (heat, ok)
+}
+
+/// One row of potential temperatures `theta` (K) in a layer of Exner factor `ex`: nonzero
+/// first when a value is not finite or not positive, nonzero second when a cell may burn
+/// (its temperature is not below `t_min`, NaN included), as [`gas_phase`]'s per-cell tests
+/// decide; a straight loop that vectorises, so rows with nothing to burn cost one pass.
+#[inline(never)]
+fn scan_row(theta: &[f32], ex: f32, t_min: f32) -> (u32, u32) {
+    let (mut inf, mut low, mut hot) = (0u32, 0u32, 0u32);
+    for &th in theta {
+        inf |= crate::grid::nonfinite_bits(th);
+        low |= if th > 0.0 { 0 } else { 1 };
+        hot |= if th * ex < t_min { 0 } else { 1 };
+    }
+    (u32::from(!crate::grid::all_finite(inf)) | low, hot)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scan_row;
+
+    #[test]
+    fn row_scan_flags_bad_temperatures_and_cells_that_may_burn() {
+        let cool = [300.0f32, 310.0, 290.0];
+        assert_eq!(scan_row(&cool, 1.0, 800.0), (0, 0));
+        // Hot at the Exner factor, not below it.
+        assert_eq!(scan_row(&cool, 3.0, 800.0).1, 1);
+        for bad in [0.0f32, -1.0, f32::INFINITY, f32::NAN] {
+            let row = [300.0, bad, 300.0];
+            assert_ne!(scan_row(&row, 1.0, 800.0).0, 0, "{bad}");
+        }
+        // A NaN takes the per-cell path (it is not below the threshold), as before.
+        assert_eq!(scan_row(&[300.0, f32::NAN], 1.0, 800.0).1, 1);
+        assert_eq!(scan_row(&[300.0, 900.0], 1.0, 800.0), (0, 1));
+    }
 }
