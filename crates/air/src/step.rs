@@ -674,7 +674,7 @@ fn advect_scalars_fv(
     factor[1 + Species::Smoke.index()] = p.config().smoke_advection_factor as f32;
     let mut ok = true;
     let vstreams = if p.is_2d() { 2 } else { 3 };
-    for _ in 0..n {
+    for i in 0..n {
         {
             let vel = Vel {
                 u: &s.u,
@@ -699,7 +699,11 @@ fn advect_scalars_fv(
         for k in 0..NS {
             std::mem::swap(&mut s.gas[k], &mut w.out[k + 1]);
         }
-        boundary::scalars(s, p);
+        // The next substep reads the ghosts; after the last one the chemistry, which reads no
+        // ghost, comes first, and the step's last boundary constraint sets them all.
+        if i + 1 < n {
+            boundary::scalars(s, p);
+        }
     }
     ok
 }
