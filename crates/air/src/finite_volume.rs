@@ -694,20 +694,25 @@ mod tests {
             .collect()
     }
 
+    /// Face velocities of random sign up to 3 m/s (cell units per unit step).
+    fn noise_velocity(d: Dims3) -> [Vec<f32>; 3] {
+        [1, 2, 3].map(|seed| noise(d, seed, -3.0, 3.0))
+    }
+
+    fn vel_of(uvw: &[Vec<f32>; 3], has_v: bool) -> Vel<'_> {
+        Vel {
+            u: &uvw[0],
+            v: &uvw[1],
+            w: &uvw[2],
+            has_v,
+        }
+    }
+
     #[test]
     fn line_form_equals_the_per_cell_form_bit_for_bit() {
         for (d, has_v) in [(Dims3::new(9, 7, 6), true), (Dims3::new(8, 1, 5), false)] {
-            let (u, v, w) = (
-                noise(d, 1, -3.0, 3.0),
-                noise(d, 2, -3.0, 3.0),
-                noise(d, 3, -3.0, 3.0),
-            );
-            let vel = Vel {
-                u: &u,
-                v: &v,
-                w: &w,
-                has_v,
-            };
+            let uvw = noise_velocity(d);
+            let vel = vel_of(&uvw, has_v);
             let (f, g) = (noise(d, 4, 0.0, 10.0), noise(d, 5, 200.0, 400.0));
             let (mut a, mut b, mut c, mut e) = (d.zeros(), d.zeros(), d.zeros(), d.zeros());
             let (ia, oka) = substep(d, vel, 0.1, &[1.0, 0.8], &[&f, &g], vec![&mut a, &mut b]);
@@ -729,17 +734,8 @@ mod tests {
             (Dims3::new(16, 14, 12), true),
             (Dims3::new(16, 1, 12), false),
         ] {
-            let (u, v, w) = (
-                noise(d, 1, -3.0, 3.0),
-                noise(d, 2, -3.0, 3.0),
-                noise(d, 3, -3.0, 3.0),
-            );
-            let vel = Vel {
-                u: &u,
-                v: &v,
-                w: &w,
-                has_v,
-            };
+            let uvw = noise_velocity(d);
+            let vel = vel_of(&uvw, has_v);
             let none = d.zeros();
             let mut blob = d.zeros();
             let dense = noise(d, 6, 1.0, 5.0);
