@@ -267,15 +267,18 @@ impl RowWork {
     fn trace<const S: usize>(&mut self, d: Dims3, vel: Vel, s: f32, p0: [usize; 3], m: usize) {
         let off = STAGGERS[S];
         let c0 = p0[2] * d.sz() + p0[1] * d.sy() + p0[0];
-        for v in self
-            .v0
-            .iter_mut()
-            .chain(&mut self.mid)
-            .chain(&mut self.v1)
-            .chain(&mut self.dep)
-            .chain(std::iter::once(&mut self.back))
-        {
-            v.resize(m, 0.0);
+        // Every row of a pass has the same length: size the work arrays when it changes only.
+        if self.back.len() != m {
+            for v in self
+                .v0
+                .iter_mut()
+                .chain(&mut self.mid)
+                .chain(&mut self.v1)
+                .chain(&mut self.dep)
+                .chain(std::iter::once(&mut self.back))
+            {
+                v.resize(m, 0.0);
+            }
         }
         velocity_at_samples::<S>(d, vel, c0, &mut self.v0, m);
         let [v0x, v0y, v0z] = &self.v0;
@@ -429,10 +432,12 @@ impl RowStencil {
     fn build(&mut self, d: Dims3, off: [f32; 3], pos: &[Vec<f32>; 3], p0: [usize; 3], m: usize) {
         (self.sy, self.sz) = (d.sy(), d.sz());
         let (sy, sz) = (d.sy() as i32, d.sz() as i32);
-        for v in self.t.iter_mut() {
-            v.resize(m, 0.0);
+        if self.rel.len() != m {
+            for v in self.t.iter_mut() {
+                v.resize(m, 0.0);
+            }
+            self.rel.resize(m, 0);
         }
-        self.rel.resize(m, 0);
         let [tx, ty, tz] = &mut self.t;
         let (tx, ty, tz, rel) = (&mut tx[..m], &mut ty[..m], &mut tz[..m], &mut self.rel[..m]);
         let (px, py, pz) = (&pos[0][..m], &pos[1][..m], &pos[2][..m]);
