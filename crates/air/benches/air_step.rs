@@ -168,7 +168,7 @@ fn measure(
         iters as f64 / n as f64,
         substeps as f64 / n as f64,
     );
-    let total = times.iter().sum::<f64>() / n as f64;
+    let mean_step = times.iter().sum::<f64>() / n as f64;
     println!(
         "  per-stage split: mean time, share of the mean step, bytes moved, fraction of the \
          roofline (against the median triad); advect velocity and projection run beside fire \
@@ -182,7 +182,7 @@ fn measure(
     {
         println!(
             "  {name:<18} {t:>7.3} s  {:>5.1} %  {:>6.2} GB  {:>5.1} %",
-            100.0 * t / total,
+            100.0 * t / mean_step,
             b / 1e9,
             100.0 * b / t.max(1e-12) / bw
         );

@@ -175,13 +175,14 @@ fn all_zero(row: &[f32]) -> bool {
     row.iter().fold(0u32, |acc, v| acc | v.to_bits()) == 0
 }
 
-/// True when the rows a row's fluxes read are all +0 (`zero[pk][pj]` from [`all_zero`], set
-/// for layers `zlo..=zhi`): the row and the rows one south, one and two north in its layer, and
-/// the rows one and two below and above in its column (clamped to the padded grid).
-fn quiet(zero: &[Vec<bool>], pj: usize, pk: usize, ny: usize, zlo: usize, zhi: usize) -> bool {
-    let zl = &zero[pk];
-    let rows = zl[pj - 1] && zl[pj] && zl[pj + 1] && zl[(pj + 2).min(ny + 1)];
-    rows && (pk.saturating_sub(2).max(zlo)..=(pk + 2).min(zhi)).all(|k| zero[k][pj])
+/// True when the rows a row's fluxes read are all +0 (`zero[pk * (ny + 2) + pj]` from
+/// [`all_zero`], set for layers `zlo..=zhi`): the row and the rows one south, one and two north
+/// in its layer, and the rows one and two below and above in its column (clamped to the padded
+/// grid).
+fn quiet(zero: &[bool], pj: usize, pk: usize, ny: usize, zlo: usize, zhi: usize) -> bool {
+    let at = |k: usize, j: usize| zero[k * (ny + 2) + j];
+    let rows = at(pk, pj - 1) && at(pk, pj) && at(pk, pj + 1) && at(pk, (pj + 2).min(ny + 1));
+    rows && (pk.saturating_sub(2).max(zlo)..=(pk + 2).min(zhi)).all(|k| at(k, pj))
 }
 
 /// The flux of every face of a line whose stencil is all +0: u (0 + h 0) = u 0, sign of zero
@@ -287,16 +288,17 @@ pub fn substep(
             if first > last {
                 return (vec![0.0; nf], true);
             }
-            // Which padded rows of each field are all +0 (`zero[f][pk][pj]`), for the layers
-            // the chunk's stencils reach, found a row ahead of the walk (each row is about to
-            // be read anyway).
+            // Which padded rows of each field are all +0 (`zero[f * rows_f + pk * (ny + 2) +
+            // pj]`), for the layers the chunk's stencils reach, found a row ahead of the walk
+            // (each row is about to be read anyway).
             let (zlo, zhi) = (first.saturating_sub(2), (last + 2).min(nz + 1));
-            let mut zero = vec![vec![vec![false; ny + 2]; nz + 2]; nf];
-            let mark = |zero: &mut Vec<Vec<Vec<bool>>>, pj: usize| {
-                for (f, z) in zero.iter_mut().enumerate() {
-                    for (pk, zl) in z.iter_mut().enumerate().take(zhi + 1).skip(zlo) {
+            let rows_f = (nz + 2) * (ny + 2);
+            let mut zero = vec![false; nf * rows_f];
+            let mark = |zero: &mut [bool], pj: usize| {
+                for (f, z) in zero.chunks_mut(rows_f).enumerate() {
+                    for pk in zlo..=zhi {
                         let c = pk * sz + pj * sy;
-                        zl[pj] = all_zero(&src[f][c..c + sy]);
+                        z[pk * (ny + 2) + pj] = all_zero(&src[f][c..c + sy]);
                     }
                 }
             };
@@ -340,7 +342,7 @@ pub fn substep(
                     for f in 0..nf {
                         let (x, fc) = (src[f], &mut faces[group[f]]);
                         let a = row + 1;
-                        if quiet(&zero[f], pj, pk, ny, zlo, zhi) {
+                        if quiet(&zero[f * rows_f..(f + 1) * rows_f], pj, pk, ny, zlo, zhi) {
                             // Every value the row's fluxes read is +0: each flux is u 0 (the
                             // limiter 0 / 1, the upwind value 0), the update leaves +0, and
                             // the boundary sums gain only zeros. The carried north and top

@@ -157,19 +157,19 @@ pub fn step(
     let (heat, scal_s, scal_bytes) = scalars;
     report.projection = projection;
     report.heat = heat; // eqs 36-38, wood combustion
-    let t = std::time::Instant::now();
-    boundary::scalars(s, p);
-    for (k, (t, b)) in [(3, (vel_s[0], vel_bytes[0])), (4, (vel_s[1], vel_bytes[1]))]
-        .into_iter()
-        .chain([
-            (5, (scal_s[0], scal_bytes[0])),
-            (6, (scal_s[1], scal_bytes[1])),
-        ])
-    {
-        report.phase_s[k] = t;
+    for (k, secs, b) in [
+        (3, vel_s[0], vel_bytes[0]),
+        (4, vel_s[1], vel_bytes[1]),
+        (5, scal_s[0], scal_bytes[0]),
+        (6, scal_s[1], scal_bytes[1]),
+    ] {
+        report.phase_s[k] = secs;
         report.phase_bytes[k] = b;
     }
-    report.phase_s[6] += t.elapsed().as_secs_f64();
+    // The scalars' boundary constraint counts with their diffusion, as before the split.
+    let t_bnd = std::time::Instant::now();
+    boundary::scalars(s, p);
+    report.phase_s[6] += t_bnd.elapsed().as_secs_f64();
     w.traffic_bytes += scal_bytes[0] + scal_bytes[1];
     clock.skip(w);
     if !advect_scalars(s, p, w, dt, &mut report) {
