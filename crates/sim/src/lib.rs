@@ -3,19 +3,17 @@
 //! `scenario` parses and checks TOML scenarios; each `*_run` module turns a scenario into model
 //! states and runs it, writing its outputs. Only this crate knows that the models meet.
 
-pub mod air_run;
-pub mod air_window;
-pub mod aircraft_run;
-pub mod coupled;
-pub mod coupled_run;
-pub mod drop_plan;
+pub mod coupler;
 pub mod error;
-pub mod fire_run;
+pub mod exchange;
 pub mod fuel_models;
 pub mod landscape;
+pub mod mission;
+pub mod output;
+pub mod run;
 pub mod scenario;
-pub mod weather;
-pub mod wind_compare;
+pub mod schedule;
+pub mod world;
 
 pub use error::SimError;
 pub use scenario::Scenario;
@@ -37,25 +35,17 @@ pub fn run(
     if (s.fuel.is_some() || s.landscape.is_some())
         && (s.atmosphere.is_some() || !s.aircraft.is_empty())
     {
-        return coupled_run::run_coupled(s, file, out, progress);
+        return run::coupled::run_coupled(s, file, out, progress);
     }
     if s.fuel.is_some() || s.landscape.is_some() {
-        return fire_run::run_fire(s, file, out, progress);
+        return run::fire::run_fire(s, file, out, progress);
     }
-    if let Some(v) = &s.air {
-        let a: air_run::AirScenario =
-            v.clone()
-                .try_into()
-                .map_err(|e: toml::de::Error| SimError::Parse {
-                    file: file.to_string(),
-                    message: format!("[air]: {e}"),
-                })?;
+    if let Some(a) = &s.air {
         a.check(file)?;
-        return air_run::run(&a, out, progress);
+        return run::air::run(a, out, progress);
     }
-    if let Some(v) = &s.flight {
-        let f = aircraft_run::FlightScenario::from_value(v, file)?;
-        return aircraft_run::run_named(&f, &s.name, file, out, progress);
+    if let Some(f) = &s.flight {
+        return run::flight::run_named(f, &s.name, file, out, progress);
     }
     Err(SimError::config(
         file,

@@ -1,7 +1,8 @@
 //! Air-only runs through `air_run::run`: a small 2-D scenario writes its summary, time series and
 //! pictures, and the built-in paper 5.1 scenario parses and passes its checks.
 
-use airattack_sim::air_run::{self, AirScenario};
+use airattack_sim::run::air as air_run;
+use airattack_sim::scenario::air::AirScenario;
 
 fn small() -> AirScenario {
     toml::from_str(

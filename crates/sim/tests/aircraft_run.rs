@@ -2,19 +2,19 @@
 //! short run of each aircraft writes its outputs, and bad input is refused with an error that
 //! names the file, the field, the value and what is allowed.
 
-use airattack_sim::aircraft_run::{self, FlightScenario};
+use airattack_sim::run::flight as aircraft_run;
 use airattack_sim::scenario::builtin_list;
+use airattack_sim::scenario::flight::FlightScenario;
 use airattack_sim::{Scenario, SimError};
 
 fn flight_of(name: &str) -> FlightScenario {
     let s = Scenario::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
-    FlightScenario::from_value(s.flight.as_ref().expect("a [flight] table"), name)
-        .unwrap_or_else(|e| panic!("{name}: {e}"))
+    s.flight.expect("a [flight] table")
 }
 
 fn from_text(text: &str) -> Result<FlightScenario, SimError> {
     let s = Scenario::from_toml(text, "bad.toml")?;
-    let f = FlightScenario::from_value(s.flight.as_ref().expect("[flight]"), "bad.toml")?;
+    let f = s.flight.expect("[flight]");
     f.check("bad.toml")?;
     Ok(f)
 }

@@ -1,7 +1,7 @@
 //! The coupled framework without the air model (fast): missions, water bookkeeping, twins,
 //! determinism and bad input. (Runs with the air model are exercised by `coupled-quick`.)
 
-use airattack_sim::coupled::World;
+use airattack_sim::coupler::World;
 use airattack_sim::Scenario;
 
 const BASE: &str = r#"

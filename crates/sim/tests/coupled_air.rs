@@ -7,7 +7,8 @@ use airattack_aircraft::model::{Controls, Params as AcParams};
 use airattack_aircraft::plan::{Plan, Waypoint};
 use airattack_aircraft::trim::{trim_helicopter, TrimTarget};
 use airattack_aircraft::wind::Wind;
-use airattack_sim::coupled::{air_to_aircraft, aircraft_to_air, World};
+use airattack_sim::coupler::World;
+use airattack_sim::exchange::{air_to_aircraft, aircraft_to_air};
 use airattack_sim::Scenario;
 use glam::DVec3;
 
@@ -297,7 +298,7 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
                 drop: false,
             }],
         };
-        let dt = airattack_sim::coupled::AIRCRAFT_DT_S;
+        let dt = airattack_sim::schedule::AIRCRAFT_DT_S;
         let mut f = Flight::new(p, s, plan, wind, ground, dt).unwrap();
         let (mut peak, mut last) = (0.0f64, 0.0);
         for _ in 0..(90.0 / dt) as usize {

@@ -1,8 +1,10 @@
 //! Fire runs through the scenario layer: built-ins parse, prescribed wind fields drive the fire.
 
 use airattack_io::ascii_grid::{write_ascii_grid, GridGeo};
+use airattack_sim::run::fire::run_fire;
 use airattack_sim::scenario::builtin_list;
-use airattack_sim::{fire_run, Scenario};
+use airattack_sim::world::fire_world::build_fire;
+use airattack_sim::Scenario;
 
 #[test]
 fn every_built_in_fire_scenario_parses_and_checks() {
@@ -10,7 +12,7 @@ fn every_built_in_fire_scenario_parses_and_checks() {
         let s = Scenario::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(s.name, name, "built-in name must match its file stem");
         if s.fuel.is_some() {
-            fire_run::build_fire(&s, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+            build_fire(&s, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
     }
 }
@@ -38,7 +40,7 @@ fn a_prescribed_wind_field_drives_the_fire_like_the_same_uniform_wind() {
     write_ascii_grid(&dir.join("u.asc"), &geo, -9999.0, |_, _| Some(5.0)).unwrap();
     write_ascii_grid(&dir.join("v.asc"), &geo, -9999.0, |_, _| Some(0.0)).unwrap();
     let run = |s: &Scenario| {
-        let mut w = fire_run::build_fire(s, "s.toml").unwrap();
+        let mut w = build_fire(s, "s.toml").unwrap();
         w.light_due(0.0, "s.toml").unwrap();
         while w.state.t_s < 600.0 {
             w.step(2.0, None).unwrap();
@@ -61,10 +63,7 @@ fn a_prescribed_wind_field_drives_the_fire_like_the_same_uniform_wind() {
     let small = GridGeo { ncols: 10, ..geo };
     write_ascii_grid(&dir.join("v.asc"), &small, -9999.0, |_, _| Some(0.0)).unwrap();
     let s = scenario(&dir, "[wind]\nu_10m_asc = \"u.asc\"\nv_10m_asc = \"v.asc\"");
-    let err = fire_run::build_fire(&s, "s.toml")
-        .err()
-        .unwrap()
-        .to_string();
+    let err = build_fire(&s, "s.toml").err().unwrap().to_string();
     assert!(
         err.contains("wind.v_10m_asc") && err.contains("30 x 30"),
         "{err}"
@@ -109,7 +108,7 @@ fn gis_outputs_read_back_independently_and_perimeters_sit_on_the_rasters() {
     let s = Scenario::load(p.to_str().unwrap()).unwrap();
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    let summary = fire_run::run_fire(&s, "gis.toml", &out, &mut |_| {}).unwrap();
+    let summary = run_fire(&s, "gis.toml", &out, &mut |_| {}).unwrap();
     assert!(
         summary["burnt_area_ha"].as_f64().unwrap() > 20.0,
         "{summary}"

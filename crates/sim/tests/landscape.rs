@@ -8,13 +8,14 @@ use airattack_io::ascii_grid::GridGeo;
 use airattack_io::geotiff::{write_geotiff, Crs};
 use airattack_io::lcp::{write_lcp, Lcp, LcpUnits, BAND_NAMES};
 use airattack_io::proj::MapCrs;
-use airattack_sim::fire_run::{build_fire, local_prj};
 use airattack_sim::fuel_models::{
     lookup, rothermel, surface_calibration, wind_adjustment_factor, Canopy, FuelClass, FuelCodes,
     Moistures, SurfaceWind, KG_M2_PER_TON_ACRE,
 };
 use airattack_sim::landscape::load;
-use airattack_sim::weather::apply;
+use airattack_sim::output::gis::local_prj;
+use airattack_sim::world::fire_world::apply;
+use airattack_sim::world::fire_world::build_fire;
 use airattack_sim::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -160,7 +161,7 @@ fn a_utm_raster_is_reprojected_and_a_raster_in_another_crs_than_the_others_is_re
         yll_m: (y0 - 500.0).floor(),
         cell_m: 10.0,
     };
-    let plane = airattack_sim::landscape::domain_crs(&airattack_sim::scenario::Domain {
+    let plane = airattack_sim::landscape::rasters::domain_crs(&airattack_sim::scenario::Domain {
         nx: NX,
         ny: NY,
         cell_m: A,
@@ -317,7 +318,7 @@ fn nodata_cells_cannot_burn_and_their_fraction_is_reported() {
     let out = d.join("out");
     std::fs::create_dir_all(&out).unwrap();
     let summary =
-        airattack_sim::fire_run::run_fire(&s, "synthetic.toml", &out, &mut |_| {}).unwrap();
+        airattack_sim::run::fire::run_fire(&s, "synthetic.toml", &out, &mut |_| {}).unwrap();
     assert_eq!(summary["nodata_fraction"].as_f64(), Some(0.25), "{summary}");
     assert_eq!(summary["landscape"]["nodata_fraction"].as_f64(), Some(0.25));
     let on_disk: serde_json::Value =

@@ -4,7 +4,8 @@
 use airattack_io::geotiff::read_geotiff;
 use airattack_io::proj::MapCrs;
 use airattack_sim::fuel_models::{lookup, FuelClass, FuelCodes};
-use airattack_sim::landscape::{load, to_domain_xy};
+use airattack_sim::landscape::load;
+use airattack_sim::landscape::rasters::to_domain_xy;
 use airattack_sim::Scenario;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -102,7 +103,7 @@ fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
     r.map_times_s = vec![];
     let out = std::env::temp_dir().join(format!("aa-tubbs-{}", std::process::id()));
     let t = Instant::now();
-    let summary = airattack_sim::fire_run::run_fire(&s, FILE, &out, &mut |_| {}).unwrap();
+    let summary = airattack_sim::run::fire::run_fire(&s, FILE, &out, &mut |_| {}).unwrap();
     println!("run in {:.1} s: {summary}", t.elapsed().as_secs_f64());
     let burnt_ha = summary["burnt_area_ha"].as_f64().unwrap();
     assert!(burnt_ha > 10.0, "{burnt_ha} ha");
@@ -167,7 +168,7 @@ fn tubbs_fuel_codes_match_a_gdal_warp_onto_the_domain_grid() {
 fn tubbs_scenario_without_its_data_folder_names_the_missing_file() {
     let mut s = Scenario::load("tubbs-2017").expect("built-in tubbs-2017 parses");
     s.base_dir = std::env::temp_dir().join("aa-no-such-data-folder");
-    let e = airattack_sim::fire_run::build_fire(&s, FILE)
+    let e = airattack_sim::world::fire_world::build_fire(&s, FILE)
         .err()
         .expect("no data, no fire")
         .to_string();

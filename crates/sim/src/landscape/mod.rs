@@ -25,284 +25,32 @@
 //! entry that is missing, fuel codes that neither the table nor an override defines, corrupt
 //! files, unsupported compression or CRS.
 
-use crate::error::{check_range, SimError};
-use crate::fuel_models::{
-    cell_bed, lookup, surface_calibration, wind_adjustment_factor, Canopy, CellLoads, FuelClass,
-    FuelCodes, FuelOverride, Moistures, SurfaceWind, U10_OVER_U20FT,
-};
-use crate::scenario::{Domain, Scenario};
+use crate::landscape::weather::WeatherDriver;
+
+use crate::landscape::rasters::{cell_centres_in, open_raster};
+
+pub mod rasters;
+pub mod weather;
+
+use crate::error::SimError;
+use crate::fuel_models::cell_bed;
+use crate::fuel_models::lookup;
+use crate::fuel_models::surface_calibration;
+use crate::fuel_models::wind_adjustment_factor;
+use crate::fuel_models::Canopy;
+use crate::fuel_models::CellLoads;
+use crate::fuel_models::FuelClass;
+use crate::fuel_models::Moistures;
+use crate::fuel_models::SurfaceWind;
+use crate::fuel_models::U10_OVER_U20FT;
+use crate::scenario::landscape::LandscapeSpec;
+use crate::scenario::Domain;
+use crate::scenario::Scenario;
 use airattack_core::{Dims2, Terrain};
 use airattack_fire::{CellFuel, FuelBed};
-use airattack_io::proj::{Ellipsoid, MapCrs, Projection};
-use airattack_io::raster_in::{read_raster, InputRaster};
-use serde::{Deserialize, Serialize};
+use airattack_io::proj::MapCrs;
+use airattack_io::raster_in::InputRaster;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-
-/// The `[landscape]` table of a scenario.
-#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct LandscapeSpec {
-    /// A FARSITE/FlamMap landscape file holding every layer (path relative to the scenario
-    /// file). Exclusive with the individual rasters.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lcp: Option<String>,
-    /// Elevation raster (GeoTIFF or ESRI ASCII grid), m unless `dem_scale` says otherwise.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dem: Option<String>,
-    /// Fuel model code raster (codes of `fuel_codes`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fuel: Option<String>,
-    /// Canopy cover raster, percent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cc: Option<String>,
-    /// Canopy height raster (LANDFIRE: 10 x m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ch: Option<String>,
-    /// Canopy base height raster (LANDFIRE: 10 x m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cbh: Option<String>,
-    /// Canopy bulk density raster (LANDFIRE: 100 x kg/m^3).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cbd: Option<String>,
-    /// Metres per stored DEM unit (default 1; 0.3048 for feet).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dem_scale: Option<f64>,
-    /// Percent per stored canopy-cover unit (default 1).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cc_scale: Option<f64>,
-    /// Metres per stored canopy-height unit (default 0.1, LANDFIRE's 10 x m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ch_scale: Option<f64>,
-    /// Metres per stored canopy-base-height unit (default 0.1, LANDFIRE's 10 x m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cbh_scale: Option<f64>,
-    /// kg/m^3 per stored bulk-density unit (default 0.01, LANDFIRE's 100 x kg/m^3).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cbd_scale: Option<f64>,
-    /// The fuel code table: `sb40` (Scott & Burgan 2005, default) or `anderson13`.
-    #[serde(default)]
-    pub fuel_codes: FuelCodes,
-    /// Replacements for fuel codes, keyed by code: `[landscape.fuel_override.142]`.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
-    pub fuel_override: BTreeMap<String, FuelOverride>,
-    /// CRS of rasters that declare none (an ASCII grid or LCP without a `.prj`): `EPSG:nnnn`,
-    /// a `+proj=` string or WKT.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub crs: Option<String>,
-    /// The nodata value of rasters that declare none (LCP files: -9999 by convention). Without
-    /// it such a GeoTIFF or ASCII grid is refused.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub nodata: Option<f64>,
-    /// 1-h dead fuel moisture, percent, where no weather stream gives it. Default 6 (Scott &
-    /// Burgan 2005 moisture scenario D2, "low dead fuel moisture").
-    #[serde(default = "d_m1")]
-    pub moisture_1h_pct: f64,
-    /// 10-h dead fuel moisture, percent. Default 7 (D2).
-    #[serde(default = "d_m10")]
-    pub moisture_10h_pct: f64,
-    /// 100-h dead fuel moisture, percent. Default 8 (D2).
-    #[serde(default = "d_m100")]
-    pub moisture_100h_pct: f64,
-    /// Live herbaceous moisture, percent. Default 30 (L1, fully cured).
-    #[serde(default = "d_herb")]
-    pub moisture_herb_pct: f64,
-    /// Live woody moisture, percent. Default 60 (L1).
-    #[serde(default = "d_woody")]
-    pub moisture_woody_pct: f64,
-    /// Foliar moisture content of the canopy, percent. Default 100 (the FMC FlamMap and Van
-    /// Wagner's 1977 crown-fire examples use).
-    #[serde(default = "d_foliar")]
-    pub foliar_moisture_pct: f64,
-}
-
-fn d_m1() -> f64 {
-    6.0
-}
-fn d_m10() -> f64 {
-    7.0
-}
-fn d_m100() -> f64 {
-    8.0
-}
-fn d_herb() -> f64 {
-    30.0
-}
-fn d_woody() -> f64 {
-    60.0
-}
-fn d_foliar() -> f64 {
-    100.0
-}
-
-impl LandscapeSpec {
-    /// Range-check the table (files are opened when the run is built).
-    pub fn check(&self, file: &str) -> Result<(), SimError> {
-        let rasters = [
-            ("dem", &self.dem),
-            ("fuel", &self.fuel),
-            ("cc", &self.cc),
-            ("ch", &self.ch),
-            ("cbh", &self.cbh),
-            ("cbd", &self.cbd),
-        ];
-        match &self.lcp {
-            Some(l) => {
-                if let Some((k, _)) = rasters.iter().find(|r| r.1.is_some()) {
-                    return Err(SimError::config(
-                        file,
-                        &format!("landscape.{k}"),
-                        "(given)",
-                        format!("either landscape.lcp (= {l}) or individual rasters, not both"),
-                    ));
-                }
-                for (k, v) in [
-                    ("dem_scale", self.dem_scale),
-                    ("cc_scale", self.cc_scale),
-                    ("ch_scale", self.ch_scale),
-                    ("cbh_scale", self.cbh_scale),
-                    ("cbd_scale", self.cbd_scale),
-                ] {
-                    if let Some(v) = v {
-                        return Err(SimError::config(
-                            file,
-                            &format!("landscape.{k}"),
-                            v,
-                            "nothing with landscape.lcp: an LCP header states its units",
-                        ));
-                    }
-                }
-            }
-            None => {
-                for k in ["dem", "fuel"] {
-                    if rasters.iter().any(|r| r.0 == k && r.1.is_none()) {
-                        return Err(SimError::config(
-                            file,
-                            &format!("landscape.{k}"),
-                            "(missing)",
-                            "a raster path (GeoTIFF .tif or ESRI ASCII .asc), or landscape.lcp",
-                        ));
-                    }
-                }
-                let canopy: Vec<&str> = rasters[2..]
-                    .iter()
-                    .filter(|r| r.1.is_some())
-                    .map(|r| r.0)
-                    .collect();
-                if !canopy.is_empty() && canopy.len() < 4 {
-                    let missing: Vec<&str> = ["cc", "ch", "cbh", "cbd"]
-                        .into_iter()
-                        .filter(|k| !canopy.contains(k))
-                        .collect();
-                    return Err(SimError::config(
-                        file,
-                        &format!("landscape.{}", missing[0]),
-                        "(missing)",
-                        format!(
-                            "all four canopy rasters cc, ch, cbh, cbd or none (missing: {})",
-                            missing.join(", ")
-                        ),
-                    ));
-                }
-            }
-        }
-        for (k, v, lo, hi) in [
-            ("dem_scale", self.dem_scale, 1e-3, 1e3),
-            ("cc_scale", self.cc_scale, 1e-3, 1e3),
-            ("ch_scale", self.ch_scale, 1e-4, 1e2),
-            ("cbh_scale", self.cbh_scale, 1e-4, 1e2),
-            ("cbd_scale", self.cbd_scale, 1e-6, 10.0),
-        ] {
-            if let Some(v) = v {
-                check_range(file, &format!("landscape.{k}"), v, lo, hi)?;
-            }
-        }
-        if let Some(n) = self.nodata {
-            if !n.is_finite() {
-                return Err(SimError::config(
-                    file,
-                    "landscape.nodata",
-                    n,
-                    "a finite number",
-                ));
-            }
-        }
-        if let Some(c) = &self.crs {
-            MapCrs::parse(c)
-                .map_err(|e| SimError::config(file, "landscape.crs", c, e.to_string()))?;
-        }
-        check_range(
-            file,
-            "landscape.moisture_1h_pct",
-            self.moisture_1h_pct,
-            1.0,
-            60.0,
-        )?;
-        check_range(
-            file,
-            "landscape.moisture_10h_pct",
-            self.moisture_10h_pct,
-            1.0,
-            60.0,
-        )?;
-        check_range(
-            file,
-            "landscape.moisture_100h_pct",
-            self.moisture_100h_pct,
-            1.0,
-            60.0,
-        )?;
-        check_range(
-            file,
-            "landscape.moisture_herb_pct",
-            self.moisture_herb_pct,
-            30.0,
-            300.0,
-        )?;
-        check_range(
-            file,
-            "landscape.moisture_woody_pct",
-            self.moisture_woody_pct,
-            30.0,
-            300.0,
-        )?;
-        check_range(
-            file,
-            "landscape.foliar_moisture_pct",
-            self.foliar_moisture_pct,
-            30.0,
-            300.0,
-        )?;
-        for (code, o) in &self.fuel_override {
-            let field = format!("landscape.fuel_override.{code}");
-            let c: i32 = code.parse().map_err(|_| {
-                SimError::config(file, &field, code, "an integer fuel code as the key")
-            })?;
-            o.check(file, &field)?;
-            if let Err(missing) = o.apply(c, lookup(self.fuel_codes, c).as_ref()) {
-                return Err(SimError::config(
-                    file,
-                    &format!("{field}.{missing}"),
-                    "(missing)",
-                    format!("needed: code {c} is not in the {:?} table", self.fuel_codes),
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    /// Moistures of the spec, as fractions.
-    pub fn moistures(&self) -> Moistures {
-        Moistures {
-            m1: self.moisture_1h_pct / 100.0,
-            m10: self.moisture_10h_pct / 100.0,
-            m100: self.moisture_100h_pct / 100.0,
-            herb: self.moisture_herb_pct / 100.0,
-            woody: self.moisture_woody_pct / 100.0,
-            foliar: self.foliar_moisture_pct / 100.0,
-        }
-    }
-}
 
 /// A landscape on the scenario's grid.
 #[derive(Clone, Debug)]
@@ -411,88 +159,6 @@ impl Landscape {
             "notes": self.notes,
         })
     }
-}
-
-/// The CRS of the domain's plane: transverse Mercator about the domain centre, scale 1, WGS84
-/// (what `fire_run::write_gis` declares in its GeoTIFFs).
-pub fn domain_crs(d: &Domain) -> MapCrs {
-    MapCrs {
-        projection: Projection::TransverseMercator {
-            lat0_deg: d.center_lat_deg,
-            lon0_deg: d.center_lon_deg,
-            k0: 1.0,
-            false_easting: 0.0,
-            false_northing: 0.0,
-        },
-        ellipsoid: Ellipsoid::WGS84,
-        unit_m: 1.0,
-        name: "domain plane".into(),
-    }
-}
-
-/// A point in a raster CRS -> domain coordinates (m east and north of the domain's south-west
-/// corner, the frame of `[[ignition]]` and fuel patches).
-pub fn to_domain_xy(crs: &MapCrs, d: &Domain, x: f64, y: f64) -> (f64, f64) {
-    let (lat, lon) = crs.inverse(x, y);
-    let (e, n) = domain_crs(d).forward(lat, lon);
-    (
-        e + d.nx as f64 * d.cell_m / 2.0,
-        n + d.ny as f64 * d.cell_m / 2.0,
-    )
-}
-
-/// Centres of the domain's cells in `crs`, south row first.
-pub fn cell_centres_in(crs: &MapCrs, d: &Domain) -> Vec<(f64, f64)> {
-    let plane = domain_crs(d);
-    let (hx, hy) = (d.nx as f64 * d.cell_m / 2.0, d.ny as f64 * d.cell_m / 2.0);
-    let mut out = Vec::with_capacity(d.nx * d.ny);
-    for j in 0..d.ny {
-        for i in 0..d.nx {
-            let e = (i as f64 + 0.5) * d.cell_m - hx;
-            let n = (j as f64 + 0.5) * d.cell_m - hy;
-            let (lat, lon) = plane.inverse(e, n);
-            out.push(crs.forward(lat, lon));
-        }
-    }
-    out
-}
-
-/// Resolve a scenario path against its base folder.
-pub fn resolve(s: &Scenario, rel: &str) -> PathBuf {
-    let p = Path::new(rel);
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        s.base_dir.join(p)
-    }
-}
-
-/// Open a raster named by `field`, with a message naming the file and where it was looked for.
-pub fn open_raster(
-    s: &Scenario,
-    file: &str,
-    field: &str,
-    rel: &str,
-) -> Result<InputRaster, SimError> {
-    let path = resolve(s, rel);
-    if !path.exists() {
-        let base = if s.base_dir.as_os_str().is_empty() {
-            "the working directory".to_string()
-        } else {
-            s.base_dir.display().to_string()
-        };
-        return Err(SimError::config(
-            file,
-            field,
-            rel,
-            format!(
-                "an existing raster file (looked for {}; relative paths are resolved against {base})",
-                path.display()
-            ),
-        ));
-    }
-    read_raster(&path)
-        .map_err(|e| SimError::config(file, field, rel, format!("a readable raster: {e}")))
 }
 
 /// One layer: its raster, band and scale to SI.
@@ -966,7 +632,7 @@ pub fn fuel_bed(
             .map(|g| g.t_s)
             .fold(f64::INFINITY, f64::min);
         let t0 = if t0.is_finite() { t0 } else { 0.0 };
-        if let Some((note, mean)) = crate::weather::initial_moisture(&mut l, s, file, t0)? {
+        if let Some((note, mean)) = initial_moisture(&mut l, s, file, t0)? {
             l.notes.push(note);
             reference.m1 = mean[0];
             reference.m10 = mean[1];
@@ -993,4 +659,51 @@ pub fn fuel_bed(
         loads: l.loads,
         surface_wind: l.surface_wind,
     })
+}
+
+/// Set the landscape's initial fuel moisture from the weather stream at time `t0` (the first
+/// ignition). Returns a note for the user and the mean 1-h, 10-h and 100-h moistures (fractions)
+/// over burnable cells, or None when the stream has no moisture.
+pub fn initial_moisture(
+    l: &mut Landscape,
+    s: &Scenario,
+    file: &str,
+    t0: f64,
+) -> Result<Option<(String, [f64; 3])>, SimError> {
+    let drv = WeatherDriver::load(s, file, None)?;
+    let d = l.fuel.dims;
+    let Some(dead) = drv.dead_moisture(t0, d.cells()) else {
+        return Ok(None);
+    };
+    let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+    let (mut sum, mut n) = ([0.0f64; 3], 0usize);
+    for j in 0..d.ny {
+        for i in 0..d.nx {
+            let k = d.idx(i, j);
+            if l.loads[k].total <= 0.0 {
+                continue;
+            }
+            let c = j * d.nx + i;
+            lo = lo.min(dead[0][c]);
+            hi = hi.max(dead[0][c]);
+            for (s, m) in sum.iter_mut().zip(&dead) {
+                *s += m[c] as f64;
+            }
+            n += 1;
+            l.fuel.moisture0[k] = l.loads[k].moisture(dead[0][c], dead[1][c], dead[2][c]);
+        }
+    }
+    if n == 0 {
+        return Ok(None);
+    }
+    let mean = sum.map(|s| s / n as f64);
+    Ok(Some((
+        format!(
+            "weather: initial dead fuel moisture from the stream at t = {t0} s (1-h {:.1} to {:.1} %, mean {:.1} %)",
+            100.0 * lo,
+            100.0 * hi,
+            100.0 * mean[0]
+        ),
+        mean,
+    )))
 }

@@ -5,6 +5,14 @@
 //! file, the field, the value and what is allowed. Built-in scenarios are the workspace's
 //! `scenarios/*.toml`, embedded at build time.
 
+use crate::scenario::coupled::AirframeKind;
+
+pub mod air;
+pub mod coupled;
+pub mod flight;
+pub mod landscape;
+pub mod weather;
+
 use crate::error::{check_range, SimError};
 use airattack_core::terrain::TerrainShape;
 use airattack_fire::FireParams;
@@ -39,11 +47,11 @@ pub struct Scenario {
     /// A real landscape (rasters of terrain, fuel models and canopy) resampled onto the domain;
     /// replaces `[terrain]` and `[fuel]` (fuel patches still apply on top).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub landscape: Option<crate::landscape::LandscapeSpec>,
+    pub landscape: Option<crate::scenario::landscape::LandscapeSpec>,
     /// A weather stream (time series or gridded hourly bands) driving wind and fuel moisture;
     /// replaces `[wind]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub weather: Option<crate::weather::WeatherSpec>,
+    pub weather: Option<crate::scenario::weather::WeatherSpec>,
     /// Fire-model parameters (every field optional; defaults documented in `FireParams`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fire: Option<FireParams>,
@@ -58,22 +66,20 @@ pub struct Scenario {
     pub run: Option<RunSpec>,
     /// The coupled air model above the fire (paper 3.2 with the coupling of section 4).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub atmosphere: Option<crate::coupled::AtmosphereSpec>,
+    pub atmosphere: Option<crate::scenario::coupled::AtmosphereSpec>,
     /// Firefighting aircraft and their missions.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub aircraft: Vec<crate::coupled::AircraftSpec>,
-    /// Air-only scenario (the fire-scene air model on a prescribed fire); its schema belongs to
-    /// `air_run`.
+    pub aircraft: Vec<crate::scenario::coupled::AircraftSpec>,
+    /// Air-only scenario (the fire-scene air model on a prescribed fire, `[air]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub air: Option<toml::Value>,
+    pub air: Option<crate::scenario::air::AirScenario>,
     /// Folder that relative paths in the scenario are resolved against (the file's folder; the
     /// working directory for built-ins).
     #[serde(skip)]
     pub base_dir: std::path::PathBuf,
-    /// Flight-only scenario (one aircraft on a waypoint plan); its schema belongs to
-    /// `aircraft_run`.
+    /// Flight-only scenario (one aircraft on a waypoint plan, `[flight]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub flight: Option<toml::Value>,
+    pub flight: Option<crate::scenario::flight::FlightScenario>,
 }
 
 /// Grid and placement.
@@ -384,18 +390,11 @@ impl Scenario {
         if let Some(l) = &self.landscape {
             l.check(file)?;
         }
-        crate::coupled::check(self, file)?;
-        if let Some(v) = &self.flight {
-            crate::aircraft_run::FlightScenario::from_value(v, file)?.check(file)?;
+        check_coupled(self, file)?;
+        if let Some(f) = &self.flight {
+            f.check(file)?;
         }
-        if let Some(v) = &self.air {
-            let a: crate::air_run::AirScenario =
-                v.clone()
-                    .try_into()
-                    .map_err(|e: toml::de::Error| SimError::Parse {
-                        file: file.to_string(),
-                        message: format!("[air]: {e}"),
-                    })?;
+        if let Some(a) = &self.air {
             a.check(file)?;
         }
         if let Some(w) = &self.weather {
@@ -556,4 +555,95 @@ pub fn builtin_list() -> Vec<(&'static str, String)> {
 /// The TOML text of a built-in scenario, as shipped (with its comments).
 pub fn builtin_text(name: &str) -> Option<&'static str> {
     builtin::BUILTIN.iter().find(|b| b.0 == name).map(|b| b.1)
+}
+
+/// Check the coupled tables of a scenario.
+pub(crate) fn check_coupled(s: &Scenario, file: &str) -> Result<(), SimError> {
+    if s.atmosphere.is_none() && s.aircraft.is_empty() {
+        return Ok(());
+    }
+    let r = s.run.as_ref().ok_or_else(|| {
+        SimError::config(file, "run", "(missing)", "a coupled scenario needs [run]")
+    })?;
+    let d = s.domain.as_ref().ok_or_else(|| {
+        SimError::config(
+            file,
+            "domain",
+            "(missing)",
+            "a coupled scenario needs [domain]",
+        )
+    })?;
+    let (w, h) = (d.nx as f64 * d.cell_m, d.ny as f64 * d.cell_m);
+    if r.twin == crate::scenario::TwinKind::ConstantWind
+        && (s.atmosphere.is_none() || s.aircraft.is_empty())
+    {
+        return Err(SimError::config(
+            file,
+            "run.twin",
+            "constant_wind",
+            "a scenario with [atmosphere] and [[aircraft]] (it compares the aircraft in the air model's wind with the constant boundary wind)",
+        ));
+    }
+    if let Some(a) = &s.atmosphere {
+        if !(4..=128).contains(&a.nz) {
+            return Err(SimError::config(
+                file,
+                "atmosphere.nz",
+                a.nz,
+                "an integer in [4, 128]",
+            ));
+        }
+        check_range(file, "atmosphere.air_dt_s", a.air_dt_s, 0.1, 30.0)?;
+    }
+    for (n, ac) in s.aircraft.iter().enumerate() {
+        let f = |x: &str| format!("aircraft[{n}].{x}");
+        for (fx, v, hi) in [
+            ("water_source_x_m", ac.water_source_x_m, w),
+            ("water_source_y_m", ac.water_source_y_m, h),
+        ] {
+            if !(v.is_finite() && v >= 0.0 && v < hi) {
+                return Err(SimError::config(
+                    file,
+                    &f(fx),
+                    v,
+                    format!("inside the domain: [0, {hi}) m"),
+                ));
+            }
+        }
+        check_range(file, &f("drop_agl_m"), ac.drop_agl_m, 15.0, 300.0)?;
+        check_range(file, &f("cruise_agl_m"), ac.cruise_agl_m, 20.0, 1000.0)?;
+        let vmax = match ac.airframe {
+            AirframeKind::Helicopter => 70.0,
+            AirframeKind::Airtanker => 150.0,
+        };
+        check_range(file, &f("drop_speed_mps"), ac.drop_speed_mps, 1.0, vmax)?;
+        check_range(file, &f("cruise_speed_mps"), ac.cruise_speed_mps, 1.0, vmax)?;
+        check_range(file, &f("refill_s"), ac.refill_s, 0.0, 3600.0)?;
+        if ac.drop_times_s.is_empty() {
+            return Err(SimError::config(
+                file,
+                &f("drop_times_s"),
+                "[]",
+                "at least one drop time",
+            ));
+        }
+        for (k, t) in ac.drop_times_s.iter().enumerate() {
+            check_range(
+                file,
+                &format!("aircraft[{n}].drop_times_s[{k}]"),
+                *t,
+                60.0,
+                r.duration_s,
+            )?;
+        }
+        if ac.drop_times_s.windows(2).any(|p| p[1] <= p[0]) {
+            return Err(SimError::config(
+                file,
+                &f("drop_times_s"),
+                format!("{:?}", ac.drop_times_s),
+                "increasing times",
+            ));
+        }
+    }
+    Ok(())
 }

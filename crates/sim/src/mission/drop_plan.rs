@@ -7,22 +7,9 @@
 //! local spread vector, which the fire model keeps per cell as the direction from its virtual
 //! source).
 
-use airattack_fire::{CellState, FireState, FuelBed};
-use serde::{Deserialize, Serialize};
+use crate::scenario::coupled::DropStrategy;
 
-/// Where to drop.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum DropStrategy {
-    /// The paper's rule: the burning cell of highest heat release, along the front there.
-    #[default]
-    HottestCell,
-    /// The head: the burning cell farthest along the wind (ties to the hottest).
-    Head,
-    /// The right flank (seen looking downwind): the burning cell farthest to the right of the
-    /// wind axis through the first ignition.
-    Flank,
-}
+use airattack_fire::{CellState, FireState, FuelBed};
 
 /// A planned drop line.
 #[derive(Clone, Copy, Debug, PartialEq)]

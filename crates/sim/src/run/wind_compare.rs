@@ -7,9 +7,16 @@
 //! water source until then), then part: the `constant_wind` twin's aircraft stop reading the
 //! air model. Both drop, so their fires differ only through where the water lands.
 
-use crate::coupled::{AircraftWind, Sortie, World};
-use crate::coupled_run::{first_drop_s, km, run_until, write_track_csv, Twin, BRANCH_LEAD_S};
+use crate::coupler::AircraftWind;
+use crate::coupler::Twin;
+use crate::coupler::World;
 use crate::error::SimError;
+use crate::mission::Sortie;
+use crate::output::coupled::km;
+use crate::output::coupled::write_track_csv;
+use crate::run::twin::first_drop_s;
+use crate::run::twin::run_until;
+use crate::run::twin::BRANCH_LEAD_S;
 use crate::scenario::Scenario;
 use airattack_aircraft::model::{Controls, Telemetry};
 use airattack_io::plot::{line_plot, map_png, Marker, Polyline, Series};

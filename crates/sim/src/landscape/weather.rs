@@ -24,174 +24,17 @@
 //! - Fields are refreshed every `update_interval_s` of simulated time (default 60 s), not every
 //!   fire step, so a 2-s step does not pay a full-grid interpolation.
 
-use crate::error::{check_range, SimError};
-use crate::fire_run::FireWorld;
 use crate::fuel_models::CellLoads;
-use crate::landscape::{cell_centres_in, open_raster, Landscape};
-use crate::scenario::Scenario;
-use airattack_fire::CellState;
+use airattack_core::Dims2;
+use airattack_fire::{CellState, FireState};
 use airattack_io::proj::MapCrs;
-use airattack_io::weather_csv::{read_weather_csv, MPS_PER_MPH, WIND_10M_OVER_20FT};
-use serde::{Deserialize, Serialize};
+use airattack_io::weather_csv::read_weather_csv;
 
-/// Unit and height of a gridded wind-speed raster.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
-pub enum WindSpeedUnit {
-    /// Miles per hour at 20 ft above the vegetation (ELMFIRE's and the Tubbs `ws.tif`).
-    #[default]
-    #[serde(rename = "mph_20ft")]
-    Mph20ft,
-    /// m/s at 20 ft.
-    #[serde(rename = "mps_20ft")]
-    Mps20ft,
-    /// m/s at 10 m.
-    #[serde(rename = "mps_10m")]
-    Mps10m,
-    /// km/h at 10 m.
-    #[serde(rename = "kmh_10m")]
-    Kmh10m,
-}
-
-impl WindSpeedUnit {
-    /// The unit as written in a scenario.
-    pub fn name(self) -> &'static str {
-        match self {
-            WindSpeedUnit::Mph20ft => "mph at 20 ft",
-            WindSpeedUnit::Mps20ft => "m/s at 20 ft",
-            WindSpeedUnit::Mps10m => "m/s at 10 m",
-            WindSpeedUnit::Kmh10m => "km/h at 10 m",
-        }
-    }
-
-    /// Factor to the 10-m wind in m/s.
-    pub fn to_10m_mps(self) -> f64 {
-        match self {
-            WindSpeedUnit::Mph20ft => MPS_PER_MPH * WIND_10M_OVER_20FT,
-            WindSpeedUnit::Mps20ft => WIND_10M_OVER_20FT,
-            WindSpeedUnit::Mps10m => 1.0,
-            WindSpeedUnit::Kmh10m => 1.0 / 3.6,
-        }
-    }
-}
-
-/// The `[weather]` table of a scenario.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct WeatherSpec {
-    /// A weather CSV (path relative to the scenario file). Exclusive with the rasters.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub csv: Option<String>,
-    /// Wind speed bands (GeoTIFF), unit `wind_speed_unit`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ws: Option<String>,
-    /// Wind direction bands (GeoTIFF): where the wind blows from, degrees clockwise from north.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub wd: Option<String>,
-    /// 1-h dead fuel moisture bands, percent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub m1: Option<String>,
-    /// 10-h dead fuel moisture bands, percent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub m10: Option<String>,
-    /// 100-h dead fuel moisture bands, percent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub m100: Option<String>,
-    /// Unit of `ws`: `mph_20ft` (default), `mps_20ft`, `mps_10m`, `kmh_10m`.
-    #[serde(default)]
-    pub wind_speed_unit: WindSpeedUnit,
-    /// Time of band 1, s.
-    #[serde(default)]
-    pub band0_t_s: f64,
-    /// Time between bands, s (default 3600: hourly).
-    #[serde(default = "d_band_dt")]
-    pub band_dt_s: f64,
-    /// How often the wind and moisture fields are refreshed, s of simulated time.
-    #[serde(default = "d_update")]
-    pub update_interval_s: f64,
-    /// CRS of weather rasters that declare none.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub crs: Option<String>,
-    /// Nodata value of weather rasters that declare none.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub nodata: Option<f64>,
-}
-
-fn d_band_dt() -> f64 {
-    3600.0
-}
-fn d_update() -> f64 {
-    60.0
-}
-
-impl Default for WeatherSpec {
-    fn default() -> Self {
-        Self {
-            csv: None,
-            ws: None,
-            wd: None,
-            m1: None,
-            m10: None,
-            m100: None,
-            wind_speed_unit: WindSpeedUnit::default(),
-            band0_t_s: 0.0,
-            band_dt_s: d_band_dt(),
-            update_interval_s: d_update(),
-            crs: None,
-            nodata: None,
-        }
-    }
-}
-
-impl WeatherSpec {
-    /// Range-check the table (files are opened when the run is built).
-    pub fn check(&self, file: &str) -> Result<(), SimError> {
-        let rasters = [
-            ("ws", &self.ws),
-            ("wd", &self.wd),
-            ("m1", &self.m1),
-            ("m10", &self.m10),
-            ("m100", &self.m100),
-        ];
-        match &self.csv {
-            Some(c) => {
-                if let Some((k, _)) = rasters.iter().find(|r| r.1.is_some()) {
-                    return Err(SimError::config(
-                        file,
-                        &format!("weather.{k}"),
-                        "(given)",
-                        format!("either weather.csv (= {c}) or weather rasters, not both"),
-                    ));
-                }
-            }
-            None => {
-                for k in ["ws", "wd"] {
-                    if rasters.iter().any(|r| r.0 == k && r.1.is_none()) {
-                        return Err(SimError::config(
-                            file,
-                            &format!("weather.{k}"),
-                            "(missing)",
-                            "a multi-band GeoTIFF path (ws and wd together), or weather.csv",
-                        ));
-                    }
-                }
-            }
-        }
-        check_range(file, "weather.band0_t_s", self.band0_t_s, -1e7, 1e7)?;
-        check_range(file, "weather.band_dt_s", self.band_dt_s, 1.0, 86400.0)?;
-        check_range(
-            file,
-            "weather.update_interval_s",
-            self.update_interval_s,
-            0.01,
-            3600.0,
-        )?;
-        if let Some(c) = &self.crs {
-            MapCrs::parse(c)
-                .map_err(|e| SimError::config(file, "weather.crs", c, e.to_string()))?;
-        }
-        Ok(())
-    }
-}
+use crate::error::SimError;
+use crate::landscape::rasters::cell_centres_in;
+use crate::landscape::rasters::open_raster;
+use crate::scenario::weather::WeatherSpec;
+use crate::scenario::Scenario;
 
 /// Interpolation of a source grid onto the domain: four (source index, weight) pairs per
 /// interior cell, south row first.
@@ -215,8 +58,8 @@ pub struct WeatherDriver {
     sampling: Option<Sampling>,
     /// Fuel loads by moisture class (padded), when moisture is driven.
     loads: Option<Vec<CellLoads>>,
-    next_update_s: f64,
-    update_interval_s: f64,
+    pub(crate) next_update_s: f64,
+    pub(crate) update_interval_s: f64,
     /// What the user should know.
     pub notes: Vec<String>,
 }
@@ -274,7 +117,7 @@ impl WeatherDriver {
         })?;
         let mut notes = Vec::new();
         let mut drv = if let Some(rel) = &spec.csv {
-            let path = crate::landscape::resolve(s, rel);
+            let path = crate::landscape::rasters::resolve(s, rel);
             let w = read_weather_csv(&path)
                 .map_err(|e| SimError::config(file, "weather.csv", rel, e.to_string()))?;
             notes.push(format!(
@@ -580,25 +423,32 @@ impl WeatherDriver {
         Some([f(0), f(1), f(2)])
     }
 
-    /// Fill the world's fuel-bed wind and the moisture of unheated cells for time `t`.
-    fn refresh(&self, w: &mut FireWorld, t: f64) {
-        let d = w.fuel.dims;
+    /// The 10-m wind (u east, v north, m/s) on every cell of `d` at time `t` (padded fields,
+    /// ghost cells 0).
+    pub fn wind_fields_10m(&self, d: Dims2, t: f64) -> (Vec<f32>, Vec<f32>) {
         let u = Self::at_time(&self.u10, &self.times, t);
         let v = Self::at_time(&self.v10, &self.times, t);
+        let (mut fu, mut fv) = (d.zeros(), d.zeros());
         for j in 0..d.ny {
             for i in 0..d.nx {
                 let c = j * d.nx + i;
-                w.set_wind_10m(d.idx(i, j), self.sample(&u, c), self.sample(&v, c));
+                fu[d.idx(i, j)] = self.sample(&u, c);
+                fv[d.idx(i, j)] = self.sample(&v, c);
             }
         }
+        (fu, fv)
+    }
+
+    /// Set the moisture of the cells the fire has not heated (unburnt, at ambient temperature
+    /// `ambient_k`, no water) from the stream's dead moistures at time `t`.
+    pub fn refresh_moisture(&self, d: Dims2, st: &mut FireState, ambient_k: f32, t: f64) {
         let (Some(loads), Some(dead)) = (&self.loads, &self.dead) else {
             return;
         };
         let m: Vec<Vec<f32>> = (0..3)
             .map(|k| Self::at_time(&dead[k], &self.times, t))
             .collect();
-        let ambient = w.params.t_ambient_k;
-        let st = &mut w.state;
+        let ambient = ambient_k;
         for j in 0..d.ny {
             for i in 0..d.nx {
                 let k = d.idx(i, j);
@@ -618,83 +468,6 @@ impl WeatherDriver {
             }
         }
     }
-}
-
-/// Set the landscape's initial fuel moisture from the weather stream at time `t0` (the first
-/// ignition). Returns a note for the user and the mean 1-h, 10-h and 100-h moistures (fractions)
-/// over burnable cells, or None when the stream has no moisture.
-pub fn initial_moisture(
-    l: &mut Landscape,
-    s: &Scenario,
-    file: &str,
-    t0: f64,
-) -> Result<Option<(String, [f64; 3])>, SimError> {
-    let drv = WeatherDriver::load(s, file, None)?;
-    let d = l.fuel.dims;
-    let Some(dead) = drv.dead_moisture(t0, d.cells()) else {
-        return Ok(None);
-    };
-    let (mut lo, mut hi) = (f32::MAX, f32::MIN);
-    let (mut sum, mut n) = ([0.0f64; 3], 0usize);
-    for j in 0..d.ny {
-        for i in 0..d.nx {
-            let k = d.idx(i, j);
-            if l.loads[k].total <= 0.0 {
-                continue;
-            }
-            let c = j * d.nx + i;
-            lo = lo.min(dead[0][c]);
-            hi = hi.max(dead[0][c]);
-            for (s, m) in sum.iter_mut().zip(&dead) {
-                *s += m[c] as f64;
-            }
-            n += 1;
-            l.fuel.moisture0[k] = l.loads[k].moisture(dead[0][c], dead[1][c], dead[2][c]);
-        }
-    }
-    if n == 0 {
-        return Ok(None);
-    }
-    let mean = sum.map(|s| s / n as f64);
-    Ok(Some((
-        format!(
-            "weather: initial dead fuel moisture from the stream at t = {t0} s (1-h {:.1} to {:.1} %, mean {:.1} %)",
-            100.0 * lo,
-            100.0 * hi,
-            100.0 * mean[0]
-        ),
-        mean,
-    )))
-}
-
-/// Apply the scenario's weather stream to the fire world at time `t_s` (call before each fire
-/// step): loads the stream on the first call, then refreshes the fuel-bed wind and the moisture
-/// of unheated cells every `update_interval_s`. Does nothing without a `[weather]` table.
-pub fn apply(w: &mut FireWorld, s: &Scenario, file: &str, t_s: f64) -> Result<(), SimError> {
-    if s.weather.is_none() {
-        return Ok(());
-    }
-    if w.weather.is_none() {
-        let loads = match (&w.landscape_loads, &s.landscape) {
-            (Some(l), _) => Some(l.clone()),
-            (None, Some(spec)) => Some(crate::landscape::load(spec, s, file)?.loads),
-            (None, None) => None,
-        };
-        let drv = WeatherDriver::load(s, file, loads)?;
-        for n in &drv.notes {
-            eprintln!("{n}");
-        }
-        w.weather = Some(drv);
-    }
-    let Some(mut drv) = w.weather.take() else {
-        return Ok(());
-    };
-    if t_s + 1e-9 >= drv.next_update_s {
-        drv.refresh(w, t_s);
-        drv.next_update_s = t_s + drv.update_interval_s;
-    }
-    w.weather = Some(drv);
-    Ok(())
 }
 
 #[cfg(test)]

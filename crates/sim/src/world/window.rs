@@ -20,49 +20,9 @@
 //! whole domain and compares burnt area and the fuel-bed wind. [`WindowMode::Full`] solves the
 //! whole domain as the paper does.
 
-use serde::{Deserialize, Serialize};
-
-/// How much of the fire grid the air model covers.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WindowMode {
-    /// A box around the fire with margins, grown as the fire grows (the default).
-    #[default]
-    Fire,
-    /// The whole fire grid (the paper).
-    Full,
-}
-
-/// The `[atmosphere.window]` table.
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct WindowSpec {
-    /// Which part of the grid.
-    pub mode: WindowMode,
-    /// Margin upwind of the burning cells, m. Default 300 m: the air drawn into the plume
-    /// (the indraft) accelerates within about a plume-layer depth of the fire (the default
-    /// coupled domains stack 16-24 layers of 20 m, 320-480 m), so 300 m upwind the inflow is
-    /// close to undisturbed.
-    pub upwind_m: f64,
-    /// Margin across the wind, m. Default 400 m: the indraft from the sides reaches a similar
-    /// distance, and a helicopter working the flanks stays inside the box.
-    pub crosswind_m: f64,
-    /// Margin downwind of the burning cells, m. Default 1000 m: the bent-over plume carries heat
-    /// and smoke downwind (Briggs rise at these winds reaches most of its final height within a
-    /// kilometre), and the air just ahead of the head, which steers the fire, is well inside.
-    pub downwind_m: f64,
-}
-
-impl Default for WindowSpec {
-    fn default() -> Self {
-        Self {
-            mode: WindowMode::Fire,
-            upwind_m: 300.0,
-            crosswind_m: 400.0,
-            downwind_m: 1000.0,
-        }
-    }
-}
+use crate::scenario::coupled::WindowMode;
+use crate::scenario::coupled::WindowSpec;
+use serde::Serialize;
 
 /// A box of fire-grid columns: interior cells `i0..i0 + nx`, `j0..j0 + ny`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

@@ -1,26 +1,57 @@
-//! Fire-only runs: a scenario's terrain, fuel, prescribed wind and ignitions become a fire model,
-//! which runs to the end writing the summary, the time series, the arrival-time raster, maps and
-//! the burning-cells curve.
+//! The fire world: the fire model's state, parameters, fuel bed and scratch for a scenario
+//! ([`FireWorld`], built by [`build_fire`]), its prescribed wind and ignitions, and the weather
+//! stream applied to it ([`apply`]).
 
 use crate::error::SimError;
-use crate::scenario::{Scenario, TerrainSpec};
+use crate::landscape::weather::WeatherDriver;
+use crate::scenario::Scenario;
+use crate::scenario::TerrainSpec;
 use airattack_core::geo::GeoOrigin;
 use airattack_core::{Dims2, Terrain};
 use airattack_fire::{
     ignite, step, CellFuel, CellState, FireError, FireInputs, FireParams, FireScratch, FireState,
     FuelBed,
 };
-use airattack_io::ascii_grid::{read_ascii_grid, write_ascii_grid, GridGeo};
-use airattack_io::geotiff::{write_geotiff, Crs};
+use airattack_io::ascii_grid::{read_ascii_grid, GridGeo};
 use airattack_io::image::{hillshade, shade, Rgb};
-use airattack_io::plot::{line_plot, map_png, Series};
-use airattack_io::report::{write_report, Figure};
-use airattack_io::table::{write_csv, write_json};
-use airattack_io::vector::{perimeters, write_perimeters_geojson};
-use airattack_io::write_atomic;
-use serde_json::json;
-use std::path::Path;
-use std::time::Instant;
+
+/// Apply the scenario's weather stream to the fire world at time `t_s` (call before each fire
+/// step): loads the stream on the first call, then refreshes the fuel-bed wind and the moisture
+/// of unheated cells every `update_interval_s`. Does nothing without a `[weather]` table.
+pub fn apply(w: &mut FireWorld, s: &Scenario, file: &str, t_s: f64) -> Result<(), SimError> {
+    if s.weather.is_none() {
+        return Ok(());
+    }
+    if w.weather.is_none() {
+        let loads = match (&w.landscape_loads, &s.landscape) {
+            (Some(l), _) => Some(l.clone()),
+            (None, Some(spec)) => Some(crate::landscape::load(spec, s, file)?.loads),
+            (None, None) => None,
+        };
+        let drv = WeatherDriver::load(s, file, loads)?;
+        for n in &drv.notes {
+            eprintln!("{n}");
+        }
+        w.weather = Some(drv);
+    }
+    let Some(mut drv) = w.weather.take() else {
+        return Ok(());
+    };
+    if t_s + 1e-9 >= drv.next_update_s {
+        let d = w.fuel.dims;
+        let (u, v) = drv.wind_fields_10m(d, t_s);
+        for j in 0..d.ny {
+            for i in 0..d.nx {
+                let k = d.idx(i, j);
+                w.set_wind_10m(k, u[k], v[k]);
+            }
+        }
+        drv.refresh_moisture(d, &mut w.state, w.params.t_ambient_k, t_s);
+        drv.next_update_s = t_s + drv.update_interval_s;
+    }
+    w.weather = Some(drv);
+    Ok(())
+}
 
 /// Everything the fire model needs, built from a scenario.
 #[derive(Clone)]
@@ -42,7 +73,7 @@ pub struct FireWorld {
     /// Ignitions not yet lit: (x, y, t, index in the scenario).
     pending: Vec<(f64, f64, f64, usize)>,
     /// The scenario's weather stream, loaded by `weather::apply` on its first call.
-    pub weather: Option<crate::weather::WeatherDriver>,
+    pub weather: Option<crate::landscape::weather::WeatherDriver>,
     /// Per-cell wind law (padded) of a landscape's surface fuel beds; None without a landscape
     /// (every cell then takes `wind_adjustment` x the 10-m wind).
     pub surface_wind: Option<Vec<crate::fuel_models::SurfaceWind>>,
@@ -381,332 +412,4 @@ impl FireWorld {
         }
         img
     }
-}
-
-/// ESRI WKT of the local transverse Mercator projection about the domain centre, which matches
-/// the model's local east-north plane to centimetres over a few tens of kilometres.
-pub fn local_prj(c: &GeoOrigin) -> String {
-    format!(
-        "PROJCS[\"airattack_local_tm\",GEOGCS[\"GCS_WGS_1984\",DATUM[\"D_WGS_1984\",SPHEROID[\"WGS_1984\",6378137.0,298.257223563]],PRIMEM[\"Greenwich\",0.0],UNIT[\"Degree\",0.0174532925199433]],PROJECTION[\"Transverse_Mercator\"],PARAMETER[\"False_Easting\",0.0],PARAMETER[\"False_Northing\",0.0],PARAMETER[\"Central_Meridian\",{}],PARAMETER[\"Scale_Factor\",1.0],PARAMETER[\"Latitude_Of_Origin\",{}],UNIT[\"Meter\",1.0]]",
-        c.lon_deg, c.lat_deg
-    )
-}
-
-/// Write the arrival-time raster (s; never-burnt cells are NODATA) with its .prj.
-pub fn write_arrival(out: &Path, w: &FireWorld) -> Result<(), SimError> {
-    let d = w.fuel.dims;
-    let geo = w.grid_geo();
-    write_ascii_grid(&out.join("arrival_time_s.asc"), &geo, -9999.0, |i, j| {
-        let t = w.state.arrival_s[d.idx(i, j)];
-        t.is_finite().then_some(t as f64)
-    })?;
-    write_atomic(
-        &out.join("arrival_time_s.prj"),
-        local_prj(&w.centre).as_bytes(),
-    )?;
-    Ok(())
-}
-
-/// The GIS products of a fire: GeoTIFFs of arrival time (s), final state (0 no fuel, 1 unburnt,
-/// 2 burning, 3 burnt out), peak heat release (W/m^2) and water received (kg/m^2 = L/m^2), in the
-/// local transverse Mercator CRS about the domain centre; and the perimeters at `times_s` (plus
-/// the end) as WGS84 GeoJSON. Returns the file names written.
-pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<String>, SimError> {
-    let d = w.fuel.dims;
-    let geo = w.grid_geo();
-    let crs = Crs::LocalTm {
-        lat0_deg: w.centre.lat_deg,
-        lon0_deg: w.centre.lon_deg,
-    };
-    let band = |f: &dyn Fn(usize) -> f32| -> Vec<f32> {
-        (0..d.ny)
-            .flat_map(|j| (0..d.nx).map(move |i| (i, j)))
-            .map(|(i, j)| f(d.idx(i, j)))
-            .collect()
-    };
-    let st = &w.state;
-    let rasters: [(&str, Vec<f32>); 4] = [
-        (
-            "arrival_time_s.tif",
-            band(&|k| {
-                if st.arrival_s[k].is_finite() {
-                    st.arrival_s[k]
-                } else {
-                    -9999.0
-                }
-            }),
-        ),
-        ("final_state.tif", band(&|k| st.cell[k] as f32)),
-        ("peak_hrr_w_m2.tif", band(&|k| st.peak_hrr_w_m2[k])),
-        ("water_kg_m2.tif", band(&|k| st.water_kg_m2[k])),
-    ];
-    let mut files = Vec::new();
-    for (name, data) in rasters {
-        let nodata = (name == "arrival_time_s.tif").then_some(-9999.0);
-        write_geotiff(&out.join(name), &geo, &crs, nodata, &[data])?;
-        files.push(name.to_string());
-    }
-    let arrival: Vec<f64> = band(&|k| st.arrival_s[k])
-        .into_iter()
-        .map(|t| t as f64)
-        .collect();
-    let mut times: Vec<f64> = times_s.iter().copied().filter(|&t| t <= st.t_s).collect();
-    times.push(st.t_s);
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    let perims = perimeters(&arrival, &geo, &times).map_err(SimError::Model)?;
-    // The GeoTIFFs' own transverse Mercator, so perimeters and rasters agree exactly.
-    let plane = w.plane_crs();
-    write_perimeters_geojson(
-        &out.join("perimeters.geojson"),
-        &times,
-        &perims,
-        &|x, y| {
-            let (lat, lon) = plane.inverse(x, y);
-            (lon, lat)
-        },
-        &json!({"kind": "fire perimeter"}),
-    )?;
-    files.push("perimeters.geojson".into());
-    Ok(files)
-}
-
-/// Legend of [`FireWorld::map_image`].
-pub const MAP_LEGEND: [([u8; 3], &str); 5] = [
-    ([20, 20, 20], "burnt out"),
-    ([230, 90, 20], "burning"),
-    ([90, 160, 70], "unburnt fuel"),
-    ([165, 150, 130], "no fuel"),
-    ([45, 80, 180], "water dropped"),
-];
-
-/// Run a fire-only scenario, writing its outputs into `out`.
-pub fn run_fire(
-    s: &Scenario,
-    file: &str,
-    out: &Path,
-    progress: &mut dyn FnMut(f64),
-) -> Result<serde_json::Value, SimError> {
-    let wall = Instant::now();
-    let mut w = build_fire(s, file)?;
-    let r = s
-        .run
-        .clone()
-        .ok_or_else(|| SimError::config(file, "run", "(missing)", "required for a fire run"))?;
-    let d = w.fuel.dims;
-    let a = w.fuel.cell_m as f64;
-    let extent_km = (d.nx as f64 * a / 1000.0, d.ny as f64 * a / 1000.0);
-    let first = s
-        .ignition
-        .first()
-        .map(|g| (g.x_m, g.y_m))
-        .unwrap_or((0.0, 0.0));
-    let mut maps: Vec<f64> = r.map_times_s.clone();
-    maps.sort_by(f64::total_cmp);
-    let mut map_files = Vec::new();
-    let mut rows: Vec<[f64; 6]> = Vec::new();
-    let mut reach: Vec<(f64, f64)> = Vec::new();
-    let mut edge_t = f64::INFINITY;
-    let mut next_series = 0.0;
-    let mut model_wall = 0.0;
-    let n_steps = (r.duration_s / r.fire_dt_s).ceil() as usize;
-    w.light_due(0.0, file)?;
-    for n in 0..=n_steps {
-        let t = w.state.t_s;
-        if t + 1e-9 >= next_series || n == n_steps {
-            let burnt = w.state.ever_ignited as f64;
-            let hrr: f64 = w.state.hrr_w_m2.iter().map(|&q| q as f64).sum::<f64>() * a * a;
-            rows.push([
-                t,
-                w.state.burning as f64,
-                w.state.burnt_out as f64,
-                burnt * a * a,
-                w.state.ever_ignited as f64,
-                hrr / 1e6,
-            ]);
-            reach.push((t, w.reach_m(first)));
-            if edge_t.is_infinite() && w.touches_edge() {
-                edge_t = t;
-            }
-            next_series += r.series_dt_s;
-        }
-        while maps.first().is_some_and(|&m| m <= t + 1e-9) {
-            let m = maps.remove(0);
-            let name = format!("fire_map_t{:05}s.png", m.round() as i64);
-            let title = format!("{}: fire at t = {:.0} min", s.name, t / 60.0);
-            map_png(
-                &out.join(&name),
-                &title,
-                &w.map_image(),
-                extent_km,
-                &[],
-                &[],
-                &MAP_LEGEND,
-            )?;
-            map_files.push(name);
-        }
-        if n == n_steps {
-            break;
-        }
-        let dt = r.fire_dt_s.min(r.duration_s - t);
-        if dt <= 1e-9 {
-            break;
-        }
-        let tm = Instant::now();
-        w.light_due(t + dt, file)?;
-        crate::weather::apply(&mut w, s, file, t)?;
-        w.step(dt, None)?;
-        model_wall += tm.elapsed().as_secs_f64();
-        progress((w.state.t_s / r.duration_s).min(1.0));
-    }
-    let head_ros = head_ros_from_reach(&reach, edge_t);
-    write_csv(
-        &out.join("timeseries.csv"),
-        &[
-            "t_s",
-            "burning_cells",
-            "burnt_out_cells",
-            "burnt_area_m2",
-            "ignited_cells",
-            "heat_release_mw",
-        ],
-        &rows,
-    )?;
-    write_arrival(out, &w)?;
-    let gis = write_gis(out, &w, &r.map_times_s)?;
-    let curve = Series {
-        label: "burning cells".into(),
-        points: rows.iter().map(|r| (r[0] / 60.0, r[1])).collect(),
-        color: [200, 30, 20],
-    };
-    line_plot(
-        &out.join("burning_cells.png"),
-        &format!("{}: cells burning", s.name),
-        "time (min)",
-        "burning cells",
-        &[curve],
-        &[],
-    )?;
-    map_png(
-        &out.join("fire_map_final.png"),
-        &format!("{}: fire at t = {:.0} min", s.name, w.state.t_s / 60.0),
-        &w.map_image(),
-        extent_km,
-        &[],
-        &[],
-        &MAP_LEGEND,
-    )?;
-    map_files.push("fire_map_final.png".into());
-    let wall_s = wall.elapsed().as_secs_f64();
-    let summary = json!({
-        "scenario": s.name,
-        "kind": "fire",
-        "duration_s": w.state.t_s,
-        "cells": d.cells(),
-        "cell_m": a,
-        "burnt_area_m2": w.state.burnt_area_m2(w.fuel.cell_m),
-        "burnt_area_ha": w.state.burnt_area_m2(w.fuel.cell_m) / 1e4,
-        "burning_cells": w.state.burning,
-        "burnt_out_cells": w.state.burnt_out,
-        "head_ros_mps": head_ros,
-        "head_ros_m_per_min": head_ros.map(|r| r * 60.0),
-        "fire_reached_domain_edge_s": edge_t.is_finite().then_some(edge_t),
-        "wall_time_s": wall_s,
-        "fire_model_wall_time_s": model_wall,
-        "fire_real_time_factor": if model_wall > 0.0 { w.state.t_s / model_wall } else { f64::INFINITY },
-        "landscape": w.landscape_summary.clone(),
-        "nodata_fraction": w.landscape_summary.as_ref().and_then(|l| l["nodata_fraction"].as_f64()),
-        "outputs": {
-            "timeseries": "timeseries.csv",
-            "arrival_time": "arrival_time_s.asc",
-            "burning_cells_plot": "burning_cells.png",
-            "maps": map_files,
-            "report": "report.html",
-            "gis": gis,
-        },
-    });
-    write_json(&out.join("summary.json"), &summary)?;
-    let fmt = |v: Option<f64>, d: usize| v.map_or("-".to_string(), |v| format!("{v:.d$}"));
-    let rows = vec![
-        (
-            "simulated time (min)".to_string(),
-            fmt(Some(w.state.t_s / 60.0), 1),
-        ),
-        (
-            "burnt area (ha)".to_string(),
-            fmt(summary["burnt_area_ha"].as_f64(), 1),
-        ),
-        (
-            "cells burning at the end".to_string(),
-            w.state.burning.to_string(),
-        ),
-        (
-            "head rate of spread (m/min)".to_string(),
-            fmt(head_ros.map(|r| r * 60.0), 1),
-        ),
-        (
-            "fire reached the domain edge (min)".to_string(),
-            fmt(edge_t.is_finite().then_some(edge_t / 60.0), 1),
-        ),
-        (
-            "nodata, non-burnable (% of the domain)".to_string(),
-            fmt(summary["nodata_fraction"].as_f64().map(|f| 100.0 * f), 2),
-        ),
-        ("wall time (s)".to_string(), fmt(Some(wall_s), 2)),
-        (
-            "fire model real-time factor".to_string(),
-            fmt(summary["fire_real_time_factor"].as_f64(), 0),
-        ),
-    ];
-    let mut figures: Vec<Figure> = map_files
-        .iter()
-        .map(|f| Figure {
-            file: f.clone(),
-            caption: format!("fire map ({f})"),
-        })
-        .collect();
-    figures.push(Figure {
-        file: "burning_cells.png".into(),
-        caption: "cells burning over time".into(),
-    });
-    let files = [
-        ("summary.json", "key figures"),
-        (
-            "timeseries.csv",
-            "burning and burnt cells, burnt area and heat release over time",
-        ),
-        (
-            "arrival_time_s.asc",
-            "time of first ignition per cell (ESRI ASCII grid, .prj beside it)",
-        ),
-    ]
-    .map(|(a, b)| (a.to_string(), b.to_string()));
-    write_report(
-        &out.join("report.html"),
-        &format!("airattack: {}", s.name),
-        &s.description,
-        &rows,
-        &figures,
-        &files,
-    )?;
-    Ok(summary)
-}
-
-/// Head rate of spread (m/s): least-squares slope of the fire's reach from the first ignition
-/// over the second half of the record, before the fire touched the domain edge. None when the
-/// fire did not spread or reached the edge too early to measure.
-pub fn head_ros_from_reach(reach: &[(f64, f64)], edge_t: f64) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = reach.iter().copied().filter(|p| p.0 < edge_t).collect();
-    if pts.len() < 4 {
-        return None;
-    }
-    let half = &pts[pts.len() / 2..];
-    let n = half.len() as f64;
-    let (mx, my) = (
-        half.iter().map(|p| p.0).sum::<f64>() / n,
-        half.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxx: f64 = half.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let sxy: f64 = half.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
 }

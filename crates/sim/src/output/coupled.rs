@@ -1,11 +1,16 @@
-//! Coupled runs: the paper's firefighting experiment (5.4) and its kin. The world runs to a
-//! branch point before the first drop is planned; there it is cloned into the drop run and its
-//! no-drop twin (the twins share everything before the first drop), and both run to the end.
+//! Outputs of a coupled run: the summary, time series, maps with tracks and drops, track CSVs,
+//! attitude and control plots, air slices and the report, for both twins.
 
-use crate::coupled::{DropRecord, Sample, Sortie, World};
+use crate::coupler::Sample;
+use crate::coupler::Twin;
+use crate::coupler::World;
 use crate::error::SimError;
-use crate::fire_run::{write_gis, FireWorld, MAP_LEGEND};
+use crate::mission::DropRecord;
+use crate::mission::Sortie;
+use crate::output::gis::write_gis;
+use crate::output::gis::MAP_LEGEND;
 use crate::scenario::Scenario;
+use crate::world::fire_world::FireWorld;
 use airattack_air as air;
 use airattack_io::image::Rgb;
 use airattack_io::plot::{line_plot, map_png, Marker, Polyline, Series, VLine};
@@ -14,26 +19,6 @@ use airattack_io::table::{write_csv, write_json};
 use airattack_io::vector::{write_features_geojson, write_kml, Feature};
 use serde_json::json;
 use std::path::Path;
-use std::time::Instant;
-
-/// Seconds before the first drop time at which the twins part: more than any plan's lead time
-/// in a domain of tens of kilometres (transit at cruise speed plus a minute).
-pub const BRANCH_LEAD_S: f64 = 900.0;
-
-/// One twin being run, with its outputs gathered on the way.
-pub(crate) struct Twin {
-    pub(crate) label: &'static str,
-    pub(crate) world: World,
-    pub(crate) maps: Vec<String>,
-}
-
-/// The first scheduled drop of any aircraft, s (None without drops).
-pub(crate) fn first_drop_s(s: &Scenario) -> Option<f64> {
-    s.aircraft
-        .iter()
-        .filter_map(|a| a.drop_times_s.first().copied())
-        .reduce(f64::min)
-}
 
 pub(crate) fn km(p: (f64, f64)) -> (f64, f64) {
     (p.0 / 1000.0, p.1 / 1000.0)
@@ -68,7 +53,7 @@ fn drop_markers(sorties: &[Sortie], t: f64) -> Vec<Marker> {
         .collect()
 }
 
-fn draw_map(out: &Path, name: &str, title: &str, w: &World) -> Result<(), SimError> {
+pub(crate) fn draw_map(out: &Path, name: &str, title: &str, w: &World) -> Result<(), SimError> {
     let d = w.fire.fuel.dims;
     let a = w.fire.fuel.cell_m as f64;
     let extent = (d.nx as f64 * a / 1000.0, d.ny as f64 * a / 1000.0);
@@ -87,168 +72,11 @@ fn draw_map(out: &Path, name: &str, title: &str, w: &World) -> Result<(), SimErr
     Ok(())
 }
 
-/// Run `twin` until `t_end`, sampling every `series_dt`, drawing maps at `map_times` and
-/// reporting progress as `done + share * fraction` (shared by both coupled drivers).
-#[allow(clippy::too_many_arguments)] // reason: the run loop's outputs and progress share, passed as they are
-pub(crate) fn run_until(
-    twin: &mut Twin,
-    t_end: f64,
-    series_dt: f64,
-    map_times: &[f64],
-    out: &Path,
-    name: &str,
-    progress: &mut dyn FnMut(f64),
-    done: f64,
-    share: f64,
-) -> Result<(), SimError> {
-    let w = &mut twin.world;
-    let t0 = w.t_s();
-    let per_sample = (series_dt / w.schedule.tick_s).round().max(1.0) as u64;
-    let per_progress = (10.0 / w.schedule.tick_s).round().max(1.0) as u64;
-    while w.t_s() < t_end - 1e-9 {
-        let t = w.t_s();
-        if let Some(&m) = map_times
-            .iter()
-            .find(|&&m| m > t - 1e-9 && m <= t + w.schedule.tick_s * 0.5)
-        {
-            let file = format!("fire_map_{}_t{:05}s.png", twin.label, m.round() as i64);
-            let title = format!(
-                "{name} ({}): t = {:.0} min",
-                twin.label.replace('_', " "),
-                t / 60.0
-            );
-            draw_map(out, &file, &title, w)?;
-            twin.maps.push(file);
-        }
-        if w.tick % per_sample == 0 {
-            w.sample();
-        }
-        w.tick()?;
-        if w.tick % per_progress == 0 {
-            progress(done + share * ((w.t_s() - t0) / (t_end - t0).max(1e-9)).min(1.0));
-        }
-    }
-    Ok(())
-}
-
-/// Run a coupled scenario (fire with `[atmosphere]` and/or `[[aircraft]]`), writing everything
-/// into `out`.
-pub fn run_coupled(
-    s: &Scenario,
-    file: &str,
-    out: &Path,
-    progress: &mut dyn FnMut(f64),
-) -> Result<serde_json::Value, SimError> {
-    let wall = Instant::now();
-    let r = s
-        .run
-        .clone()
-        .ok_or_else(|| SimError::config(file, "run", "(missing)", "required"))?;
-    if r.twin == crate::scenario::TwinKind::ConstantWind {
-        return crate::wind_compare::run_wind_comparison(s, file, out, progress);
-    }
-    let world = World::new(s, file)?;
-    let first_drop = first_drop_s(s);
-    let t_branch = first_drop.map_or(r.duration_s, |t| (t - BRANCH_LEAD_S).max(0.0));
-    let mut maps: Vec<f64> = r.map_times_s.clone();
-    maps.sort_by(f64::total_cmp);
-    let has_twin = first_drop.is_some();
-    let total = t_branch + (r.duration_s - t_branch) * if has_twin { 2.0 } else { 1.0 };
-    let mut shared = Twin {
-        label: "drops",
-        world,
-        maps: Vec::new(),
-    };
-    let f_shared = t_branch / total;
-    run_until(
-        &mut shared,
-        t_branch,
-        r.series_dt_s,
-        &maps,
-        out,
-        &s.name,
-        progress,
-        0.0,
-        f_shared,
-    )?;
-    let mut twins = vec![];
-    if has_twin {
-        let mut base = Twin {
-            label: "no_drops",
-            world: shared.world.clone(),
-            maps: Vec::new(),
-        };
-        base.world.disable_drops();
-        // Maps before the branch are the same picture for both twins.
-        for m in &shared.maps {
-            let to = m.replacen("_drops_", "_no_drops_", 1);
-            let _ = std::fs::copy(out.join(m), out.join(&to));
-            base.maps.push(to);
-        }
-        let f_twin = (r.duration_s - t_branch) / total;
-        run_until(
-            &mut shared,
-            r.duration_s,
-            r.series_dt_s,
-            &maps,
-            out,
-            &s.name,
-            progress,
-            f_shared,
-            f_twin,
-        )?;
-        run_until(
-            &mut base,
-            r.duration_s,
-            r.series_dt_s,
-            &maps,
-            out,
-            &s.name,
-            progress,
-            f_shared + f_twin,
-            f_twin,
-        )?;
-        twins.push(shared);
-        twins.push(base);
-    } else {
-        run_until(
-            &mut shared,
-            r.duration_s,
-            r.series_dt_s,
-            &maps,
-            out,
-            &s.name,
-            progress,
-            f_shared,
-            1.0 - f_shared,
-        )?;
-        shared.label = "run";
-        twins.push(shared);
-    }
-    for t in &mut twins {
-        t.world.sample();
-        let file = format!("fire_map_{}_final.png", t.label);
-        draw_map(
-            out,
-            &file,
-            &format!(
-                "{} ({}): t = {:.0} min",
-                s.name,
-                t.label.replace('_', " "),
-                t.world.t_s() / 60.0
-            ),
-            &t.world,
-        )?;
-        t.maps.push(file);
-    }
-    write_outputs(s, out, &twins, t_branch, wall.elapsed().as_secs_f64())
-}
-
 fn series_of(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
     samples.iter().map(|p| (p.t_s / 60.0, f(p))).collect()
 }
 
-fn write_outputs(
+pub(crate) fn write_coupled_outputs(
     s: &Scenario,
     out: &Path,
     twins: &[Twin],
@@ -652,12 +480,12 @@ fn track_plots(out: &Path, w: &World) -> Result<(), SimError> {
 /// and a vertical slice of temperature along x through the fire's hottest row.
 fn air_slices(
     out: &Path,
-    a: &crate::coupled::AirWorld,
+    a: &crate::world::air_world::AirWorld,
     fire: &FireWorld,
 ) -> Result<Vec<Figure>, SimError> {
     let d = a.params.dims;
     let c = a.params.cell_m();
-    let k = (60.0 / c).floor().min((d.nz - 1) as f64) as usize;
+    let k = (60.0_f64 / c).floor().min((d.nz - 1) as f64) as usize;
     let vis = air::visibility_field(&a.state, &a.params);
     let mut img = Rgb::new(d.nx, d.ny, [255, 255, 255]);
     let mut min_vis = f32::INFINITY;

@@ -1,0 +1,506 @@
+//! Missions: what each aircraft does and when ([`Sortie`], [`Phase`]).
+//!
+//! Each aircraft waits at its water source; at (drop time - lead time) a
+//! [`DropStrategy`](crate::scenario::coupled::DropStrategy) ([`drop_plan`]: hottest cell as in the
+//! paper, head, flank) picks a burning cell and the line along the front there; the aircraft flies
+//! an approach plan, the line (the door opens so the middle of the load lands on the centre), then
+//! home, refills ([`airattack_aircraft::flight::Flight::refill`]-style through the aircraft model)
+//! and waits. Each phase is its own waypoint plan with a fresh autopilot. [`DropRecord`] keeps what
+//! each drop did.
+
+pub mod drop_plan;
+
+use crate::error::SimError;
+use crate::mission::drop_plan::plan_drop;
+use crate::mission::drop_plan::DropLine;
+use crate::scenario::coupled::AircraftSpec;
+use crate::scenario::coupled::AirframeKind;
+use crate::schedule::AIRCRAFT_DT_S;
+use crate::world::fire_world::FireWorld;
+use airattack_aircraft::flight::Flight;
+use airattack_aircraft::footprint::{GridSpec, SprayModel};
+use airattack_aircraft::ground::Ground;
+use airattack_aircraft::model::{Params as AcParams, State as AcState, Telemetry};
+use airattack_aircraft::plan::{Plan, Waypoint};
+use airattack_aircraft::wind::Wind;
+use airattack_core::Terrain;
+use airattack_fire::{front_normal, CellState, FireInputs};
+use glam::DVec3;
+use serde::Serialize;
+use std::sync::Arc;
+
+/// Where an aircraft is in its sortie.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Phase {
+    /// Waiting at the water source with a full tank.
+    Ready,
+    /// Flying to the approach point of drop line `k`.
+    Approach(usize),
+    /// Flying along drop line `k` (the door opens at its start) and off it.
+    Line(usize),
+    /// Flying back to the water source.
+    Return,
+    /// Refilling at the source until this time, s.
+    Refill(f64),
+    /// No drops left.
+    Done,
+}
+
+/// One drop as flown.
+#[derive(Clone, Debug, Serialize)]
+pub struct DropRecord {
+    /// Aircraft name.
+    pub aircraft: String,
+    /// Index in its drop times.
+    pub index: usize,
+    /// Scheduled time, s.
+    pub scheduled_s: f64,
+    /// When the plan was made, s.
+    pub planned_s: f64,
+    /// When water first left the tank, s (None: never released).
+    pub released_s: Option<f64>,
+    /// Targeted cell and line.
+    pub target_cell: (usize, usize),
+    /// Line centre, m from the south-west corner.
+    pub centre_m: (f64, f64),
+    /// Line direction (unit, east and north).
+    pub along: (f64, f64),
+    /// Water released, kg.
+    pub released_kg: f64,
+    /// Water that landed on the fire grid, kg.
+    pub on_grid_kg: f64,
+    /// Water that landed outside the grid, kg.
+    pub missed_kg: f64,
+    /// Burning cells put out by this drop's water (within 120 s of its release).
+    pub cells_put_out: usize,
+}
+
+/// An aircraft with its mission.
+#[derive(Clone)]
+pub struct Sortie {
+    /// The scenario's description of it.
+    pub spec: AircraftSpec,
+    /// The flight (model, autopilot, plan, wind, terrain, spray).
+    pub flight: Flight,
+    /// Mission phase.
+    pub phase: Phase,
+    /// Drops flown so far.
+    pub drops: Vec<DropRecord>,
+    /// Their drop lines.
+    lines: Vec<DropLine>,
+    /// Mission log: every plan change.
+    pub log: Vec<String>,
+    /// Whether water is released (false in the no-drop twin).
+    pub drops_enabled: bool,
+    /// Recorded telemetry (every second).
+    pub track: Vec<Telemetry>,
+    /// Aerodynamic force averaged over the current air interval, N (ENU), and the ticks summed.
+    pub(crate) force_sum: (DVec3, DVec3, u64),
+}
+
+/// Seconds before a scheduled drop at which the plan is made: the transit at cruise speed, the
+/// 400-m approach at drop speed and 240 s for lift-off, climb, the accelerations and the turn
+/// (without a margin the helicopter arrived 2-3 minutes late on the paper-5.4 flights). An
+/// aircraft that arrives early holds at the approach point until it is time to run in.
+fn lead_time(spec: &AircraftSpec, from: (f64, f64), to: (f64, f64)) -> f64 {
+    let d = ((to.0 - from.0).powi(2) + (to.1 - from.1).powi(2)).sqrt();
+    d / spec.cruise_speed_mps + 400.0 / spec.drop_speed_mps + 240.0
+}
+
+impl Sortie {
+    /// A helicopter or airtanker waiting at its water source, full.
+    pub fn new(spec: &AircraftSpec, fire: &FireWorld, file: &str) -> Result<Self, SimError> {
+        let params = match spec.airframe {
+            AirframeKind::Helicopter => AcParams::helicopter(),
+            AirframeKind::Airtanker => AcParams::airtanker(),
+        };
+        let ground = ground_of(fire);
+        if let Some(z) = spec.water_source_z_m {
+            let g = ground.height_at(spec.water_source_x_m, spec.water_source_y_m);
+            if !z.is_finite() || (z - g).abs() > 5.0 {
+                return Err(SimError::config(
+                    file,
+                    &format!("aircraft `{}`.water_source_z_m", spec.name),
+                    z,
+                    format!(
+                        "the terrain's height there, {g:.1} m, within 5 m ({})",
+                        if z < g {
+                            "the source lies under the terrain"
+                        } else {
+                            "the source floats above the ground"
+                        }
+                    ),
+                ));
+            }
+        }
+        let full = params.tank.capacity_kg;
+        let cap = spec.water_kg.unwrap_or(full);
+        if !(cap.is_finite() && cap > 0.0 && cap <= full) {
+            return Err(SimError::config(
+                file,
+                &format!("aircraft `{}`.water_kg", spec.name),
+                cap,
+                format!("more than 0 and at most the tank's capacity, {full:.0} kg"),
+            ));
+        }
+        let err = |e: airattack_aircraft::AircraftError| {
+            SimError::config(
+                file,
+                &format!("aircraft `{}`", spec.name),
+                "",
+                e.to_string(),
+            )
+        };
+        let state = AcState::on_ground(
+            &params,
+            spec.water_source_x_m,
+            spec.water_source_y_m,
+            0.0,
+            cap,
+            &ground,
+        )
+        .map_err(err)?;
+        let z = ground.height_at(spec.water_source_x_m, spec.water_source_y_m) + spec.cruise_agl_m;
+        let plan = Plan {
+            waypoints: vec![Waypoint {
+                pos_enu_m: [spec.water_source_x_m, spec.water_source_y_m, z],
+                speed_mps: 0.0,
+                drop: false,
+            }],
+        };
+        let d = fire.fuel.dims;
+        let grid = GridSpec {
+            sw_corner_enu_m: [0.0, 0.0],
+            cell_m: fire.fuel.cell_m as f64,
+            nx: d.nx,
+            ny: d.ny,
+        };
+        let flight = Flight::new(params, state, plan, Wind::Calm, ground, AIRCRAFT_DT_S)
+            .map_err(err)?
+            .with_spray(grid, SprayModel::default())
+            .map_err(err)?;
+        Ok(Self {
+            spec: spec.clone(),
+            flight,
+            phase: Phase::Ready,
+            drops: Vec::new(),
+            lines: Vec::new(),
+            log: Vec::new(),
+            drops_enabled: true,
+            track: Vec::new(),
+            force_sum: (DVec3::ZERO, DVec3::ZERO, 0),
+        })
+    }
+
+    /// Water loaded at the source, kg: the scenario's `water_kg` or a full tank.
+    pub fn load_kg(&self) -> f64 {
+        self.spec
+            .water_kg
+            .unwrap_or(self.flight.params.tank.capacity_kg)
+    }
+
+    pub(crate) fn position(&self) -> DVec3 {
+        self.flight.state.dy.body.pos_enu_m
+    }
+
+    fn source(&self) -> (f64, f64) {
+        (self.spec.water_source_x_m, self.spec.water_source_y_m)
+    }
+
+    fn set_plan(&mut self, waypoints: Vec<Waypoint>) {
+        let p = self.position();
+        let to = waypoints.last().map_or([p.x, p.y, p.z], |w| w.pos_enu_m);
+        self.log.push(format!(
+            "t = {:.1} s: leaving {:?} at ({:.0}, {:.0}, {:.0}) m for ({:.0}, {:.0}, {:.0}) m, {} waypoints",
+            self.flight.state.t_s, self.phase, p.x, p.y, p.z, to[0], to[1], to[2], waypoints.len()
+        ));
+        self.flight.plan = Plan { waypoints };
+        self.flight.autopilot = airattack_aircraft::autopilot::Autopilot::new(
+            &self.flight.params,
+            &self.flight.state,
+            &self.flight.ground,
+        );
+    }
+
+    /// The approach point of a drop line: 400 m before the door opens, at drop height and
+    /// speed. The line is flown away from where the aircraft comes from, so it turns onto the
+    /// line at most a right angle.
+    fn approach_waypoints(&mut self, line: &mut DropLine) -> Vec<Waypoint> {
+        let pos = self.position();
+        let to_centre = (line.centre_m.0 - pos.x, line.centre_m.1 - pos.y);
+        if to_centre.0 * line.along.0 + to_centre.1 * line.along.1 < 0.0 {
+            line.along = (-line.along.0, -line.along.1);
+        }
+        // A waypoint's speed is that of the leg ending there: fly out at cruise speed, then
+        // hold a hover at the approach point until it is time to run in.
+        let p = self.on_line(
+            line,
+            -self.door_lead_m() - 400.0,
+            self.spec.drop_agl_m,
+            self.spec.cruise_speed_mps,
+            false,
+        );
+        vec![
+            p,
+            Waypoint {
+                speed_mps: 0.0,
+                ..p
+            },
+        ]
+    }
+
+    /// Distance before the line's centre at which the door opens: half the release at drop
+    /// speed plus the forward throw of water falling from drop height (no drag), so the middle
+    /// of the load lands on the centre.
+    fn door_lead_m(&self) -> f64 {
+        let t = &self.flight.params.tank;
+        let release_s = t.capacity_kg / t.max_rate_kgps + t.door_time_s;
+        let fall_s = (2.0 * self.spec.drop_agl_m / airattack_core::consts::G0).sqrt();
+        self.spec.drop_speed_mps * (0.5 * release_s + fall_s)
+    }
+
+    fn on_line(&self, line: &DropLine, t: f64, agl: f64, v: f64, drop: bool) -> Waypoint {
+        let (x, y) = (
+            line.centre_m.0 + t * line.along.0,
+            line.centre_m.1 + t * line.along.1,
+        );
+        Waypoint {
+            pos_enu_m: [x, y, self.flight.ground.height_at(x, y) + agl],
+            speed_mps: v,
+            drop,
+        }
+    }
+
+    /// Along the line: the door opens at the first point; then 300 m on at drop height and a
+    /// climb-out to cruise 600 m beyond.
+    fn line_waypoints(&self, line: &DropLine) -> Vec<Waypoint> {
+        let (s, lead) = (&self.spec, self.door_lead_m());
+        vec![
+            self.on_line(
+                line,
+                -lead,
+                s.drop_agl_m,
+                s.drop_speed_mps,
+                self.drops_enabled,
+            ),
+            self.on_line(line, -lead + 300.0, s.drop_agl_m, s.drop_speed_mps, false),
+            self.on_line(
+                line,
+                -lead + 900.0,
+                s.cruise_agl_m,
+                s.cruise_speed_mps,
+                false,
+            ),
+        ]
+    }
+
+    /// Back to the water source at cruise speed, then down to the dipping hover (a waypoint's
+    /// speed is that of the leg ending there; 0 at the last point holds a hover).
+    fn home_waypoints(&self) -> Vec<Waypoint> {
+        let (x, y) = self.source();
+        let g = self
+            .spec
+            .water_source_z_m
+            .unwrap_or_else(|| self.flight.ground.height_at(x, y));
+        vec![
+            Waypoint {
+                pos_enu_m: [x, y, g + self.spec.cruise_agl_m],
+                speed_mps: self.spec.cruise_speed_mps,
+                drop: false,
+            },
+            Waypoint {
+                pos_enu_m: [x, y, g + 15.0],
+                speed_mps: 0.0,
+                drop: false,
+            },
+        ]
+    }
+
+    /// Mission logic at time `t`: plan the next drop when it is due, go home after a drop, refill.
+    pub(crate) fn manage(
+        &mut self,
+        t: f64,
+        fire: &FireWorld,
+        centroid: Option<(f64, f64)>,
+        from: (f64, f64),
+    ) {
+        let pos = self.position();
+        let next = self.drops.len();
+        match self.phase.clone() {
+            Phase::Ready => {
+                let Some(&t_drop) = self.spec.drop_times_s.get(next) else {
+                    self.phase = Phase::Done;
+                    return;
+                };
+                let probe = centroid.unwrap_or(self.source());
+                if t + lead_time(&self.spec, (pos.x, pos.y), probe) < t_drop {
+                    return;
+                }
+                let wind = (
+                    fire.wind_u.iter().sum::<f32>() as f64,
+                    fire.wind_v.iter().sum::<f32>() as f64,
+                );
+                let inputs = FireInputs {
+                    wind_u_mps: &fire.wind_u,
+                    wind_v_mps: &fire.wind_v,
+                    water_kg_m2: None,
+                };
+                let normal = |i, j| {
+                    front_normal(
+                        &fire.state,
+                        &fire.fuel,
+                        &fire.params,
+                        &fire.scratch,
+                        &inputs,
+                        i,
+                        j,
+                    )
+                };
+                let Some(mut line) = plan_drop(
+                    self.spec.strategy,
+                    &fire.state,
+                    &fire.fuel,
+                    normal,
+                    wind,
+                    from,
+                ) else {
+                    return;
+                };
+                // The front moves on while the aircraft flies there: lay the line where the
+                // front will be at the drop time, from the local spread rate (the spacing of
+                // arrival times along the front's normal).
+                let ahead = (t_drop - t).max(0.0) * local_ros(fire, line.cell, line.spread);
+                line.centre_m.0 += ahead * line.spread.0;
+                line.centre_m.1 += ahead * line.spread.1;
+                let wps = self.approach_waypoints(&mut line);
+                self.set_plan(wps);
+                self.drops.push(DropRecord {
+                    aircraft: self.spec.name.clone(),
+                    index: next,
+                    scheduled_s: t_drop,
+                    planned_s: t,
+                    released_s: None,
+                    target_cell: line.cell,
+                    centre_m: line.centre_m,
+                    along: line.along,
+                    released_kg: 0.0,
+                    on_grid_kg: 0.0,
+                    missed_kg: 0.0,
+                    cells_put_out: 0,
+                });
+                self.lines.push(line);
+                self.phase = Phase::Approach(next);
+            }
+            Phase::Approach(k) => {
+                // Run in when the door would open on time: 400 m plus the door lead at drop
+                // speed (from a hover, plus ten seconds to reach that speed).
+                let run_in = (400.0 + self.door_lead_m()) / self.spec.drop_speed_mps + 10.0;
+                let due = self.drops[k].scheduled_s;
+                if self.flight.autopilot.nav().finished && t + run_in >= due {
+                    // Where the front is now: the burning cell nearest the planned centre
+                    // (within 600 m), a minute before the water lands.
+                    if let Some(c) = nearest_burning(fire, self.lines[k].centre_m, 600.0) {
+                        self.lines[k].centre_m = c;
+                        self.drops[k].centre_m = c;
+                    }
+                    let wps = self.line_waypoints(&self.lines[k]);
+                    self.set_plan(wps);
+                    self.phase = Phase::Line(k);
+                }
+            }
+            Phase::Line(_) => {
+                if self.flight.autopilot.nav().finished {
+                    let wps = self.home_waypoints();
+                    self.set_plan(wps);
+                    self.phase = Phase::Return;
+                }
+            }
+            Phase::Return => {
+                let (x, y) = self.source();
+                let v = self.flight.state.dy.body.vel_enu_mps().length();
+                if ((pos.x - x).powi(2) + (pos.y - y).powi(2)).sqrt() < 15.0 && v < 2.0 {
+                    self.phase = Phase::Refill(t + self.spec.refill_s);
+                }
+            }
+            Phase::Refill(until) => {
+                if t >= until {
+                    let cap = self.load_kg();
+                    self.flight.state.tank.water_kg = cap;
+                    self.flight.state.tank.door = 0.0;
+                    self.flight.state.mass = self.flight.params.mass_props(cap);
+                    self.phase = Phase::Ready;
+                }
+            }
+            Phase::Done => {}
+        }
+    }
+}
+
+/// Centre of the burning cell nearest `p` within `radius_m`, m.
+fn nearest_burning(fire: &FireWorld, p: (f64, f64), radius_m: f64) -> Option<(f64, f64)> {
+    let d = fire.fuel.dims;
+    let a = fire.fuel.cell_m as f64;
+    let r = (radius_m / a).ceil() as i64;
+    let (ci, cj) = ((p.0 / a) as i64, (p.1 / a) as i64);
+    let mut best: Option<(f64, (f64, f64))> = None;
+    for j in (cj - r).max(0)..=(cj + r).min(d.ny as i64 - 1) {
+        for i in (ci - r).max(0)..=(ci + r).min(d.nx as i64 - 1) {
+            if fire.state.state(d.idx(i as usize, j as usize)) != CellState::Burning {
+                continue;
+            }
+            let (x, y) = fire.fuel.centre(i as usize, j as usize);
+            let dist = ((x as f64 - p.0).powi(2) + (y as f64 - p.1).powi(2)).sqrt();
+            if dist <= radius_m && best.is_none_or(|b| dist < b.0) {
+                best = Some((dist, (x as f64, y as f64)));
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// Spread rate (m/s) at burning cell `cell` along unit `normal`: the distance to the cell four
+/// cells behind along the normal over the difference of their arrival times (a baseline of a
+/// few cells: neighbouring cells can ignite within one fire step of each other, which would
+/// read as an absurd rate); 0 if unknown. Capped at 2 m/s (120 m/min, beyond the fastest crown
+/// fires of Cruz et al. 2005), so a bad reading cannot throw the drop line far off the front.
+fn local_ros(fire: &FireWorld, cell: (usize, usize), normal: (f64, f64)) -> f64 {
+    const BACK_CELLS: f64 = 4.0;
+    const MAX_ROS_MPS: f64 = 2.0;
+    let d = fire.fuel.dims;
+    let a = fire.fuel.cell_m as f64;
+    let (i, j) = (
+        cell.0 as f64 - BACK_CELLS * normal.0,
+        cell.1 as f64 - BACK_CELLS * normal.1,
+    );
+    if i < 0.0 || j < 0.0 || i >= d.nx as f64 || j >= d.ny as f64 {
+        return 0.0;
+    }
+    let (bi, bj) = (i.round() as usize, j.round() as usize);
+    let t_here = fire.state.arrival_s[d.idx(cell.0, cell.1)] as f64;
+    let t_back = fire.state.arrival_s[d.idx(bi, bj)] as f64;
+    let dist =
+        a * ((cell.0 as f64 - bi as f64).powi(2) + (cell.1 as f64 - bj as f64).powi(2)).sqrt();
+    if t_here.is_finite() && t_back.is_finite() && t_here > t_back && dist > 0.0 {
+        (dist / (t_here - t_back)).min(MAX_ROS_MPS)
+    } else {
+        0.0
+    }
+}
+
+/// The aircraft's terrain: the fire grid's heights.
+fn ground_of(fire: &FireWorld) -> Ground {
+    Ground::Terrain {
+        terrain: Arc::new(fire_terrain(fire)),
+        sw_corner_enu_m: [0.0, 0.0],
+    }
+}
+
+/// The fire grid's heights as a terrain (the air's solid cells and the aircraft's ground).
+fn fire_terrain(fire: &FireWorld) -> Terrain {
+    let d = fire.fuel.dims;
+    let heights: Vec<f32> = (0..d.ny)
+        .flat_map(|j| (0..d.nx).map(move |i| (i, j)))
+        .map(|(i, j)| fire.fuel.z_m[d.idx(i, j)])
+        .collect();
+    Terrain::from_rows(d, fire.fuel.cell_m as f64, &heights)
+}

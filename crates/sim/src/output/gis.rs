@@ -1,0 +1,110 @@
+//! GIS layers of a fire world: arrival time (ESRI ASCII with its `.prj`, GeoTIFF), final state,
+//! peak heat release and water as GeoTIFFs, perimeters as GeoJSON, all in the domain's plane (the
+//! transverse Mercator about its centre), and the map legend.
+
+use crate::error::SimError;
+use crate::world::fire_world::FireWorld;
+use airattack_core::geo::GeoOrigin;
+use airattack_io::ascii_grid::write_ascii_grid;
+use airattack_io::geotiff::{write_geotiff, Crs};
+use airattack_io::vector::{perimeters, write_perimeters_geojson};
+use airattack_io::write_atomic;
+use serde_json::json;
+use std::path::Path;
+
+/// ESRI WKT of the local transverse Mercator projection about the domain centre, which matches
+/// the model's local east-north plane to centimetres over a few tens of kilometres.
+pub fn local_prj(c: &GeoOrigin) -> String {
+    format!(
+        "PROJCS[\"airattack_local_tm\",GEOGCS[\"GCS_WGS_1984\",DATUM[\"D_WGS_1984\",SPHEROID[\"WGS_1984\",6378137.0,298.257223563]],PRIMEM[\"Greenwich\",0.0],UNIT[\"Degree\",0.0174532925199433]],PROJECTION[\"Transverse_Mercator\"],PARAMETER[\"False_Easting\",0.0],PARAMETER[\"False_Northing\",0.0],PARAMETER[\"Central_Meridian\",{}],PARAMETER[\"Scale_Factor\",1.0],PARAMETER[\"Latitude_Of_Origin\",{}],UNIT[\"Meter\",1.0]]",
+        c.lon_deg, c.lat_deg
+    )
+}
+
+/// Write the arrival-time raster (s; never-burnt cells are NODATA) with its .prj.
+pub fn write_arrival(out: &Path, w: &FireWorld) -> Result<(), SimError> {
+    let d = w.fuel.dims;
+    let geo = w.grid_geo();
+    write_ascii_grid(&out.join("arrival_time_s.asc"), &geo, -9999.0, |i, j| {
+        let t = w.state.arrival_s[d.idx(i, j)];
+        t.is_finite().then_some(t as f64)
+    })?;
+    write_atomic(
+        &out.join("arrival_time_s.prj"),
+        local_prj(&w.centre).as_bytes(),
+    )?;
+    Ok(())
+}
+
+/// The GIS products of a fire: GeoTIFFs of arrival time (s), final state (0 no fuel, 1 unburnt,
+/// 2 burning, 3 burnt out), peak heat release (W/m^2) and water received (kg/m^2 = L/m^2), in the
+/// local transverse Mercator CRS about the domain centre; and the perimeters at `times_s` (plus
+/// the end) as WGS84 GeoJSON. Returns the file names written.
+pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<String>, SimError> {
+    let d = w.fuel.dims;
+    let geo = w.grid_geo();
+    let crs = Crs::LocalTm {
+        lat0_deg: w.centre.lat_deg,
+        lon0_deg: w.centre.lon_deg,
+    };
+    let band = |f: &dyn Fn(usize) -> f32| -> Vec<f32> {
+        (0..d.ny)
+            .flat_map(|j| (0..d.nx).map(move |i| (i, j)))
+            .map(|(i, j)| f(d.idx(i, j)))
+            .collect()
+    };
+    let st = &w.state;
+    let rasters: [(&str, Vec<f32>); 4] = [
+        (
+            "arrival_time_s.tif",
+            band(&|k| {
+                if st.arrival_s[k].is_finite() {
+                    st.arrival_s[k]
+                } else {
+                    -9999.0
+                }
+            }),
+        ),
+        ("final_state.tif", band(&|k| st.cell[k] as f32)),
+        ("peak_hrr_w_m2.tif", band(&|k| st.peak_hrr_w_m2[k])),
+        ("water_kg_m2.tif", band(&|k| st.water_kg_m2[k])),
+    ];
+    let mut files = Vec::new();
+    for (name, data) in rasters {
+        let nodata = (name == "arrival_time_s.tif").then_some(-9999.0);
+        write_geotiff(&out.join(name), &geo, &crs, nodata, &[data])?;
+        files.push(name.to_string());
+    }
+    let arrival: Vec<f64> = band(&|k| st.arrival_s[k])
+        .into_iter()
+        .map(|t| t as f64)
+        .collect();
+    let mut times: Vec<f64> = times_s.iter().copied().filter(|&t| t <= st.t_s).collect();
+    times.push(st.t_s);
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let perims = perimeters(&arrival, &geo, &times).map_err(SimError::Model)?;
+    // The GeoTIFFs' own transverse Mercator, so perimeters and rasters agree exactly.
+    let plane = w.plane_crs();
+    write_perimeters_geojson(
+        &out.join("perimeters.geojson"),
+        &times,
+        &perims,
+        &|x, y| {
+            let (lat, lon) = plane.inverse(x, y);
+            (lon, lat)
+        },
+        &json!({"kind": "fire perimeter"}),
+    )?;
+    files.push("perimeters.geojson".into());
+    Ok(files)
+}
+
+/// Legend of [`FireWorld::map_image`].
+pub const MAP_LEGEND: [([u8; 3], &str); 5] = [
+    ([20, 20, 20], "burnt out"),
+    ([230, 90, 20], "burning"),
+    ([90, 160, 70], "unburnt fuel"),
+    ([165, 150, 130], "no fuel"),
+    ([45, 80, 180], "water dropped"),
+];

@@ -1,0 +1,133 @@
+//! Coupled runs: the paper's firefighting experiment (5.4) and its kin. The world runs to a
+//! branch point before the first drop is planned; there it is cloned into the drop run and its
+//! no-drop twin (the twins share everything before the first drop), and both run to the end.
+
+use crate::coupler::Twin;
+use crate::coupler::World;
+use crate::error::SimError;
+use crate::output::coupled::draw_map;
+use crate::run::twin::first_drop_s;
+use crate::run::twin::run_until;
+use crate::run::twin::BRANCH_LEAD_S;
+use crate::scenario::Scenario;
+use std::path::Path;
+use std::time::Instant;
+
+/// Run a coupled scenario (fire with `[atmosphere]` and/or `[[aircraft]]`), writing everything
+/// into `out`.
+pub fn run_coupled(
+    s: &Scenario,
+    file: &str,
+    out: &Path,
+    progress: &mut dyn FnMut(f64),
+) -> Result<serde_json::Value, SimError> {
+    let wall = Instant::now();
+    let r = s
+        .run
+        .clone()
+        .ok_or_else(|| SimError::config(file, "run", "(missing)", "required"))?;
+    if r.twin == crate::scenario::TwinKind::ConstantWind {
+        return crate::run::wind_compare::run_wind_comparison(s, file, out, progress);
+    }
+    let world = World::new(s, file)?;
+    let first_drop = first_drop_s(s);
+    let t_branch = first_drop.map_or(r.duration_s, |t| (t - BRANCH_LEAD_S).max(0.0));
+    let mut maps: Vec<f64> = r.map_times_s.clone();
+    maps.sort_by(f64::total_cmp);
+    let has_twin = first_drop.is_some();
+    let total = t_branch + (r.duration_s - t_branch) * if has_twin { 2.0 } else { 1.0 };
+    let mut shared = Twin {
+        label: "drops",
+        world,
+        maps: Vec::new(),
+    };
+    let f_shared = t_branch / total;
+    run_until(
+        &mut shared,
+        t_branch,
+        r.series_dt_s,
+        &maps,
+        out,
+        &s.name,
+        progress,
+        0.0,
+        f_shared,
+    )?;
+    let mut twins = vec![];
+    if has_twin {
+        let mut base = Twin {
+            label: "no_drops",
+            world: shared.world.clone(),
+            maps: Vec::new(),
+        };
+        base.world.disable_drops();
+        // Maps before the branch are the same picture for both twins.
+        for m in &shared.maps {
+            let to = m.replacen("_drops_", "_no_drops_", 1);
+            let _ = std::fs::copy(out.join(m), out.join(&to));
+            base.maps.push(to);
+        }
+        let f_twin = (r.duration_s - t_branch) / total;
+        run_until(
+            &mut shared,
+            r.duration_s,
+            r.series_dt_s,
+            &maps,
+            out,
+            &s.name,
+            progress,
+            f_shared,
+            f_twin,
+        )?;
+        run_until(
+            &mut base,
+            r.duration_s,
+            r.series_dt_s,
+            &maps,
+            out,
+            &s.name,
+            progress,
+            f_shared + f_twin,
+            f_twin,
+        )?;
+        twins.push(shared);
+        twins.push(base);
+    } else {
+        run_until(
+            &mut shared,
+            r.duration_s,
+            r.series_dt_s,
+            &maps,
+            out,
+            &s.name,
+            progress,
+            f_shared,
+            1.0 - f_shared,
+        )?;
+        shared.label = "run";
+        twins.push(shared);
+    }
+    for t in &mut twins {
+        t.world.sample();
+        let file = format!("fire_map_{}_final.png", t.label);
+        draw_map(
+            out,
+            &file,
+            &format!(
+                "{} ({}): t = {:.0} min",
+                s.name,
+                t.label.replace('_', " "),
+                t.world.t_s() / 60.0
+            ),
+            &t.world,
+        )?;
+        t.maps.push(file);
+    }
+    crate::output::coupled::write_coupled_outputs(
+        s,
+        out,
+        &twins,
+        t_branch,
+        wall.elapsed().as_secs_f64(),
+    )
+}

@@ -1,0 +1,167 @@
+//! The coupled tables of a scenario: `[atmosphere]` (the air model above the fire, with
+//! `[atmosphere.window]`), `[[aircraft]]` (airframe, water source, drops) and the drop strategies.
+
+use airattack_air as air;
+use serde::{Deserialize, Serialize};
+
+/// The `[atmosphere]` table: the coupled air model above the fire.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AtmosphereSpec {
+    /// Air layers of the fire's cell size above the lowest terrain.
+    pub nz: usize,
+    /// Air step, s (a multiple of the aircraft step).
+    #[serde(default = "default_air_dt")]
+    pub air_dt_s: f64,
+    /// Ambient atmosphere (`[atmosphere.ambient]`, default ISA). The grid is the fire's (its
+    /// cells, `nz` layers from the lowest terrain up) and the inflow's speed and direction are
+    /// the scenario's `[wind]` or `[weather]`: neither can be set here.
+    #[serde(default)]
+    pub ambient: air::Atmosphere,
+    /// Ambient air composition (mole fractions, `[atmosphere.composition]`).
+    #[serde(default)]
+    pub composition: air::AirComposition,
+    /// Shape of the inflow profile with height (default the air model's).
+    #[serde(default = "default_inflow_profile")]
+    pub inflow_profile: air::InflowProfile,
+    /// Air-model switches (`[atmosphere.model]`, the same table as an air-only run's
+    /// `[air.model]`).
+    #[serde(default)]
+    pub model: crate::scenario::air::AirModelOptions,
+    /// The part of the fire grid the air model covers (`[atmosphere.window]`).
+    #[serde(default)]
+    pub window: WindowSpec,
+}
+
+fn default_air_dt() -> f64 {
+    4.0
+}
+
+fn default_inflow_profile() -> air::InflowProfile {
+    air::AirConfig::default().inflow_profile
+}
+
+/// Airframes a scenario can field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AirframeKind {
+    /// UH-60A-class helicopter with a 3.4 t belly tank.
+    Helicopter,
+    /// C-130H-class four-turboprop airtanker with a 12 t tank.
+    Airtanker,
+}
+
+/// One `[[aircraft]]` of a coupled scenario.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AircraftSpec {
+    /// Name (used in file names).
+    pub name: String,
+    /// Airframe.
+    pub airframe: AirframeKind,
+    /// Where it waits and refills (a lake, a dip tank), m from the domain's south-west corner.
+    pub water_source_x_m: f64,
+    /// North of the south-west corner, m.
+    pub water_source_y_m: f64,
+    /// Drop times, s: the aircraft is over the drop line at about these times.
+    pub drop_times_s: Vec<f64>,
+    /// How drop lines are chosen.
+    #[serde(default)]
+    pub strategy: DropStrategy,
+    /// Height above the terrain while dropping, m.
+    #[serde(default = "default_drop_agl")]
+    pub drop_agl_m: f64,
+    /// Ground speed while dropping, m/s.
+    #[serde(default = "default_drop_speed")]
+    pub drop_speed_mps: f64,
+    /// Height above the terrain in transit, m.
+    #[serde(default = "default_cruise_agl")]
+    pub cruise_agl_m: f64,
+    /// Ground speed in transit, m/s.
+    #[serde(default = "default_cruise_speed")]
+    pub cruise_speed_mps: f64,
+    /// Time to refill at the source, s.
+    #[serde(default = "default_refill")]
+    pub refill_s: f64,
+    /// Height of the water source's surface above sea level, m (optional: by default the
+    /// terrain height there). A lake's surface lies on the terrain of the grid, so it must be
+    /// within 5 m of it; the helicopter dips 15 m above it.
+    #[serde(default)]
+    pub water_source_z_m: Option<f64>,
+    /// Water loaded at the source for each drop, kg (optional: by default a full tank, the
+    /// airframe's capacity; a partial load for hot, high or short-field operations).
+    #[serde(default)]
+    pub water_kg: Option<f64>,
+}
+
+fn default_drop_agl() -> f64 {
+    40.0
+}
+fn default_drop_speed() -> f64 {
+    20.0
+}
+fn default_cruise_agl() -> f64 {
+    80.0
+}
+fn default_cruise_speed() -> f64 {
+    45.0
+}
+fn default_refill() -> f64 {
+    90.0
+}
+
+/// How much of the fire grid the air model covers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WindowMode {
+    /// A box around the fire with margins, grown as the fire grows (the default).
+    #[default]
+    Fire,
+    /// The whole fire grid (the paper).
+    Full,
+}
+
+/// The `[atmosphere.window]` table.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WindowSpec {
+    /// Which part of the grid.
+    pub mode: WindowMode,
+    /// Margin upwind of the burning cells, m. Default 300 m: the air drawn into the plume
+    /// (the indraft) accelerates within about a plume-layer depth of the fire (the default
+    /// coupled domains stack 16-24 layers of 20 m, 320-480 m), so 300 m upwind the inflow is
+    /// close to undisturbed.
+    pub upwind_m: f64,
+    /// Margin across the wind, m. Default 400 m: the indraft from the sides reaches a similar
+    /// distance, and a helicopter working the flanks stays inside the box.
+    pub crosswind_m: f64,
+    /// Margin downwind of the burning cells, m. Default 1000 m: the bent-over plume carries heat
+    /// and smoke downwind (Briggs rise at these winds reaches most of its final height within a
+    /// kilometre), and the air just ahead of the head, which steers the fire, is well inside.
+    pub downwind_m: f64,
+}
+
+impl Default for WindowSpec {
+    fn default() -> Self {
+        Self {
+            mode: WindowMode::Fire,
+            upwind_m: 300.0,
+            crosswind_m: 400.0,
+            downwind_m: 1000.0,
+        }
+    }
+}
+
+/// Where to drop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DropStrategy {
+    /// The paper's rule: the burning cell of highest heat release, along the front there.
+    #[default]
+    HottestCell,
+    /// The head: the burning cell farthest along the wind (ties to the hottest).
+    Head,
+    /// The right flank (seen looking downwind): the burning cell farthest to the right of the
+    /// wind axis through the first ignition.
+    Flank,
+}
