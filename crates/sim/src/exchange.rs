@@ -49,22 +49,81 @@ pub fn fire_to_air(fire: &FireWorld, consumed_kg_m2: &[f32], a: &mut AirWorld) {
     }
 }
 
-/// Air -> fire: the fuel-bed wind of each cell in the air's window, from the horizontal wind
-/// at the centre of the lowest fluid cell above it (10 m above a flat floor for 20-m cells, the
-/// 10-m wind the fire model's wind adjustment refers to) through [`FireWorld::set_wind_10m`]
-/// (the wind adjustment, or a landscape's surface-fuel wind law). Cells outside the window keep
-/// the prescribed wind: the undisturbed inflow.
+/// Height above the ground of the wind the fire's spread law takes, m: the open 10-m wind its
+/// wind law is calibrated on (Cruz et al. 2005's U10; 20-ft winds x 1.15 for Rothermel's fuels).
+pub const FIRE_WIND_HEIGHT_M: f64 = 10.0;
+
+/// Air -> fire: the 10-m wind of each cell in the air's window ([`wind_10m_above_ground`]),
+/// handed to the fire through [`FireWorld::set_wind_10m`] (the fire's fuel-bed wind law turns it
+/// into the wind at the bed). Cells outside the window keep the prescribed wind: the
+/// undisturbed inflow.
 pub fn air_to_fire(a: &AirWorld, fire: &mut FireWorld) {
     let d = a.params.dims;
     let fd = fire.fuel.dims;
     let w = a.window;
     for j in 0..d.ny {
         for i in 0..d.nx {
-            let gk = a.params.geometry.ground_k[j * d.nx + i] as usize;
-            let (u, v, _) = air::state::centre_velocity(&a.state, d, d.idx(i, j, gk));
+            let (u, v) = wind_10m_above_ground(a, i, j);
             fire.set_wind_10m(fd.idx(w.i0 + i, w.j0 + j), u, v);
         }
     }
+}
+
+/// The air model's horizontal wind [`FIRE_WIND_HEIGHT_M`] above the ground of column (i, j) of
+/// the window (the top of the column's solid cells; `ground_k` counts them), m/s.
+///
+/// Where the lowest fluid cell's centre lies at or above that height (20-m cells: exactly at
+/// 10 m; 60-m cells: 30 m), its wind is carried down by the inflow profile's shape (the log or
+/// power law the air model's inflow uses; uniform: unchanged): the model resolves no shear
+/// below its first centre, and the inflow profile is its own statement of the surface layer.
+/// Where finer cells put centres below and above that height, the wind is interpolated
+/// linearly between them.
+pub fn wind_10m_above_ground(a: &AirWorld, i: usize, j: usize) -> (f32, f32) {
+    let d = a.params.dims;
+    let gk = a.params.geometry.ground_k[j * d.nx + i] as usize;
+    let centre = |n: usize| {
+        let (u, v, _) = air::state::centre_velocity(&a.state, d, d.idx(i, j, gk + n));
+        (u, v)
+    };
+    column_wind_at(
+        centre,
+        d.nz - gk,
+        a.params.cell_m(),
+        &a.params.config().inflow_profile,
+        FIRE_WIND_HEIGHT_M,
+    )
+}
+
+/// The horizontal wind `height_m` above the ground of a column of `fluid_cells` fluid cells of
+/// edge `cell_m` whose n-th centre above the ground (at (n + 0.5) `cell_m`) has wind
+/// `centre(n)`; below the first centre the inflow `profile`'s shape carries it down (see
+/// [`wind_10m_above_ground`]).
+pub fn column_wind_at(
+    centre: impl Fn(usize) -> (f32, f32),
+    fluid_cells: usize,
+    cell_m: f64,
+    profile: &air::InflowProfile,
+    height_m: f64,
+) -> (f32, f32) {
+    let first_m = 0.5 * cell_m;
+    if first_m >= height_m || fluid_cells < 2 {
+        let (u, v) = centre(0);
+        if first_m == height_m {
+            return (u, v);
+        }
+        let at_first = profile.speed_mps(1.0, first_m);
+        let f = if at_first > 0.0 {
+            (profile.speed_mps(1.0, height_m) / at_first) as f32
+        } else {
+            1.0
+        };
+        return (u * f, v * f);
+    }
+    let x = height_m / cell_m - 0.5;
+    let n = (x.floor() as usize).min(fluid_cells - 2);
+    let tau = ((x - n as f64) as f32).clamp(0.0, 1.0);
+    let ((u0, v0), (u1, v1)) = (centre(n), centre(n + 1));
+    (u0 + tau * (u1 - u0), v0 + tau * (v1 - v0))
 }
 
 /// The air around an aircraft, copied at an air step: wind and density on a box of points,
@@ -206,4 +265,58 @@ pub fn aircraft_to_fire(fire: &FireWorld, deposit: &Deposit, water_kg_m2: &mut [
         kg += w * a2;
     }
     kg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column whose n-th centre blows (n + 1, -(n + 1)) m/s.
+    fn ramp(n: usize) -> (f32, f32) {
+        ((n + 1) as f32, -((n + 1) as f32))
+    }
+
+    #[test]
+    fn the_fire_wind_is_the_first_centre_on_20_m_cells_whatever_the_profile() {
+        let log = air::InflowProfile::LogLaw {
+            roughness_m: 0.5,
+            reference_height_m: 10.0,
+        };
+        for p in [air::InflowProfile::Uniform, log] {
+            assert_eq!(column_wind_at(ramp, 16, 20.0, &p, 10.0), (1.0, -1.0));
+        }
+    }
+
+    #[test]
+    fn coarse_cells_carry_the_first_centre_down_to_10_m_by_the_inflow_law() {
+        let z0 = 0.5;
+        let log = air::InflowProfile::LogLaw {
+            roughness_m: z0,
+            reference_height_m: 10.0,
+        };
+        let (u, v) = column_wind_at(ramp, 8, 60.0, &log, 10.0);
+        let want = ((10.0f64 / z0).ln() / (30.0f64 / z0).ln()) as f32;
+        assert!(
+            (u - want).abs() < 1e-6 && (v + want).abs() < 1e-6,
+            "{u} {v} {want}"
+        );
+        assert!(
+            want < 0.75 && want > 0.6,
+            "30 m -> 10 m over z0 0.5 m: {want}"
+        );
+        let uni = column_wind_at(ramp, 8, 60.0, &air::InflowProfile::Uniform, 10.0);
+        assert_eq!(uni, (1.0, -1.0));
+    }
+
+    #[test]
+    fn fine_cells_interpolate_between_the_centres_around_10_m() {
+        // 5-m cells: centres at 2.5, 7.5, 12.5 m; 10 m is halfway between the 2nd and 3rd.
+        let (u, v) = column_wind_at(ramp, 8, 5.0, &air::InflowProfile::Uniform, 10.0);
+        assert!((u - 2.5).abs() < 1e-6 && (v + 2.5).abs() < 1e-6, "{u} {v}");
+        // A column of one fluid cell has nothing to interpolate with.
+        assert_eq!(
+            column_wind_at(ramp, 1, 5.0, &air::InflowProfile::Uniform, 10.0),
+            (1.0, -1.0)
+        );
+    }
 }
