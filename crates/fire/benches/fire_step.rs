@@ -7,7 +7,7 @@
 use airattack_core::terrain::TerrainShape;
 use airattack_core::{Dims2, Terrain};
 use airattack_fire::validation::crown_fuel;
-use airattack_fire::{ignite, step, FireInputs, FireParams, FireScratch, FireState, FuelBed};
+use airattack_fire::{ignite, step, FuelBed, Inputs, Params, Scratch, State};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use std::time::Instant;
 
@@ -15,7 +15,7 @@ const DT_S: f64 = 2.0;
 
 struct Setup {
     fuel: FuelBed,
-    params: FireParams,
+    params: Params,
     wu: Vec<f32>,
     wv: Vec<f32>,
 }
@@ -30,9 +30,9 @@ fn setup() -> Setup {
         y_m: 5200.0,
     };
     let fuel = FuelBed::uniform(&Terrain::synthetic(d, 20.0, &shape), crown_fuel());
-    let params = FireParams::default();
+    let params = Params::default();
     // 4 m/s at 10 m from the south-west, as in paper-5.4-fire.
-    let v = 4.0 * params.wind_adjustment * std::f32::consts::FRAC_1_SQRT_2;
+    let v = 4.0 * std::f32::consts::FRAC_1_SQRT_2;
     Setup {
         fuel,
         params,
@@ -41,17 +41,18 @@ fn setup() -> Setup {
     }
 }
 
-fn run(s: &Setup, duration_s: f64) -> (FireState, FireScratch) {
-    let mut st = FireState::new(&s.fuel, &s.params);
-    let mut sc = FireScratch::new(&s.fuel, &s.params);
-    ignite(&mut st, &s.fuel, &mut sc, &s.params, 3200.0, 3000.0, 0.0).expect("ignition on fuel");
-    let inp = FireInputs {
-        wind_u_mps: &s.wu,
-        wind_v_mps: &s.wv,
+fn run(s: &Setup, duration_s: f64) -> (State, Scratch) {
+    let mut st = State::new(&s.fuel, &s.params);
+    let mut sc = Scratch::new(&s.fuel, &s.params);
+    ignite(&mut st, &s.params, &s.fuel, &mut sc, 3200.0, 3000.0, 0.0).expect("ignition on fuel");
+    let inp = Inputs {
+        fuel: &s.fuel,
+        wind_u10_mps: &s.wu,
+        wind_v10_mps: &s.wv,
         water_kg_m2: None,
     };
     while st.t_s < duration_s {
-        step(&mut st, &s.fuel, &s.params, &inp, &mut sc, DT_S).expect("finite step");
+        step(&mut st, &s.params, &inp, &mut sc, DT_S).expect("finite step");
     }
     (st, sc)
 }
@@ -73,17 +74,16 @@ fn bench(c: &mut Criterion) {
         b.iter(|| run(&s, 7200.0).0.burning)
     });
     let (st, sc) = run(&s, 3600.0);
-    let inp = FireInputs {
-        wind_u_mps: &s.wu,
-        wind_v_mps: &s.wv,
+    let inp = Inputs {
+        fuel: &s.fuel,
+        wind_u10_mps: &s.wu,
+        wind_v10_mps: &s.wv,
         water_kg_m2: None,
     };
     g.bench_function("one_step_448x448_at_1h", |b| {
         b.iter_batched(
             || (st.clone(), sc.clone()),
-            |(mut st, mut sc)| {
-                step(&mut st, &s.fuel, &s.params, &inp, &mut sc, DT_S).expect("finite step")
-            },
+            |(mut st, mut sc)| step(&mut st, &s.params, &inp, &mut sc, DT_S).expect("finite step"),
             BatchSize::LargeInput,
         )
     });

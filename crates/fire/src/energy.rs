@@ -6,7 +6,7 @@
 //! phase (sensible heating, evaporation, heating to ignition) is integrated exactly and the
 //! moment of ignition is found inside the step, not rounded to its end.
 
-use crate::params::FireParams;
+use crate::params::Params;
 
 /// Result of heating an unburnt cell.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,14 +22,7 @@ pub struct Heated {
 /// Heat a cell at flux `q_w_m2` for `dur_s` (eq 5 with p_r > 0: no loss term). Water is heated
 /// with the fuel to T_ev, then T is held at T_ev while `rho dH/dt L_ev` takes all the flux, then the
 /// dry fuel heats to T_ig. Requires `moisture > 0 => temp_k <= T_ev`.
-pub fn heat(
-    p: &FireParams,
-    temp_k: f32,
-    moisture: f32,
-    rho: f32,
-    q_w_m2: f32,
-    dur_s: f32,
-) -> Heated {
+pub fn heat(p: &Params, temp_k: f32, moisture: f32, rho: f32, q_w_m2: f32, dur_s: f32) -> Heated {
     debug_assert!(q_w_m2 > 0.0 && dur_s >= 0.0 && rho > 0.0);
     let (mut t, mut h, mut left) = (temp_k, moisture, dur_s);
     let done = |t, h| Heated {
@@ -69,7 +62,7 @@ pub fn heat(
 /// Cool for `dur_s` with no radiation received: `C dT/dt = h (T_a - T)` (eq 5 first term) solved
 /// exactly, `h` the loss coefficient of eq 6 or 7 (W/(m^2 K)), `c_j_m2_k` the bed's heat capacity.
 #[inline]
-pub fn cool(p: &FireParams, temp_k: f32, h_w_m2_k: f32, c_j_m2_k: f32, dur_s: f32) -> f32 {
+pub fn cool(p: &Params, temp_k: f32, h_w_m2_k: f32, c_j_m2_k: f32, dur_s: f32) -> f32 {
     p.t_ambient_k + (temp_k - p.t_ambient_k) * (-h_w_m2_k * dur_s / c_j_m2_k).exp()
 }
 
@@ -87,7 +80,7 @@ pub struct Wetted {
 /// Water `w_kg_m2` at T_a lands on fuel at `temp_k` (energy conserved, no loss): the fuel's heat
 /// above T_ev warms the water to T_ev and evaporates what it can; what is left stays as moisture
 /// with the bed held at T_ev. On fuel at or below T_ev the water simply mixes in.
-pub fn wet(p: &FireParams, temp_k: f32, moisture: f32, rho: f32, w_kg_m2: f32) -> Wetted {
+pub fn wet(p: &Params, temp_k: f32, moisture: f32, rho: f32, w_kg_m2: f32) -> Wetted {
     let cw = p.c_water_j_kg_k;
     let mix =
         |c_fuel: f32, t: f32| (c_fuel * t + w_kg_m2 * cw * p.t_ambient_k) / (c_fuel + w_kg_m2 * cw);
@@ -162,8 +155,8 @@ pub fn burn(rho: f32, rho_ext: f32, k_per_s: f32, dur_s: f32) -> Burnt {
 mod tests {
     use super::*;
 
-    fn p() -> FireParams {
-        FireParams::default()
+    fn p() -> Params {
+        Params::default()
     }
 
     // Hand-computed energy bookkeeping of one cell: rho = 2 kg/m^2, H = 0.1, q = 50 kW/m^2.

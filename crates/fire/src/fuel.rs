@@ -4,6 +4,8 @@
 //! Ghost cells carry no fuel, so kernels read all eight neighbours without bounds checks and
 //! the domain edge behaves as a firebreak.
 
+use crate::wind::BedWind;
+use crate::FireError;
 use airattack_core::{Dims2, Terrain};
 
 /// One cell's fuel as a user describes it.
@@ -55,6 +57,8 @@ pub struct FuelBed {
     pub grad_x: Vec<f32>,
     /// Terrain slope dz/dy (north), central differences (eq 18).
     pub grad_y: Vec<f32>,
+    /// How the 10-m wind becomes each cell's fuel-bed wind ([`BedWind::Crown`] unless set).
+    pub wind_law: Vec<BedWind>,
 }
 
 impl FuelBed {
@@ -72,6 +76,7 @@ impl FuelBed {
             z_m: terrain.z_m.clone(),
             grad_x,
             grad_y,
+            wind_law: vec![BedWind::Crown; d.len()],
         };
         for j in 0..d.ny {
             for i in 0..d.nx {
@@ -93,6 +98,18 @@ impl FuelBed {
         self.load0_kg_m2[k] = f.load_kg_m2;
         self.moisture0[k] = f.moisture;
         self.heat_j_kg[k] = f.heat_j_kg;
+    }
+
+    /// Set the fuel-bed wind law of interior cell (i, j); refuses a law with constants out of
+    /// range ([`BedWind::validate`]) or a cell outside the grid.
+    pub fn set_wind_law(&mut self, i: usize, j: usize, law: BedWind) -> Result<(), FireError> {
+        law.validate()?;
+        if i >= self.dims.nx || j >= self.dims.ny {
+            return Err(FireError::CellOutside { i, j });
+        }
+        let k = self.dims.idx(i, j);
+        self.wind_law[k] = law;
+        Ok(())
     }
 
     /// The fuel of interior cell (i, j).

@@ -6,11 +6,13 @@
 //! 6-7), ignites at T_ig, burns by the Arrhenius law of eq 5 with the corrections of eqs 8 and 22
 //! until eq 9's burn-out, and radiates by eqs 10-13 and 21 with the view factor of eq 12
 //! integrated from the geometry ([`view_factor`]). How that radiation is aimed is the spread
-//! vector ([`spread_vector`]), which keeps the front free of the lattice's octagon.
+//! vector ([`spread_vector`]), which keeps the front free of the lattice's octagon. The fire
+//! takes the 10-m wind and turns it into each cell's fuel-bed wind by the cell's law ([`wind`]).
 //!
-//! A step reads like the algorithm:
+//! A step, `step(&mut State, &Params, &Inputs, &mut Scratch, dt)`, reads like the algorithm:
 //! ```text
 //! apply_water   drops raise H_mu; burning cells left below T_ig go out      (eq 5, L_ev)
+//! wind          cells whose 10-m wind changed get their fuel-bed wind anew (eq 16's V)
 //! sweep         every active cell from the state at the start of the step:
 //!   burning     consume fuel (eqs 5, 8, 9, 22); burn out at rho_ext
 //!   unburnt     find the first-arriving wavelet of a burning neighbour; heat by its
@@ -29,12 +31,14 @@ pub mod state;
 pub mod step;
 pub mod validation;
 pub mod view_factor;
+pub mod wind;
 
 pub use fuel::{CellFuel, FuelBed};
-pub use params::{FireParams, Spread, Wavelet};
-pub use state::{CellState, FireState};
-pub use step::{front_normal, ignite, step, FireInputs, FireScratch, StepReport};
+pub use params::{Params, Spread, Wavelet};
+pub use state::{CellState, State};
+pub use step::{front_normal, ignite, step, Inputs, Scratch, StepReport};
 pub use validation::validation_cases;
+pub use wind::{BedWind, CellWind};
 
 /// Errors of the fire model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -54,6 +58,36 @@ pub enum FireError {
         x_m: f64,
         /// North of the south-west corner, m.
         y_m: f64,
+    },
+    /// An input field does not cover the fuel bed's padded grid.
+    #[error("fire input {field} holds {len} values, the padded grid {want}")]
+    InputSize {
+        /// The field.
+        field: &'static str,
+        /// Its length.
+        len: usize,
+        /// The padded grid's size.
+        want: usize,
+    },
+    /// A cell index lies outside the grid.
+    #[error("cell ({i}, {j}) lies outside the grid")]
+    CellOutside {
+        /// Column.
+        i: usize,
+        /// Row.
+        j: usize,
+    },
+    /// A cell's fuel-bed wind law has constants outside their range.
+    #[error(
+        "Rothermel bed wind (waf {waf}, C' {c}, B {b}): needs finite waf > 0, C' >= 0 and B > 0"
+    )]
+    BedWind {
+        /// Midflame over 10-m wind.
+        waf: f32,
+        /// Rothermel's wind coefficient C'.
+        c: f32,
+        /// Rothermel's wind exponent B.
+        b: f32,
     },
     /// A state value became NaN or infinite.
     #[error("non-finite fire state at cell ({i}, {j}) at t = {t_s} s")]

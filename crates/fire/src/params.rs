@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "snake_case")]
 pub enum Wavelet {
     /// Head rate from eq 16 (K_w along the wind), flanks and back on an ellipse whose
-    /// length-to-breadth ratio is Alexander's (1985) for the equivalent 10-m wind; slope by eq 17
+    /// length-to-breadth ratio is Alexander's (1985) for the cell's 10-m wind; slope by eq 17
     /// along every direction. The default: eq 16 applied along every direction (`Radiation`)
     /// gives fires far too round in wind (LB ~1.05 at 20 km/h against the observed 2.6), because
     /// exp(k_w V cos theta) falls only gently toward the flanks.
@@ -32,10 +32,10 @@ pub enum Spread {
     Lattice,
 }
 
-/// Parameters of the fire model. Immutable while stepping; check with [`FireParams::validate`].
+/// Parameters of the fire model. Immutable while stepping; check with [`Params::validate`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct FireParams {
+pub struct Params {
     /// Ambient temperature T_a, K. Paper 5.1: 298.15 K.
     pub t_ambient_k: f32,
     /// Ignition temperature T_ig, K. Paper 5.1: the burning range starts at 598.15 K (325 C),
@@ -75,7 +75,8 @@ pub struct FireParams {
     /// Fuel left when burning stops, rho_ext / rho_0 (eqs 5, 7, 9). Flaming crown fires consume
     /// foliage and fine twigs, about 90 % of the available fuel (Stocks et al. 2004): 0.1.
     pub residual_fraction: f32,
-    /// Fuel-bed wind over 10-m open wind, V / U10. Calibrated with `flame_height_ratio` so that
+    /// Fuel-bed wind over 10-m open wind, V / U10, on the crown bed ([`crate::BedWind::Crown`],
+    /// every cell unless the fuel bed says otherwise). Calibrated with `flame_height_ratio` so that
     /// eq 16's exp(k_w V) grows like Cruz's U10^0.9 over 10-40 km/h; the value sits at the
     /// flame-height end of the log wind profile above a canopy (0.4-0.9).
     pub wind_adjustment: f32,
@@ -90,7 +91,7 @@ pub struct FireParams {
     pub spread: Spread,
 }
 
-impl Default for FireParams {
+impl Default for Params {
     fn default() -> Self {
         Self {
             t_ambient_k: 298.15,
@@ -128,7 +129,7 @@ pub struct ParamError {
     pub allowed: String,
 }
 
-impl FireParams {
+impl Params {
     /// Check every field against its physical range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let rule = |field: &'static str, v: f32, lo: f32, hi: f32| {
@@ -189,7 +190,7 @@ mod tests {
 
     #[test]
     fn defaults_are_valid_and_burnout_time_is_about_a_minute() {
-        let p = FireParams::default();
+        let p = Params::default();
         p.validate().unwrap();
         let tr = crate::factors::burnout_time_eq9(
             1.0 / p.residual_fraction,
@@ -201,9 +202,9 @@ mod tests {
 
     #[test]
     fn out_of_range_parameter_is_named() {
-        let p = FireParams {
+        let p = Params {
             residual_fraction: 1.5,
-            ..FireParams::default()
+            ..Params::default()
         };
         let e = p.validate().unwrap_err();
         assert_eq!(e.field, "residual_fraction");
@@ -212,7 +213,7 @@ mod tests {
 
     #[test]
     fn ignition_energy_is_eq14_numerator() {
-        let p = FireParams::default();
+        let p = Params::default();
         // 2 kg/m^2 at 10 % moisture: 2 (1700*300 + 0.1 (4186*75 + 2.257e6)) = 1,534,190 J/m^2.
         let q = p.q_ignition_j_m2(2.0, 0.1);
         assert!((q - 1_534_190.0).abs() < 5.0, "{q}");

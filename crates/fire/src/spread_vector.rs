@@ -2,7 +2,7 @@
 //! distorting the front.
 //!
 //! # Why
-//! The paper's ref. [17] (Liu, Liu, Zhou & Sun 2018, "spread vector induced cellular automata")
+//! The paper's ref. \[17\] (Liu, Liu, Zhou & Sun 2018, "spread vector induced cellular automata")
 //! gives each burning cell a spread vector so that the eight-neighbour lattice does not imprint
 //! itself on the fire. A plain Moore-neighbour CA, in which each burning cell radiates into its
 //! eight neighbours with the fixed weights of eq 15, burns an octagon: fire reaches a diagonal
@@ -40,8 +40,9 @@
 //! a one-cell firebreak running at 45 degrees blocks the diagonal exchange as a straight one
 //! blocks the edge exchange.
 
-use crate::factors::{alexander_lb, eccentricity, k_slope};
-use crate::params::{FireParams, Wavelet};
+use crate::factors::{k_slope, k_wind};
+use crate::params::{Params, Wavelet};
+use crate::wind::CellWind;
 
 /// Direction-dependent factors at a burning cell for spread along unit vector (ex, ey).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,38 +53,29 @@ pub struct Directional {
     pub k_wt: f32,
 }
 
-/// Wind and slope factors along unit vector (ex, ey) for fuel-bed wind (u, v) m/s and terrain
-/// gradient (gx, gy), by eqs 16-17 along that direction (the slope angle is the terrain gradient
-/// projected on the direction, the lattice-free form of eq 18).
+/// Wind and slope factors along unit vector (ex, ey) for the cell's wind `w` (its fuel-bed wind
+/// and the ellipse of its 10-m wind, [`CellWind`]) and terrain gradient (gx, gy), by eqs 16-17
+/// along that direction (the slope angle is the terrain gradient projected on the direction,
+/// the lattice-free form of eq 18).
 #[inline]
-pub fn directional(
-    p: &FireParams,
-    ex: f32,
-    ey: f32,
-    u: f32,
-    v: f32,
-    gx: f32,
-    gy: f32,
-) -> Directional {
+pub fn directional(p: &Params, ex: f32, ey: f32, w: &CellWind, gx: f32, gy: f32) -> Directional {
     let tan_th = ex * gx + ey * gy;
     let cos_th = 1.0 / (1.0 + tan_th * tan_th).sqrt();
     let kt = k_slope(p.k_t, tan_th);
-    let speed = (u * u + v * v).sqrt();
+    let speed = w.speed_mps;
     let cos_w = if speed > 1e-6 {
-        (ex * u + ey * v) / speed
+        (ex * w.u_mps + ey * w.v_mps) / speed
     } else {
         0.0
     };
     let kw = match p.wavelet {
-        Wavelet::Radiation => (p.k_w_s_m * speed * cos_w).exp(),
+        Wavelet::Radiation => k_wind(p.k_w_s_m, speed, cos_w),
         Wavelet::Ellipse => {
             if speed <= 1e-6 {
                 1.0
             } else {
-                let head = (p.k_w_s_m * speed).exp();
-                let w10_kmh = speed as f64 / p.wind_adjustment as f64 * 3.6;
-                let e = eccentricity(alexander_lb(w10_kmh)) as f32;
-                head * (1.0 - e) / (1.0 - e * cos_w)
+                // Eq 16 at the head, an ellipse of Alexander's LB for the 10-m wind elsewhere.
+                w.head_1me / (1.0 - w.ecc * cos_w)
             }
         }
     };
@@ -96,31 +88,40 @@ pub fn directional(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::factors::alexander_lb;
+    use crate::wind::BedWind;
+
+    /// The crown bed's wind for a 10-m wind of `u10` m/s toward the east.
+    fn east(p: &Params, u10: f32) -> CellWind {
+        CellWind::new(p, BedWind::Crown, u10, 0.0)
+    }
 
     #[test]
     fn radiation_wavelet_is_eq16_times_eq17_along_the_direction() {
-        let p = FireParams {
+        let p = Params {
             wavelet: Wavelet::Radiation,
-            ..FireParams::default()
+            ..Params::default()
         };
-        let d = directional(&p, 1.0, 0.0, 5.0, 0.0, 0.0, 0.0);
+        let w = east(&p, 5.0 / p.wind_adjustment);
+        let d = directional(&p, 1.0, 0.0, &w, 0.0, 0.0);
         assert!((d.k - 2.4388).abs() < 1e-3);
-        let d = directional(&p, 0.0, 1.0, 5.0, 0.0, 0.0, 0.0);
+        let d = directional(&p, 0.0, 1.0, &w, 0.0, 0.0);
         assert!((d.k - 1.0).abs() < 1e-6);
         let tan20 = 20f32.to_radians().tan();
-        let d = directional(&p, 0.0, 1.0, 0.0, 0.0, 0.0, tan20);
+        let d = directional(&p, 0.0, 1.0, &east(&p, 0.0), 0.0, tan20);
         assert!((d.k_wt - 2.8593).abs() < 1e-3);
         assert!((d.k - 2.8593 * 20f32.to_radians().cos()).abs() < 1e-3);
     }
 
     #[test]
     fn ellipse_wavelet_has_eq16_head_and_alexander_length_to_breadth() {
-        let p = FireParams::default();
-        let v = 20.0 / 3.6 * p.wind_adjustment; // 20 km/h at 10 m
-        let head = directional(&p, 1.0, 0.0, v, 0.0, 0.0, 0.0).k;
+        let p = Params::default();
+        let w = east(&p, 20.0 / 3.6); // 20 km/h at 10 m
+        let v = 20.0 / 3.6 * p.wind_adjustment;
+        let head = directional(&p, 1.0, 0.0, &w, 0.0, 0.0).k;
         assert!((head - (p.k_w_s_m * v).exp()).abs() < 1e-4);
         // Polar ellipse about its rear focus: LB = (R_head + R_back) / (2 max R sin).
-        let r = |th: f32| directional(&p, th.cos(), th.sin(), v, 0.0, 0.0, 0.0).k;
+        let r = |th: f32| directional(&p, th.cos(), th.sin(), &w, 0.0, 0.0).k;
         let len = r(0.0) + r(std::f32::consts::PI);
         let half_breadth = (0..2000)
             .map(|i| i as f32 * 0.0015708)
@@ -133,16 +134,17 @@ mod tests {
     #[test]
     fn no_wind_no_slope_is_isotropic() {
         for p in [
-            FireParams::default(),
-            FireParams {
+            Params::default(),
+            Params {
                 wavelet: Wavelet::Radiation,
-                ..FireParams::default()
+                ..Params::default()
             },
         ] {
             for i in 0..16 {
                 let t = i as f32 * std::f32::consts::FRAC_PI_8;
                 assert!(
-                    (directional(&p, t.cos(), t.sin(), 0.0, 0.0, 0.0, 0.0).k - 1.0).abs() < 1e-6
+                    (directional(&p, t.cos(), t.sin(), &east(&p, 0.0), 0.0, 0.0).k - 1.0).abs()
+                        < 1e-6
                 );
             }
         }

@@ -1,7 +1,7 @@
 //! What evolves in the fire model, struct-of-arrays on the padded grid.
 
 use crate::fuel::FuelBed;
-use crate::params::FireParams;
+use crate::params::Params;
 use airattack_core::Dims2;
 
 /// State of a cell.
@@ -33,7 +33,7 @@ impl CellState {
 
 /// The fire model's evolving state.
 #[derive(Clone, Debug, PartialEq)]
-pub struct FireState {
+pub struct State {
     /// Grid dimensions.
     pub dims: Dims2,
     /// Time, s.
@@ -78,9 +78,9 @@ pub struct FireState {
     pub put_out: usize,
 }
 
-impl FireState {
+impl State {
     /// A cold, unburnt forest at T_a.
-    pub fn new(fuel: &FuelBed, p: &FireParams) -> Self {
+    pub fn new(fuel: &FuelBed, p: &Params) -> Self {
         let d = fuel.dims;
         let n = d.len();
         let mut cell = vec![CellState::NonFuel as u8; n];

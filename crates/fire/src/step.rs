@@ -9,24 +9,60 @@ use crate::factors::{
     slope_angle_eq18,
 };
 use crate::fuel::FuelBed;
-use crate::params::{FireParams, Spread};
+use crate::params::{Params, Spread};
 use crate::spread_vector::directional;
-use crate::state::{CellState, FireState};
+use crate::state::{CellState, State};
 use crate::view_factor::phi_ft;
+use crate::wind::CellWind;
 use crate::FireError;
 use airattack_core::consts::SIGMA;
 use airattack_core::grid::NEIGHBOUR_STEPS;
 use rayon::prelude::*;
 
-/// What other models provide to the fire each step (filled by `sim`'s exchanges).
+/// What the fire reads each step and does not own: the landscape's fuel bed and what other
+/// models provide (filled by `sim`'s exchanges).
+///
+/// The fuel bed rides here, borrowed, rather than in [`Params`]: `Params` is the fire's
+/// configuration (serialisable, a scenario's `[fire]` table), the fuel bed the landscape's data.
 #[derive(Clone, Copy, Debug)]
-pub struct FireInputs<'a> {
-    /// Wind at the fuel bed toward the east, per cell (padded), m/s.
-    pub wind_u_mps: &'a [f32],
-    /// Wind at the fuel bed toward the north, per cell (padded), m/s.
-    pub wind_v_mps: &'a [f32],
+pub struct Inputs<'a> {
+    /// The fuel bed and terrain (static; the [`Scratch`] and [`State`] were built for it).
+    pub fuel: &'a FuelBed,
+    /// 10-m open wind toward the east, per cell (padded), m/s. The fire turns it into each
+    /// cell's fuel-bed wind by the cell's law ([`FuelBed::wind_law`]).
+    pub wind_u10_mps: &'a [f32],
+    /// 10-m open wind toward the north, per cell (padded), m/s.
+    pub wind_v10_mps: &'a [f32],
     /// Water landing on each cell during this step (padded), kg/m^2 (= L/m^2); None for none.
     pub water_kg_m2: Option<&'a [f32]>,
+}
+
+impl Inputs<'_> {
+    /// Check that every field covers the fuel bed's padded grid.
+    pub fn check(&self) -> Result<(), FireError> {
+        let want = self.fuel.dims.len();
+        let sizes = [
+            ("wind_u10_mps", self.wind_u10_mps.len()),
+            ("wind_v10_mps", self.wind_v10_mps.len()),
+            ("water_kg_m2", self.water_kg_m2.map_or(want, <[f32]>::len)),
+        ];
+        for (field, len) in sizes {
+            if len != want {
+                return Err(FireError::InputSize { field, len, want });
+            }
+        }
+        Ok(())
+    }
+
+    /// The wind of padded cell `k` as the spread vector reads it.
+    fn cell_wind(&self, p: &Params, k: usize) -> CellWind {
+        CellWind::new(
+            p,
+            self.fuel.wind_law[k],
+            self.wind_u10_mps[k],
+            self.wind_v10_mps[k],
+        )
+    }
 }
 
 /// What one step did.
@@ -45,7 +81,7 @@ const COLD_K: f32 = 0.01;
 
 /// Derived per-cell constants and work buffers of the fire step.
 #[derive(Clone, Debug)]
-pub struct FireScratch {
+pub struct Scratch {
     /// R = coeff * T^4 * K: rate of spread per unit radiation factor and T^4, from eq 14
     /// (`sigma Phi_ft h_f / Q_ig`), (m/s)/K^4.
     ros_coeff: Vec<f32>,
@@ -60,6 +96,11 @@ pub struct FireScratch {
     load_ext: Vec<f32>,
     /// Heat-loss coefficient h = k_h h_t (eq 6), W/(m^2 K).
     loss: Vec<f32>,
+    /// Each cell's wind ([`CellWind`]) for the 10-m wind in `u10_seen`, `v10_seen`.
+    wind: Vec<CellWind>,
+    /// The 10-m wind (east, north) each cell's `wind` was computed from, m/s.
+    u10_seen: Vec<f32>,
+    v10_seen: Vec<f32>,
     /// Updates computed for each row.
     rows: Vec<Vec<Update>>,
     /// Interior cells (i0, i1, j0, j1), inclusive, that may change; None when nothing can.
@@ -69,9 +110,9 @@ pub struct FireScratch {
 /// Fuel-thickness quantum of the view-factor table, m.
 const LEVEL_M: f32 = 0.5;
 
-impl FireScratch {
+impl Scratch {
     /// Precompute the view factors (eq 12) and the per-cell constants for `fuel` and `p`.
-    pub fn new(fuel: &FuelBed, p: &FireParams) -> Self {
+    pub fn new(fuel: &FuelBed, p: &Params) -> Self {
         let d = fuel.dims;
         let a = fuel.cell_m as f64;
         let mut levels: Vec<u32> = (0..d.len())
@@ -113,6 +154,11 @@ impl FireScratch {
             load_ext[k] = p.residual_fraction * fuel.load0_kg_m2[k];
             loss[k] = p.k_h_w_m3_k * fuel.thickness_m[k];
         }
+        let wind = fuel
+            .wind_law
+            .iter()
+            .map(|&law| CellWind::new(p, law, 0.0, 0.0))
+            .collect();
         Self {
             ros_coeff,
             flame_m,
@@ -121,9 +167,65 @@ impl FireScratch {
             n_levels: n,
             load_ext,
             loss,
+            wind,
+            u10_seen: d.zeros(),
+            v10_seen: d.zeros(),
             rows: vec![Vec::new(); d.ny],
             active: None,
         }
+    }
+
+    /// The wind of padded cell `k` as last refreshed.
+    #[inline(always)]
+    fn wind(&self, k: usize) -> &CellWind {
+        &self.wind[k]
+    }
+
+    /// Recompute the wind of the cells in interior columns `i0..=i1`, rows `j0..=j1` whose
+    /// 10-m wind changed (bit for bit) since it was last computed. The check is a branch-free
+    /// pass over the rows; only rows that changed are recomputed, in parallel.
+    fn refresh_wind(
+        &mut self,
+        p: &Params,
+        inp: &Inputs<'_>,
+        (i0, i1, j0, j1): (usize, usize, usize, usize),
+    ) {
+        let d = inp.fuel.dims;
+        let stride = d.stride();
+        let (c0, c1) = (i0 + 1, i1 + 2);
+        let differs = |a: &[f32], b: &[f32]| {
+            a.iter()
+                .zip(b)
+                .fold(0u32, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+                != 0
+        };
+        let row_changed = |pj: usize| {
+            let r = pj * stride + c0..pj * stride + c1;
+            differs(&inp.wind_u10_mps[r.clone()], &self.u10_seen[r.clone()])
+                || differs(&inp.wind_v10_mps[r.clone()], &self.v10_seen[r])
+        };
+        if !(j0 + 1..=j1 + 1).any(row_changed) {
+            return;
+        }
+        let rows = self
+            .wind
+            .par_chunks_mut(stride)
+            .zip(self.u10_seen.par_chunks_mut(stride))
+            .zip(self.v10_seen.par_chunks_mut(stride))
+            .enumerate();
+        rows.for_each(|(pj, ((wind, u_seen), v_seen))| {
+            if pj < j0 + 1 || pj > j1 + 1 {
+                return;
+            }
+            for pi in c0..c1 {
+                let k = pj * stride + pi;
+                let (u, v) = (inp.wind_u10_mps[k], inp.wind_v10_mps[k]);
+                if u.to_bits() != u_seen[pi].to_bits() || v.to_bits() != v_seen[pi].to_bits() {
+                    wind[pi] = CellWind::new(p, inp.fuel.wind_law[k], u, v);
+                    (u_seen[pi], v_seen[pi]) = (u, v);
+                }
+            }
+        });
     }
 
     /// Phi_ft (eq 12) from the flame of cell `from` to the fuel of cell `to`.
@@ -133,7 +235,7 @@ impl FireScratch {
     }
 
     /// Head-free rate of spread of cell `k` on flat ground without wind (eq 2 with eq 14), m/s.
-    pub fn ros0_mps(&self, k: usize, p: &FireParams) -> f32 {
+    pub fn ros0_mps(&self, k: usize, p: &Params) -> f32 {
         self.ros_coeff[k] * p.t_flame_k.powi(4)
     }
 
@@ -167,14 +269,7 @@ struct Update {
 
 /// Fuel consumption rate of a cell igniting with spread factors `k_wt` (eq 22) and crossing
 /// time `t_a_s` (eq 2), by eqs 8, 9 and 5: phi_rho phi_wt A e^(-E/(R T_c)), 1/s.
-fn burn_rate(
-    p: &FireParams,
-    k_wt: f32,
-    flame_m: f32,
-    thick_m: f32,
-    t_a_s: f32,
-    cell_m: f32,
-) -> f32 {
+fn burn_rate(p: &Params, k_wt: f32, flame_m: f32, thick_m: f32, t_a_s: f32, cell_m: f32) -> f32 {
     let rate = p.arrhenius(p.t_flame_k);
     let pw = phi_wt(k_wt, flame_m, thick_m);
     let t_r = burnout_time_eq9(1.0 / p.residual_fraction, pw, rate);
@@ -185,10 +280,10 @@ fn burn_rate(
 /// Ignite the cell containing point (x, y) (m from the south-west corner) at time `t_s`: the point
 /// becomes the virtual source of the fire there.
 pub fn ignite(
-    state: &mut FireState,
+    state: &mut State,
+    p: &Params,
     fuel: &FuelBed,
-    scratch: &mut FireScratch,
-    p: &FireParams,
+    scratch: &mut Scratch,
     x_m: f64,
     y_m: f64,
     t_s: f64,
@@ -230,25 +325,31 @@ pub fn ignite(
     Ok(())
 }
 
-/// Advance the fire by `dt_s` (paper eqs 5-22 with the spread vector).
+/// Advance the fire by `dt_s` (paper eqs 5-22 with the spread vector). `state` and `scratch`
+/// must have been built for `inputs.fuel` (checked by size) and `p`.
 pub fn step(
-    state: &mut FireState,
-    fuel: &FuelBed,
-    p: &FireParams,
-    inputs: &FireInputs<'_>,
-    scratch: &mut FireScratch,
+    state: &mut State,
+    p: &Params,
+    inputs: &Inputs<'_>,
+    scratch: &mut Scratch,
     dt_s: f64,
 ) -> Result<StepReport, FireError> {
-    let d = fuel.dims;
-    debug_assert_eq!(inputs.wind_u_mps.len(), d.len());
-    debug_assert_eq!(inputs.wind_v_mps.len(), d.len());
+    let fuel = inputs.fuel;
+    inputs.check()?;
+    if state.dims != fuel.dims || scratch.wind.len() != fuel.dims.len() {
+        return Err(FireError::InputSize {
+            field: "state or scratch (built for another fuel bed)",
+            len: state.cell.len().min(scratch.wind.len()),
+            want: fuel.dims.len(),
+        });
+    }
     let t0 = state.t_s as f32;
     let t1 = (state.t_s + dt_s) as f32;
     let mut report = StepReport::default();
     if let Some(w) = inputs.water_kg_m2 {
         report.put_out = apply_water(state, fuel, p, scratch, w, t0);
     }
-    sweep(state, fuel, p, inputs, scratch, t1, dt_s as f32);
+    sweep(state, p, inputs, scratch, t1, dt_s as f32);
     apply_updates(state, fuel, p, scratch, &mut report, dt_s as f32)?;
     state.t_s += dt_s;
     Ok(report)
@@ -257,10 +358,10 @@ pub fn step(
 /// Drops: water raises H_mu (by water / rho) and takes the heat that warms and boils it
 /// ([`wet`]); a burning cell left below T_ig is put out and returns to heating.
 fn apply_water(
-    state: &mut FireState,
+    state: &mut State,
     fuel: &FuelBed,
-    p: &FireParams,
-    scratch: &mut FireScratch,
+    p: &Params,
+    scratch: &mut Scratch,
     water: &[f32],
     t0: f32,
 ) -> usize {
@@ -300,31 +401,26 @@ fn apply_water(
     put_out
 }
 
-#[allow(clippy::too_many_arguments)] // reason: one kernel over the step's borrowed parts
-fn sweep(
-    state: &FireState,
-    fuel: &FuelBed,
-    p: &FireParams,
-    inputs: &FireInputs<'_>,
-    scratch: &mut FireScratch,
-    t1: f32,
-    dt: f32,
-) {
+fn sweep(state: &State, p: &Params, inputs: &Inputs<'_>, scratch: &mut Scratch, t1: f32, dt: f32) {
     let Some((i0, i1, j0, j1)) = scratch.active else {
         return;
     };
+    let fuel = inputs.fuel;
     let d = fuel.dims;
     let (i0, i1) = (i0.saturating_sub(1), (i1 + 1).min(d.nx - 1));
     let (j0, j1) = (j0.saturating_sub(1), (j1 + 1).min(d.ny - 1));
+    // Every wind the sweep reads lies in its window: burning cells (whose wavelets it follows)
+    // are active, and igniting cells are in the window.
+    scratch.refresh_wind(p, inputs, (i0, i1, j0, j1));
     let mut rows = std::mem::take(&mut scratch.rows);
-    let sc: &FireScratch = scratch;
+    let sc: &Scratch = scratch;
     rows.par_iter_mut().enumerate().for_each(|(j, out)| {
         out.clear();
         if j < j0 || j > j1 {
             return;
         }
         for i in i0..=i1 {
-            if let Some(u) = advance_cell(state, fuel, p, inputs, sc, i, j, t1, dt) {
+            if let Some(u) = advance_cell(state, fuel, p, sc, i, j, t1, dt) {
                 out.push(u);
             }
         }
@@ -336,11 +432,10 @@ fn sweep(
 #[allow(clippy::too_many_arguments)] // reason: one kernel over the step's borrowed parts
 #[inline]
 fn advance_cell(
-    s: &FireState,
+    s: &State,
     fuel: &FuelBed,
-    p: &FireParams,
-    inp: &FireInputs<'_>,
-    sc: &FireScratch,
+    p: &Params,
+    sc: &Scratch,
     i: usize,
     j: usize,
     t1: f32,
@@ -399,9 +494,9 @@ fn advance_cell(
             })
         }
         CellState::Unburnt if p.spread == Spread::Lattice => {
-            lattice_cell(s, fuel, p, inp, sc, k, t1, dt, base)
+            lattice_cell(s, fuel, p, sc, k, t1, dt, base)
         }
-        CellState::Unburnt => match front_candidate(s, fuel, p, inp, sc, i, j) {
+        CellState::Unburnt => match front_candidate(s, fuel, p, sc, i, j) {
             Some(c) => {
                 let start = c.t_window.max(s.integrated_s[k]).max(s.ignited_s[c.from]);
                 if start < t1 {
@@ -420,7 +515,7 @@ fn advance_cell(
                         ..base
                     };
                     if let Some(after) = r.ignited_after_s {
-                        ignite_from(&mut u, fuel, p, inp, sc, k, &c, start + after);
+                        ignite_from(&mut u, fuel, p, sc, k, &c, start + after);
                     }
                     return Some(u);
                 }
@@ -437,11 +532,10 @@ fn advance_cell(
 /// It burns the octagon the spread vector exists to remove; kept to show the difference.
 #[allow(clippy::too_many_arguments)] // reason: one kernel over the step's borrowed parts
 fn lattice_cell(
-    s: &FireState,
+    s: &State,
     fuel: &FuelBed,
-    p: &FireParams,
-    inp: &FireInputs<'_>,
-    sc: &FireScratch,
+    p: &Params,
+    sc: &Scratch,
     k: usize,
     t1: f32,
     dt: f32,
@@ -471,10 +565,10 @@ fn lattice_cell(
             d as f64,
         ) as f32;
         let (ex, ey) = (di as f32 * a / d, dj as f32 * a / d);
-        let (u, v) = (inp.wind_u_mps[n], inp.wind_v_mps[n]);
-        let speed = (u * u + v * v).sqrt();
+        let w = sc.wind(n);
+        let speed = w.speed_mps;
         let cos_w = if speed > 1e-6 {
-            (ex * u + ey * v) / speed
+            (ex * w.u_mps + ey * w.v_mps) / speed
         } else {
             0.0
         };
@@ -536,9 +630,9 @@ fn lattice_cell(
 /// An unburnt cell receiving no radiation loses heat by eq 6 (`h = k_h h_t`).
 #[inline]
 fn cool_unburnt(
-    p: &FireParams,
-    s: &FireState,
-    sc: &FireScratch,
+    p: &Params,
+    s: &State,
+    sc: &Scratch,
     k: usize,
     dt: f32,
     base: Update,
@@ -574,11 +668,10 @@ struct Candidate {
 
 #[inline]
 fn front_candidate(
-    s: &FireState,
+    s: &State,
     fuel: &FuelBed,
-    p: &FireParams,
-    inp: &FireInputs<'_>,
-    sc: &FireScratch,
+    p: &Params,
+    sc: &Scratch,
     i: usize,
     j: usize,
 ) -> Option<Candidate> {
@@ -610,15 +703,7 @@ fn front_candidate(
             let l = ((di * di + dj * dj) as f32).sqrt();
             (-(di as f32) / l, -(dj as f32) / l)
         };
-        let dir = directional(
-            p,
-            ex,
-            ey,
-            inp.wind_u_mps[n],
-            inp.wind_v_mps[n],
-            fuel.grad_x[n],
-            fuel.grad_y[n],
-        );
+        let dir = directional(p, ex, ey, sc.wind(n), fuel.grad_x[n], fuel.grad_y[n]);
         let t4 = s.temp_k[n].powi(4);
         let ros = sc.ros_coeff[n] * t4 * dir.k;
         if ros <= 0.0 || !ros.is_finite() {
@@ -645,22 +730,23 @@ fn front_candidate(
 }
 
 /// Gradient (s/m) of the arrival time `|x - s| / R(e)` of the wavelet from virtual source `src`
-/// at point `at`, by central differences over one cell `cell_m`; `coeff` is R per unit K(e) and
-/// `wind` = (u, v, dz/dx, dz/dy) at the cell. Its direction is the front's normal (the way the
-/// front moves), its length one over the normal speed.
+/// at point `at`, by central differences over one cell `cell_m`; `coeff` is R per unit K(e),
+/// `wind` the cell's wind and `grad` its terrain gradient (dz/dx, dz/dy). Its direction is the
+/// front's normal (the way the front moves), its length one over the normal speed.
 fn arrival_gradient(
-    p: &FireParams,
+    p: &Params,
     coeff: f32,
     src: (f32, f32),
     at: (f32, f32),
     cell_m: f32,
-    wind: (f32, f32, f32, f32),
+    wind: &CellWind,
+    grad: (f32, f32),
 ) -> (f32, f32) {
     let h = 0.5 * cell_m;
     let t_at = |x: f32, y: f32| {
         let (dx, dy) = (x - src.0, y - src.1);
         let r = (dx * dx + dy * dy).sqrt().max(1e-3);
-        r / (coeff * directional(p, dx / r, dy / r, wind.0, wind.1, wind.2, wind.3).k)
+        r / (coeff * directional(p, dx / r, dy / r, wind, grad.0, grad.1).k)
     };
     (
         (t_at(at.0 + h, at.1) - t_at(at.0 - h, at.1)) / cell_m,
@@ -671,27 +757,26 @@ fn arrival_gradient(
 /// Unit normal of the fire front at burning cell (i, j): the direction the front moves there
 /// (the gradient of the cell's wavelet arrival time), east and north. Falls back to the direction
 /// from the virtual source where the gradient vanishes.
+///
+/// Reads the cell's wind from `inputs` (not from the step's cache), so it holds for the wind
+/// given even before a step has seen it.
 pub fn front_normal(
-    state: &FireState,
-    fuel: &FuelBed,
-    p: &FireParams,
-    sc: &FireScratch,
-    inputs: &FireInputs<'_>,
+    state: &State,
+    p: &Params,
+    inputs: &Inputs<'_>,
+    sc: &Scratch,
     i: usize,
     j: usize,
 ) -> (f32, f32) {
+    let fuel = inputs.fuel;
     let k = fuel.dims.idx(i, j);
     let at = fuel.centre(i, j);
     let src = (state.src_x_m[k], state.src_y_m[k]);
     let coeff = sc.ros_coeff[k] * p.t_flame_k.powi(4);
-    let wind = (
-        inputs.wind_u_mps[k],
-        inputs.wind_v_mps[k],
-        fuel.grad_x[k],
-        fuel.grad_y[k],
-    );
+    let wind = inputs.cell_wind(p, k);
+    let grad = (fuel.grad_x[k], fuel.grad_y[k]);
     let (gx, gy) = if coeff > 0.0 {
-        arrival_gradient(p, coeff, src, at, fuel.cell_m, wind)
+        arrival_gradient(p, coeff, src, at, fuel.cell_m, &wind, grad)
     } else {
         (0.0, 0.0)
     };
@@ -715,28 +800,22 @@ pub fn front_normal(
 fn ignite_from(
     u: &mut Update,
     fuel: &FuelBed,
-    p: &FireParams,
-    inp: &FireInputs<'_>,
-    sc: &FireScratch,
+    p: &Params,
+    sc: &Scratch,
     k: usize,
     c: &Candidate,
     t_ig: f32,
 ) {
-    let (u_w, v_w, gx, gy) = (
-        inp.wind_u_mps[k],
-        inp.wind_v_mps[k],
-        fuel.grad_x[k],
-        fuel.grad_y[k],
-    );
-    let dir = directional(p, c.e.0, c.e.1, u_w, v_w, gx, gy);
+    let (wind, grad) = (sc.wind(k), (fuel.grad_x[k], fuel.grad_y[k]));
+    let dir = directional(p, c.e.0, c.e.1, wind, grad.0, grad.1);
     let coeff = sc.ros_coeff[k] * p.t_flame_k.powi(4);
     let ros = coeff * dir.k;
     // Eq 2's t_a is the time the front takes to cross this cell: a |grad t_arr| of the wavelet
     // from the virtual source, i.e. a over the front's normal speed (at the head the wavelet's
     // rate, on the flanks of a wind-driven fire much less).
     let (xc, yc) = (c.src.0 + c.e.0 * c.dist, c.src.1 + c.e.1 * c.dist);
-    let wind = (u_w, v_w, gx, gy);
-    let (gtx, gty) = arrival_gradient(p, coeff, (c.src.0, c.src.1), (xc, yc), fuel.cell_m, wind);
+    let at = (xc, yc);
+    let (gtx, gty) = arrival_gradient(p, coeff, (c.src.0, c.src.1), at, fuel.cell_m, wind, grad);
     let t_cross = (fuel.cell_m * (gtx * gtx + gty * gty).sqrt()).max(fuel.cell_m / ros);
     u.cell = CellState::Burning as u8;
     u.temp_k = p.t_flame_k;
@@ -755,10 +834,10 @@ fn ignite_from(
 }
 
 fn apply_updates(
-    s: &mut FireState,
+    s: &mut State,
     fuel: &FuelBed,
-    p: &FireParams,
-    sc: &mut FireScratch,
+    p: &Params,
+    sc: &mut Scratch,
     report: &mut StepReport,
     dt: f32,
 ) -> Result<(), FireError> {

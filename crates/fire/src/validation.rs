@@ -5,10 +5,10 @@
 
 use crate::factors::{alexander_lb, cruz_2005_cros, k_slope, k_wind};
 use crate::metrics::{length_to_breadth, radius_at, ros_between};
-use crate::params::{FireParams, Wavelet};
-use crate::step::{ignite, step, FireInputs, FireScratch};
+use crate::params::{Params, Wavelet};
+use crate::step::{ignite, step, Inputs, Scratch};
 use crate::view_factor::{opposed_rectangles_closed_form, phi_ft};
-use crate::{CellFuel, FireState, FuelBed};
+use crate::{CellFuel, FuelBed, State};
 use airattack_core::terrain::TerrainShape;
 use airattack_core::validate::{Case, CaseOutcome, Check};
 use airattack_core::{Dims2, Terrain};
@@ -45,7 +45,7 @@ pub struct Experiment {
     /// Terrain.
     pub terrain: TerrainShape,
     /// Parameters.
-    pub params: FireParams,
+    pub params: Params,
     /// 10-m open wind, km/h.
     pub u10_kmh: f32,
     /// Direction the wind blows toward, degrees counter-clockwise from east.
@@ -68,7 +68,7 @@ impl Experiment {
             ny,
             cell_m: 20.0,
             terrain: TerrainShape::Flat { base_m: 0.0 },
-            params: FireParams::default(),
+            params: Params::default(),
             u10_kmh: 0.0,
             wind_toward_deg: 0.0,
             ignition: ((nx / 2) as f32 * 20.0 + 10.0, (ny / 2) as f32 * 20.0 + 10.0),
@@ -78,11 +78,11 @@ impl Experiment {
         }
     }
 
-    /// Fuel-bed wind vector (u, v), m/s.
-    pub fn wind_uv(&self) -> (f32, f32) {
-        let v = self.u10_kmh / 3.6 * self.params.wind_adjustment;
+    /// 10-m wind vector (u east, v north), m/s.
+    pub fn wind_u10_uv(&self) -> (f32, f32) {
+        let u10 = self.u10_kmh / 3.6;
         let th = self.wind_toward_deg.to_radians();
-        (v * th.cos(), v * th.sin())
+        (u10 * th.cos(), u10 * th.sin())
     }
 
     /// The fuel bed of this experiment (uniform crown fuel).
@@ -95,19 +95,19 @@ impl Experiment {
     }
 
     /// Run on `fuel` with `water` applied once at `water_at_s` (if given); returns the state.
-    pub fn run_on(&self, fuel: &FuelBed, water: Option<(f64, &[f32])>) -> FireState {
+    pub fn run_on(&self, fuel: &FuelBed, water: Option<(f64, &[f32])>) -> State {
         let p = &self.params;
         let d = fuel.dims;
-        let mut s = FireState::new(fuel, p);
-        let mut sc = FireScratch::new(fuel, p);
-        let (u, v) = self.wind_uv();
+        let mut s = State::new(fuel, p);
+        let mut sc = Scratch::new(fuel, p);
+        let (u, v) = self.wind_u10_uv();
         let (wu, wv) = (d.filled(u), d.filled(v));
         // The experiments are built with in-domain ignitions on fuel: failure is a bug here.
         ignite(
             &mut s,
+            p,
             fuel,
             &mut sc,
-            p,
             self.ignition.0 as f64,
             self.ignition.1 as f64,
             0.0,
@@ -118,7 +118,7 @@ impl Experiment {
                 let (x, y) = fuel.centre(i, j);
                 let r = ((x - self.ignition.0).powi(2) + (y - self.ignition.1).powi(2)).sqrt();
                 if r > 0.0 && r <= self.ignition_radius_m {
-                    ignite(&mut s, fuel, &mut sc, p, x as f64, y as f64, 0.0)
+                    ignite(&mut s, p, fuel, &mut sc, x as f64, y as f64, 0.0)
                         .expect("experiment ignition lies on fuel");
                 }
             }
@@ -132,18 +132,19 @@ impl Experiment {
                 }
                 _ => None,
             };
-            let inp = FireInputs {
-                wind_u_mps: &wu,
-                wind_v_mps: &wv,
+            let inp = Inputs {
+                fuel,
+                wind_u10_mps: &wu,
+                wind_v10_mps: &wv,
                 water_kg_m2: w,
             };
-            step(&mut s, fuel, p, &inp, &mut sc, self.dt_s).expect("fire experiment step");
+            step(&mut s, p, &inp, &mut sc, self.dt_s).expect("fire experiment step");
         }
         s
     }
 
     /// Run on this experiment's own fuel.
-    pub fn run(&self) -> (FuelBed, FireState) {
+    pub fn run(&self) -> (FuelBed, State) {
         let fuel = self.fuel();
         let s = self.run_on(&fuel, None);
         (fuel, s)
@@ -153,13 +154,13 @@ impl Experiment {
 /// Radii (m) of the region burnt by 1500 s from a point ignition on flat ground without wind, in
 /// 16 directions starting 5 degrees off the x axis (so no ray runs along a lattice line).
 pub fn isotropy_radii() -> Vec<f32> {
-    isotropy_radii_with(FireParams::default())
+    isotropy_radii_with(Params::default())
 }
 
 /// [`isotropy_radii`] with other parameters. The paper's lattice (`Spread::Lattice`) is lit on a
 /// 50-m disk: with eq 15's weights a single burning cell gives each neighbour only half its
 /// radiation and burns out before they ignite.
-pub fn isotropy_radii_with(params: FireParams) -> Vec<f32> {
+pub fn isotropy_radii_with(params: Params) -> Vec<f32> {
     let disk = if params.spread == crate::params::Spread::Lattice {
         50.0
     } else {
@@ -191,7 +192,7 @@ pub fn spread_of(radii: &[f32]) -> f64 {
 /// Head rate of spread (m/min, from arrival times between 200 m and the front's reach at 80 % of
 /// the run) and length-to-breadth ratio of a point-ignition fire in a 10-m wind of `u10_kmh`
 /// blowing toward `toward_deg` (counter-clockwise from east).
-pub fn wind_fire(params: &FireParams, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
+pub fn wind_fire(params: &Params, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
     let v = u10_kmh / 3.6 * params.wind_adjustment;
     let head_est = 10.5 / 60.0 * (params.k_w_s_m * v).exp();
     // Long enough for the head to travel about 1.5 km; measured at 60 % of the run so the cells
@@ -330,14 +331,14 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
         }
     }
     let run = |w: Option<&[f32]>| {
-        let mut s = FireState::new(&fuel, p);
-        let mut sc = FireScratch::new(&fuel, p);
+        let mut s = State::new(&fuel, p);
+        let mut sc = Scratch::new(&fuel, p);
         let (wu, wv) = (d.zeros(), d.zeros());
         for j in 0..ny {
-            ignite(&mut s, &fuel, &mut sc, p, 10.0, j as f64 * 20.0 + 10.0, 0.0)
+            ignite(&mut s, p, &fuel, &mut sc, 10.0, j as f64 * 20.0 + 10.0, 0.0)
                 .expect("edge ignition");
         }
-        let count = |s: &FireState| {
+        let count = |s: &State| {
             (0..ny)
                 .flat_map(|j| (0..nx).map(move |i| (i, j)))
                 .filter(|&(i, j)| band(i) && s.state(d.idx(i, j)) == crate::CellState::Burning)
@@ -350,12 +351,13 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
             if now {
                 before = count(&s);
             }
-            let inp = FireInputs {
-                wind_u_mps: &wu,
-                wind_v_mps: &wv,
+            let inp = Inputs {
+                fuel: &fuel,
+                wind_u10_mps: &wu,
+                wind_v10_mps: &wv,
                 water_kg_m2: if now { w } else { None },
             };
-            step(&mut s, &fuel, p, &inp, &mut sc, 2.0).expect("water experiment step");
+            step(&mut s, p, &inp, &mut sc, 2.0).expect("water experiment step");
             if now {
                 after = count(&s);
                 dropped = true;
@@ -482,7 +484,7 @@ fn case_view_factor() -> CaseOutcome {
 }
 
 fn case_cell_energy() -> CaseOutcome {
-    let p = FireParams::default();
+    let p = Params::default();
     let r = crate::energy::heat(&p, 298.15, 0.1, 2.0, 50e3, 60.0);
     CaseOutcome {
         checks: vec![Check::abs(
@@ -510,9 +512,9 @@ fn case_isotropy() -> CaseOutcome {
         10.5 / 60.0 * 1500.0,
         mean,
     ));
-    let lattice = isotropy_radii_with(FireParams {
+    let lattice = isotropy_radii_with(Params {
         spread: crate::params::Spread::Lattice,
-        ..FireParams::default()
+        ..Params::default()
     });
     checks.push(Check::report(
         "same with the paper's eq 15 lattice: max |r - mean| / mean",
@@ -531,7 +533,7 @@ fn case_isotropy() -> CaseOutcome {
 }
 
 fn case_cruz() -> CaseOutcome {
-    let p = FireParams::default();
+    let p = Params::default();
     let checks = [10.0f32, 20.0, 30.0, 40.0]
         .iter()
         .map(|&u| {
@@ -556,13 +558,13 @@ fn case_cruz() -> CaseOutcome {
 
 fn case_alexander() -> CaseOutcome {
     let mut checks = vec![];
-    let paper = FireParams {
+    let paper = Params {
         wavelet: Wavelet::Radiation,
-        ..FireParams::default()
+        ..Params::default()
     };
     for &u in &[10.0f32, 20.0, 30.0, 40.0] {
         let want = alexander_lb(u as f64);
-        let (_, lb) = wind_fire(&FireParams::default(), u, 0.0);
+        let (_, lb) = wind_fire(&Params::default(), u, 0.0);
         checks.push(Check::report(
             format!("LB at U10 = {u} km/h, ellipse wavelet (default)"),
             want,
@@ -582,7 +584,7 @@ fn case_alexander() -> CaseOutcome {
 }
 
 fn case_rotation() -> CaseOutcome {
-    let p = FireParams::default();
+    let p = Params::default();
     let mut checks = vec![];
     for &u in &[20.0f32, 40.0] {
         let (r0, lb0) = wind_fire(&p, u, 0.0);

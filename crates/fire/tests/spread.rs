@@ -2,7 +2,7 @@
 
 use airattack_fire::factors::{alexander_lb, cruz_2005_cros, k_slope};
 use airattack_fire::validation::*;
-use airattack_fire::{FireParams, Wavelet};
+use airattack_fire::{Params, Wavelet};
 
 #[test]
 fn point_fire_without_wind_is_round_within_three_percent_over_sixteen_directions() {
@@ -17,7 +17,7 @@ fn point_fire_without_wind_is_round_within_three_percent_over_sixteen_directions
 
 #[test]
 fn head_rate_of_spread_follows_cruz_2005_within_35_percent_from_10_to_40_kmh() {
-    let p = FireParams::default();
+    let p = Params::default();
     for u in [10.0f32, 25.0, 40.0] {
         let (ros, _) = wind_fire(&p, u, 0.0);
         let want = cruz_2005_cros(u as f64, CALIBRATION_CBD_KG_M3, CALIBRATION_EFFM_PCT);
@@ -30,7 +30,7 @@ fn head_rate_of_spread_follows_cruz_2005_within_35_percent_from_10_to_40_kmh() {
 
 #[test]
 fn turning_the_wind_to_the_diagonal_changes_head_ros_and_lb_by_less_than_five_percent() {
-    let p = FireParams::default();
+    let p = Params::default();
     for u in [20.0f32, 40.0] {
         let (r0, lb0) = wind_fire(&p, u, 0.0);
         let (r45, lb45) = wind_fire(&p, u, 45.0);
@@ -41,14 +41,14 @@ fn turning_the_wind_to_the_diagonal_changes_head_ros_and_lb_by_less_than_five_pe
 
 #[test]
 fn default_wavelet_gives_alexander_shapes_and_the_paper_wavelet_gives_round_ones() {
-    let (_, lb) = wind_fire(&FireParams::default(), 20.0, 0.0);
+    let (_, lb) = wind_fire(&Params::default(), 20.0, 0.0);
     assert!(
         (lb - alexander_lb(20.0)).abs() < 0.1 * alexander_lb(20.0),
         "LB {lb}"
     );
-    let paper = FireParams {
+    let paper = Params {
         wavelet: Wavelet::Radiation,
-        ..FireParams::default()
+        ..Params::default()
     };
     let (_, lb_paper) = wind_fire(&paper, 20.0, 0.0);
     assert!(lb_paper < 1.2, "paper wavelet LB {lb_paper}");

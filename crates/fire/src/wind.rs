@@ -1,0 +1,193 @@
+//! The fuel-bed wind: how the 10-m open wind reaches eq 16, cell by cell.
+//!
+//! The fire takes the 10-m wind U10 (u east, v north) and owns the law that turns it into the
+//! fuel-bed wind V of eq 16's `K_w = exp(k_w V cos theta)` ([`crate::factors::k_wind`]). Each cell
+//! of the fuel bed carries its law ([`BedWind`]): the crown bed's calibrated
+//! `V = wind_adjustment x U10`, or, over a surface fuel bed fitted to Rothermel's rate of spread,
+//! the V that makes eq 16's head factor Rothermel's wind factor. The ellipse wavelet's
+//! length-to-breadth ratio (Alexander 1985) is a function of U10 itself, whatever the law.
+
+use crate::factors::{alexander_lb, eccentricity, k_wind};
+use crate::params::Params;
+
+/// Metres per foot (Rothermel's wind law is written in ft/min).
+const M_PER_FT: f64 = 0.3048;
+
+/// How the 10-m wind becomes the fuel-bed wind V of eq 16 at one cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum BedWind {
+    /// The crown fuel bed the fire model is calibrated on: `V = wind_adjustment x U10`
+    /// ([`Params::wind_adjustment`]), so that eq 16's exp(k_w V) grows like Cruz et al.'s (2005)
+    /// U10^0.9.
+    #[default]
+    Crown,
+    /// A surface fuel bed fitted to Rothermel's (1972) rate of spread. The fire model's wind
+    /// factor is `exp(k_w V)`; Rothermel's is `1 + phi_w(U_mid)`, a power of the midflame wind.
+    /// Over a surface bed V is the wind that makes the two equal,
+    /// `V = ln(1 + C' (waf U10)^B) / k_w` (U in ft/min), so the fire model's head rate is
+    /// Rothermel's at every wind.
+    Rothermel {
+        /// Midflame over 10-m wind (the wind adjustment factor over the 10-m / 20-ft ratio),
+        /// > 0.
+        waf: f32,
+        /// Rothermel's wind coefficient C' (U in ft/min), >= 0.
+        c: f32,
+        /// Rothermel's wind exponent B, > 0.
+        b: f32,
+    },
+}
+
+impl BedWind {
+    /// Fuel-bed wind speed V for eq 16 at 10-m wind speed `u10_mps`, with the fire model's wind
+    /// constant `k_w_s_m` and (for the crown bed) its `wind_adjustment`, m/s.
+    pub fn bed_speed_mps(&self, u10_mps: f32, k_w_s_m: f32, wind_adjustment: f32) -> f32 {
+        match *self {
+            BedWind::Crown => wind_adjustment * u10_mps,
+            BedWind::Rothermel { waf, c, b } => {
+                if k_w_s_m <= 0.0 {
+                    // Without a wind constant eq 16 is 1 whatever V.
+                    return 0.0;
+                }
+                let u_ft_min = (waf * u10_mps).max(0.0) as f64 / M_PER_FT * 60.0;
+                let phi = c as f64 * u_ft_min.powf(b as f64);
+                ((1.0 + phi).ln() / k_w_s_m as f64) as f32
+            }
+        }
+    }
+
+    /// Check the law's constants: finite, waf and B positive, C' not negative.
+    pub fn validate(&self) -> Result<(), crate::FireError> {
+        match *self {
+            BedWind::Crown => Ok(()),
+            BedWind::Rothermel { waf, c, b } => {
+                let ok = |v: f32, lo: f32, strict: bool| {
+                    v.is_finite() && if strict { v > lo } else { v >= lo }
+                };
+                if ok(waf, 0.0, true) && ok(c, 0.0, false) && ok(b, 0.0, true) {
+                    Ok(())
+                } else {
+                    Err(crate::FireError::BedWind { waf, c, b })
+                }
+            }
+        }
+    }
+}
+
+/// The wind of one cell as the spread vector reads it: the fuel-bed wind vector (in the
+/// 10-m wind's direction) and, for the ellipse wavelet, eq 16's head factor and Alexander's
+/// eccentricity for the 10-m wind.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CellWind {
+    /// Fuel-bed wind toward the east, m/s.
+    pub u_mps: f32,
+    /// Fuel-bed wind toward the north, m/s.
+    pub v_mps: f32,
+    /// Its speed V, m/s.
+    pub speed_mps: f32,
+    /// Eq 16 at the head times (1 - e): the ellipse wavelet's numerator.
+    pub head_1me: f32,
+    /// Eccentricity of Alexander's (1985) ellipse for the 10-m wind speed.
+    pub ecc: f32,
+}
+
+impl CellWind {
+    /// The wind of a cell with law `law` under the 10-m wind (u10, v10), m/s.
+    pub fn new(p: &Params, law: BedWind, u10_mps: f32, v10_mps: f32) -> Self {
+        let u10 = (u10_mps * u10_mps + v10_mps * v10_mps).sqrt();
+        let (u, v) = match law {
+            BedWind::Crown => (p.wind_adjustment * u10_mps, p.wind_adjustment * v10_mps),
+            BedWind::Rothermel { .. } => {
+                let bed = law.bed_speed_mps(u10, p.k_w_s_m, p.wind_adjustment);
+                let f = if u10 > 0.0 { bed / u10 } else { 0.0 };
+                (u10_mps * f, v10_mps * f)
+            }
+        };
+        let speed = (u * u + v * v).sqrt();
+        let head = k_wind(p.k_w_s_m, speed, 1.0);
+        let ecc = eccentricity(alexander_lb(u10 as f64 * 3.6)) as f32;
+        Self {
+            u_mps: u,
+            v_mps: v,
+            speed_mps: speed,
+            head_1me: head * (1.0 - ecc),
+            ecc,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crown_bed_wind_is_wind_adjustment_times_u10() {
+        let p = Params::default();
+        let w = CellWind::new(&p, BedWind::Crown, 3.0, -4.0);
+        assert_eq!(w.u_mps, p.wind_adjustment * 3.0);
+        assert_eq!(w.v_mps, p.wind_adjustment * -4.0);
+        assert!((w.speed_mps - 5.0 * p.wind_adjustment).abs() < 1e-6);
+    }
+
+    // GR2-like constants: waf 0.36, C' 0.0476, B 0.474 (sigma near 1800 1/ft).
+    const GRASS: BedWind = BedWind::Rothermel {
+        waf: 0.36,
+        c: 0.0476,
+        b: 0.474,
+    };
+
+    #[test]
+    fn rothermel_bed_wind_gives_eq16_rothermels_wind_factor() {
+        let k_w = 0.1783;
+        let BedWind::Rothermel { waf, c, b } = GRASS else {
+            unreachable!()
+        };
+        for u10 in [1.0f32, 5.0, 12.0] {
+            let v = GRASS.bed_speed_mps(u10, k_w, 0.89);
+            let u_mid_ft_min = (waf * u10) as f64 / M_PER_FT * 60.0;
+            let phi = c as f64 * u_mid_ft_min.powf(b as f64);
+            let kw = k_wind(k_w, v, 1.0) as f64;
+            assert!((kw - (1.0 + phi)).abs() < 1e-5 * (1.0 + phi), "{u10}: {kw}");
+        }
+        assert_eq!(GRASS.bed_speed_mps(0.0, k_w, 0.89), 0.0);
+    }
+
+    #[test]
+    fn rothermel_bed_wind_keeps_the_direction_and_the_eccentricity_of_u10() {
+        let p = Params::default();
+        let w = CellWind::new(&p, GRASS, 3.0, 4.0);
+        assert!((w.u_mps / w.v_mps - 0.75).abs() < 1e-6);
+        let want = eccentricity(alexander_lb(5.0 * 3.6)) as f32;
+        assert_eq!(w.ecc, want);
+        let v = GRASS.bed_speed_mps(5.0, p.k_w_s_m, p.wind_adjustment);
+        assert!((w.speed_mps - v).abs() < 1e-5 * v, "{} vs {v}", w.speed_mps);
+        // The crown bed under the same 10-m wind has the same shape, not the same V.
+        let crown = CellWind::new(&p, BedWind::Crown, 3.0, 4.0);
+        assert_eq!(crown.ecc, w.ecc);
+        assert!((crown.speed_mps - v).abs() > 0.1 * v);
+    }
+
+    #[test]
+    fn invalid_rothermel_constants_are_refused() {
+        assert!(GRASS.validate().is_ok());
+        assert!(BedWind::Crown.validate().is_ok());
+        for bad in [
+            BedWind::Rothermel {
+                waf: 0.0,
+                c: 0.05,
+                b: 0.5,
+            },
+            BedWind::Rothermel {
+                waf: 0.4,
+                c: -1.0,
+                b: 0.5,
+            },
+            BedWind::Rothermel {
+                waf: 0.4,
+                c: 0.05,
+                b: f32::NAN,
+            },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
+        }
+    }
+}
