@@ -8,7 +8,7 @@ use crate::metrics::{length_to_breadth, radius_at, ros_between};
 use crate::params::{Params, Wavelet};
 use crate::step::{ignite, step, Inputs, Scratch};
 use crate::view_factor::{opposed_rectangles_closed_form, phi_ft};
-use crate::{CellFuel, FuelBed, State};
+use crate::{BedWind, CellFuel, FuelBed, State};
 use airattack_core::terrain::TerrainShape;
 use airattack_core::validate::{Case, CaseOutcome, Check};
 use airattack_core::{Dims2, Terrain};
@@ -193,7 +193,13 @@ pub fn spread_of(radii: &[f32]) -> f64 {
 /// the run) and length-to-breadth ratio of a point-ignition fire in a 10-m wind of `u10_kmh`
 /// blowing toward `toward_deg` (counter-clockwise from east).
 pub fn wind_fire(params: &Params, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
-    let v = u10_kmh / 3.6 * params.wind_adjustment;
+    wind_fire_on(params, BedWind::Crown, u10_kmh, toward_deg)
+}
+
+/// [`wind_fire`] with every cell's fuel-bed wind following `law` (the crown fuel bed's load,
+/// moisture and thickness either way).
+pub fn wind_fire_on(params: &Params, law: BedWind, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
+    let v = law.bed_speed_mps(u10_kmh / 3.6, params.k_w_s_m, params.wind_adjustment);
     let head_est = 10.5 / 60.0 * (params.k_w_s_m * v).exp();
     // Long enough for the head to travel about 1.5 km; measured at 60 % of the run so the cells
     // just outside the measured front have ignited by the end.
@@ -212,7 +218,16 @@ pub fn wind_fire(params: &Params, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
         ignition,
         ..Experiment::flat(n, n, duration)
     };
-    let (fuel, s) = e.run();
+    let mut fuel = e.fuel();
+    if law != BedWind::Crown {
+        for j in 0..n {
+            for i in 0..n {
+                fuel.set_wind_law(i, j, law)
+                    .expect("a valid law on the grid");
+            }
+        }
+    }
+    let s = e.run_on(&fuel, None);
     let reach = radius_at(&fuel, &s.arrival_s, e.ignition, th, t_meas).unwrap_or(f32::NAN);
     let ros = ros_between(&fuel, &s.arrival_s, e.ignition, th, 100.0, reach).unwrap_or(f32::NAN);
     let lb = length_to_breadth(&fuel, &s.arrival_s, e.ignition, th, t_meas).unwrap_or(f32::NAN);

@@ -2,7 +2,7 @@
 
 use airattack_fire::factors::{alexander_lb, cruz_2005_cros, k_slope};
 use airattack_fire::validation::*;
-use airattack_fire::{Params, Wavelet};
+use airattack_fire::{BedWind, Params, Wavelet};
 
 #[test]
 fn point_fire_without_wind_is_round_within_three_percent_over_sixteen_directions() {
@@ -87,4 +87,34 @@ fn enough_water_puts_a_front_out_and_less_only_delays_it() {
         light.far_arrival_s > light.far_arrival_dry_s + 30.0,
         "{light:?}"
     );
+}
+
+/// GR2 in the open (SB40 102, no canopy): waf 0.3622 / 1.15 of the 10-m wind at midflame,
+/// Rothermel's C' 0.00342 and B 1.455 (sigma 1820 1/ft, beta / beta_op 0.229).
+const GR2_OPEN: BedWind = BedWind::Rothermel {
+    waf: 0.3149,
+    c: 0.003_42,
+    b: 1.455,
+};
+
+// 10 mph at 20 ft = 11.5 mph at 10 m = 18.51 km/h. The head rate is set by the bed wind V alone
+// (15.5 m/s here), so the Rothermel bed's head equals the crown bed's at U10 = V /
+// wind_adjustment; the shape follows the true 10-m wind, Alexander's 2.39 (the crown bed at
+// V / wind_adjustment = 62.8 km/h has 7.1).
+#[test]
+fn rothermel_bed_takes_its_head_from_the_bed_wind_and_its_shape_from_the_10m_wind() {
+    let p = Params::default();
+    let u10_kmh = 10.0 * 0.447_04 * 1.15 * 3.6;
+    let v = GR2_OPEN.bed_speed_mps(u10_kmh / 3.6, p.k_w_s_m, p.wind_adjustment);
+    assert!((v - 15.5).abs() < 0.1, "V {v}");
+    let (ros, lb) = wind_fire_on(&p, GR2_OPEN, u10_kmh, 0.0);
+    let (ros_crown, lb_crown) = wind_fire(&p, v / p.wind_adjustment * 3.6, 0.0);
+    assert!((ros / ros_crown - 1.0).abs() < 0.01, "{ros} vs {ros_crown}");
+    let want = alexander_lb(u10_kmh as f64);
+    assert!(
+        (lb - want).abs() < 0.1 * want,
+        "LB {lb} vs Alexander {want}"
+    );
+    assert!(lb_crown > 2.5 * lb, "{lb_crown} vs {lb}");
+    println!("GR2 at 10 mph 20-ft: head {ros:.1} m/min (crown bed at V/wa {ros_crown:.1}), LB {lb:.3} (was {lb_crown:.3})");
 }
