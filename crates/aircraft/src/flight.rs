@@ -97,7 +97,7 @@ impl Flight {
             command: ap.command,
             release: ap.release,
         };
-        let out = step(&self.params, &mut self.state, &inp, self.dt_s)?;
+        let out = step(&mut self.state, &self.params, &inp, self.dt_s)?;
         let mut deposit = Deposit::default();
         if out.released_kg > 0.0 {
             if let Some((model, map)) = &mut self.spray {
@@ -115,6 +115,15 @@ impl Flight {
             }
         }
         Ok(FlightStep { out, deposit })
+    }
+
+    /// Refill the tank to `water_kg` (door shut): the tank, mass, CG and inertia as
+    /// [`State::set_water`] sets them. Refuses an amount outside [0, capacity] and then changes
+    /// nothing.
+    pub fn refill(&mut self, water_kg: f64) -> Result<(), AircraftError> {
+        self.state.set_water(&self.params, water_kg)?;
+        self.state.tank.door = 0.0;
+        Ok(())
     }
 
     /// Telemetry of the current state (one extra load evaluation).

@@ -356,6 +356,29 @@ impl State {
     pub fn euler(&self) -> Euler {
         Euler::from_quat(self.dy.body.att)
     }
+
+    /// Set the water aboard to `water_kg` (a refill, or any change of load outside a drop),
+    /// keeping everything the model derives from the water consistent, as a drop does: the tank,
+    /// the mass properties for the new load (mass, CG, inertia), and the CG's position and
+    /// velocity moved with the CG so that the airframe stays where it is. Refuses an amount
+    /// outside [0, tank capacity] (or not finite) and then changes nothing.
+    pub fn set_water(&mut self, p: &Params, water_kg: f64) -> Result<(), AircraftError> {
+        check_range("water_kg", water_kg, 0.0, p.tank.capacity_kg)?;
+        self.tank.water_kg = water_kg;
+        self.update_mass(p);
+        Ok(())
+    }
+
+    /// Mass properties for the water now in the tank; the body state (the CG's position and
+    /// velocity) follows the CG's shift in the airframe, so the airframe does not jump.
+    fn update_mass(&mut self, p: &Params) {
+        let b = self.dy.body;
+        let new = p.mass_props(self.tank.water_kg);
+        let shift = new.cg_body_m - self.mass.cg_body_m;
+        self.dy.body.pos_enu_m += body_to_enu(b.att, shift);
+        self.dy.body.vel_body_mps += b.rates_body_rps.cross(shift);
+        self.mass = new;
+    }
 }
 
 /// Airframe states for a spinning rotor (helicopter) or engines at `power_fraction`.
@@ -584,7 +607,7 @@ fn air_at(p: &Params, inp: &Inputs, pos: DVec3, t: f64) -> Air {
 }
 
 /// Advance the aircraft by `dt` seconds (see the module docs for the order).
-pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutput, AircraftError> {
+pub fn step(s: &mut State, p: &Params, inp: &Inputs, dt: f64) -> Result<StepOutput, AircraftError> {
     debug_assert!(dt > 0.0 && dt.is_finite());
     // 1. Actuators (eq 64).
     s.controls = p.drive_controls(&s.controls, &inp.command, dt);
@@ -599,11 +622,7 @@ pub fn step(p: &Params, s: &mut State, inp: &Inputs, dt: f64) -> Result<StepOutp
     let dm = s.tank.step(&p.tank, inp.release, dt);
     out.released_kg = dm;
     if dm > 0.0 {
-        let new = p.mass_props(s.tank.water_kg);
-        let shift = new.cg_body_m - s.mass.cg_body_m;
-        s.dy.body.pos_enu_m += body_to_enu(b.att, shift);
-        s.dy.body.vel_body_mps += b.rates_body_rps.cross(shift);
-        s.mass = new;
+        s.update_mass(p);
     }
     // 3. RK4 with controls held.
     let (c, mp, t0) = (s.controls, &s.mass, s.t_s);
@@ -824,6 +843,46 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn refill_gives_the_mass_cg_and_inertia_of_a_state_built_full_and_keeps_the_airframe() {
+        let ground = Ground::Flat { height_m: 0.0 };
+        for p in [Params::helicopter(), Params::airtanker()] {
+            let cap = p.tank.capacity_kg;
+            let full = State::on_ground(&p, 0.0, 0.0, 30.0, cap, &ground).unwrap();
+            let mut s = State::on_ground(&p, 0.0, 0.0, 30.0, 0.0, &ground).unwrap();
+            s.dy.body.att = Euler::from_deg(5.0, -3.0, 30.0).to_quat();
+            s.dy.body.rates_body_rps = DVec3::new(0.1, -0.05, 0.2);
+            let datum =
+                |s: &State| s.dy.body.pos_enu_m - body_to_enu(s.dy.body.att, s.mass.cg_body_m);
+            let datum_vel = |s: &State| {
+                s.dy.body.vel_body_mps - s.dy.body.rates_body_rps.cross(s.mass.cg_body_m)
+            };
+            let (d0, v0) = (datum(&s), datum_vel(&s));
+            s.set_water(&p, cap).unwrap();
+            assert_eq!(s.tank.water_kg, cap);
+            assert_eq!(s.mass.mass_kg, full.mass.mass_kg);
+            assert_eq!(s.mass.cg_body_m, full.mass.cg_body_m);
+            assert_eq!(s.mass.inertia_kgm2, full.mass.inertia_kgm2);
+            assert_eq!(s.mass.inertia_inv, full.mass.inertia_inv);
+            assert!(s.mass.cg_body_m != p.mass_props(0.0).cg_body_m);
+            // The airframe's datum stays put, in place and in velocity (rigid body).
+            assert!((datum(&s) - d0).length() < 1e-9, "{:?}", datum(&s) - d0);
+            assert!((datum_vel(&s) - v0).length() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn refill_refuses_amounts_outside_the_tank_and_changes_nothing() {
+        let ground = Ground::Flat { height_m: 0.0 };
+        let p = Params::airtanker();
+        let s0 = State::on_ground(&p, 0.0, 0.0, 0.0, 500.0, &ground).unwrap();
+        for bad in [-1.0, p.tank.capacity_kg + 1.0, f64::NAN, f64::INFINITY] {
+            let mut s = s0;
+            assert!(s.set_water(&p, bad).is_err(), "{bad}");
+            assert_eq!(s, s0);
         }
     }
 }

@@ -181,7 +181,7 @@ fn heli_doublet(dt: f64) -> f64 {
             command: Controls::Helicopter(c),
             release: false,
         };
-        if step(&p, &mut s, &inp, dt).is_err() {
+        if step(&mut s, &p, &inp, dt).is_err() {
             return f64::NAN;
         }
     }
@@ -219,7 +219,7 @@ fn fw_pulse(dt: f64) -> f64 {
             command: Controls::FixedWing(c),
             release: false,
         };
-        if step(&p, &mut s, &inp, dt).is_err() {
+        if step(&mut s, &p, &inp, dt).is_err() {
             return f64::NAN;
         }
     }
@@ -911,7 +911,7 @@ fn release_run(p: &Params) -> Option<(f64, f64, f64, f64, f64)> {
     let mut n_peak: f64 = n0;
     for _ in 0..1000 {
         let t0 = s.t_s;
-        let out = step(p, &mut s, &inp, 0.01).ok()?;
+        let out = step(&mut s, p, &inp, 0.01).ok()?;
         if out.released_kg > 0.0 {
             let d = crate::footprint::footprint(
                 out.released_kg,

@@ -258,8 +258,8 @@ fn a_wind_field_supplied_through_the_seam_acts_on_the_aircraft_and_nan_input_is_
     let (mut a, mut b) = (s, s);
     for _ in 0..200 {
         airattack_aircraft::model::step(
-            &p,
             &mut a,
+            &p,
             &Inputs {
                 wind: &Wind::Calm,
                 ground: &g,
@@ -270,8 +270,8 @@ fn a_wind_field_supplied_through_the_seam_acts_on_the_aircraft_and_nan_input_is_
         )
         .unwrap();
         airattack_aircraft::model::step(
-            &p,
             &mut b,
+            &p,
             &Inputs {
                 wind: &field,
                 ground: &g,
@@ -308,8 +308,8 @@ fn a_wind_field_supplied_through_the_seam_acts_on_the_aircraft_and_nan_input_is_
     let mut err = None;
     for _ in 0..200 {
         if let Err(e) = airattack_aircraft::model::step(
-            &p,
             &mut b,
+            &p,
             &Inputs {
                 wind: &field,
                 ground: &g,
