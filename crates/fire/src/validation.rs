@@ -13,6 +13,10 @@ use airattack_core::terrain::TerrainShape;
 use airattack_core::validate::{Case, CaseOutcome, Check};
 use airattack_core::{Dims2, Terrain};
 
+/// Two-sided band of the head rate around Cruz et al. (2005) over 10-40 km/h (fraction): the
+/// largest gap the calibration leaves is 13.0 %, at 20 km/h.
+pub const CRUZ_BAND: f64 = 0.15;
+
 /// Canopy bulk density of the calibration stand, kg/m^3 (Cruz et al. 2005 input).
 pub const CALIBRATION_CBD_KG_M3: f64 = 0.15;
 /// Fine dead fuel moisture of the calibration stand, percent (Cruz et al. 2005 input).
@@ -31,6 +35,15 @@ pub fn crown_fuel() -> CellFuel {
         moisture: 0.9,
         heat_j_kg: 1.86e7,
     }
+}
+
+/// Eq 14's no-wind, flat rate of spread of the crown fuel bed on the experiments' 20-m cells
+/// (the model's own, from [`Scratch::ros0_mps`]), m/s.
+pub fn ros0_crown_mps() -> f64 {
+    let e = Experiment::flat(1, 1, 0.0);
+    let fuel = e.fuel();
+    let sc = Scratch::new(&fuel, &e.params);
+    sc.ros0_mps(fuel.dims.idx(0, 0), &e.params) as f64
 }
 
 /// A small fire experiment.
@@ -325,6 +338,8 @@ pub struct WaterOutcome {
     pub far_arrival_s: f64,
     /// Arrival time there without water, s.
     pub far_arrival_dry_s: f64,
+    /// When the water fell, s.
+    pub drop_s: f64,
 }
 
 /// A windless planar front (line ignition along the west edge) meets a band of `water_kg_m2`
@@ -359,12 +374,13 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
                 .filter(|&(i, j)| band(i) && s.state(d.idx(i, j)) == crate::CellState::Burning)
                 .count()
         };
-        let (mut before, mut after) = (0, 0);
+        let (mut before, mut after, mut drop_s) = (0, 0, f64::NAN);
         let mut dropped = false;
         while s.t_s < 6.0 * 3600.0 {
             let now = !dropped && s.t_s >= t_drop;
             if now {
                 before = count(&s);
+                drop_s = s.t_s;
             }
             let inp = Inputs {
                 fuel: &fuel,
@@ -381,15 +397,16 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
                 break;
             }
         }
-        (before, after, s.arrival_s[d.idx(40, ny / 2)] as f64)
+        (before, after, s.arrival_s[d.idx(40, ny / 2)] as f64, drop_s)
     };
-    let (_, _, dry) = run(None);
-    let (before, after, far) = run(Some(&water));
+    let (_, _, dry, _) = run(None);
+    let (before, after, far, drop_s) = run(Some(&water));
     WaterOutcome {
         burning_before: before,
         burning_after: after,
         far_arrival_s: far,
         far_arrival_dry_s: dry,
+        drop_s,
     }
 }
 
@@ -519,13 +536,14 @@ fn case_isotropy() -> CaseOutcome {
         "max |r - mean| / mean over 16 directions",
         0.0,
         spread,
-        0.03,
+        0.002,
     )];
     let mean = r.iter().map(|&x| x as f64).sum::<f64>() / r.len() as f64;
-    checks.push(Check::report(
+    checks.push(Check::rel(
         "mean radius at 1500 s (m)",
-        10.5 / 60.0 * 1500.0,
+        ros0_crown_mps() * 1500.0,
         mean,
+        0.001,
     ));
     let lattice = isotropy_radii_with(Params {
         spread: crate::params::Spread::Lattice,
@@ -543,7 +561,7 @@ fn case_isotropy() -> CaseOutcome {
     ));
     CaseOutcome {
         checks,
-        note: "Point ignition, flat, uniform crown fuel, no wind; radii from the interpolated arrival-time field. A plain Moore-neighbour CA (one neighbour per step) lags 7.6 % at 22.5 deg; the paper's summed eq 15 lattice is shown for contrast.".into(),
+        note: "Point ignition, flat, uniform crown fuel, no wind; radii from the interpolated arrival-time field. VALIDATION.md asks < 3 %; the spread vector achieves 0.02 %, held to 0.2 % (the arrival-time interpolation's resolution, a tenth of a percent of the 263 m radius). The mean radius is eq 14's rate (Scratch::ros0_mps) times 1500 s within 0.1 % (achieved -0.03 %). A plain Moore-neighbour CA (one neighbour per step) lags 7.6 % at 22.5 deg; the paper's summed eq 15 lattice is shown for contrast (reported: no reference).".into(),
     }
 }
 
@@ -558,14 +576,14 @@ fn case_cruz() -> CaseOutcome {
                 format!("head ROS at U10 = {u} km/h (m/min)"),
                 want,
                 ros,
-                0.35,
+                CRUZ_BAND,
             )
         })
         .collect();
     CaseOutcome {
         checks,
         note: format!(
-            "Crown fuel bed of validation::crown_fuel (3.0 kg/m^2, H_mu 0.9, 15 m); Cruz evaluated at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %. Fuel-bed wind = {} x U10. +-35 % is the issue's band around the empirical correlation.",
+            "Crown fuel bed of validation::crown_fuel (3.0 kg/m^2, H_mu 0.9, 15 m); Cruz evaluated at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %. Fuel-bed wind = {} x U10. The calibration makes eq 16's exp(k_w V) follow Cruz's U10^0.9 over 10-40 km/h; the two curves cross, and the largest gap is 13.0 % (20 km/h, low; +12.6 % at 40 km/h, +4.5 % at 10, -6.1 % at 30): +-15 % holds the documented 13 % with a 2-point margin.",
             p.wind_adjustment
         ),
     }
@@ -580,10 +598,11 @@ fn case_alexander() -> CaseOutcome {
     for &u in &[10.0f32, 20.0, 30.0, 40.0] {
         let want = alexander_lb(u as f64);
         let (_, lb) = wind_fire(&Params::default(), u, 0.0);
-        checks.push(Check::report(
+        checks.push(Check::rel(
             format!("LB at U10 = {u} km/h, ellipse wavelet (default)"),
             want,
             lb,
+            0.03,
         ));
         let (_, lb_paper) = wind_fire(&paper, u, 0.0);
         checks.push(Check::report(
@@ -594,37 +613,39 @@ fn case_alexander() -> CaseOutcome {
     }
     CaseOutcome {
         checks,
-        note: "Reported, not judged: the default wavelet takes its shape from Alexander by construction, so its row checks the mechanism; the paper's exp(k_w V cos theta) wavelet is shown for contrast.".into(),
+        note: "The default wavelet takes its shape from Alexander by construction, so its rows check the mechanism: the burnt shape's LB, measured on the arrival-time field, is within 1.8 % of Alexander's (-0.6, -1.8, -1.7, -0.4 % at 10-40 km/h), held to 3 %. The paper's exp(k_w V cos theta) wavelet is reported for contrast (it is not meant to follow Alexander: LB 1.00-1.20).".into(),
     }
 }
 
 fn case_rotation() -> CaseOutcome {
     let p = Params::default();
     let mut checks = vec![];
-    for &u in &[20.0f32, 40.0] {
+    // Bands (head, LB) per wind: about 1.5-2x the achieved change.
+    for &(u, tol_ros, tol_lb) in &[(20.0f32, 0.015, 0.01), (40.0, 0.045, 0.01)] {
         let (r0, lb0) = wind_fire(&p, u, 0.0);
         let (r45, lb45) = wind_fire(&p, u, 45.0);
         checks.push(Check::abs(
             format!("head ROS change axis -> 45 deg at {u} km/h (fraction)"),
             0.0,
-            (r45 - r0).abs() / r0,
-            0.05,
+            (r45 - r0) / r0,
+            tol_ros,
         ));
         checks.push(Check::abs(
             format!("LB change axis -> 45 deg at {u} km/h (fraction)"),
             0.0,
-            (lb45 - lb0).abs() / lb0,
-            0.05,
+            (lb45 - lb0) / lb0,
+            tol_lb,
         ));
     }
     CaseOutcome {
         checks,
-        note: "Same fire with the wind along x and along the grid diagonal.".into(),
+        note: "Same fire with the wind along x and along the grid diagonal (signed change). VALIDATION.md asks < 5 %; achieved 0.8 % (head) and 0.4 % (LB) at 20 km/h, 3.1 % and 0.5 % at 40 km/h, where the faster head crosses a cell in fewer steps; held to 1.5 / 1 % and 4.5 / 1 %.".into(),
     }
 }
 
 fn case_slope() -> CaseOutcome {
     let mut checks = vec![];
+    let ros0 = ros0_crown_mps();
     for &deg in &[10.0f64, 20.0] {
         let (up, down) = slope_fire(deg);
         let t = deg.to_radians().tan() as f32;
@@ -633,17 +654,18 @@ fn case_slope() -> CaseOutcome {
             format!("upslope / downslope ROS at {deg} deg"),
             want,
             up / down,
-            0.05,
+            1e-5,
         ));
-        checks.push(Check::report(
+        checks.push(Check::rel(
             format!("upslope ROS at {deg} deg (m/min)"),
-            10.5 * k_slope(3.533, t) as f64 * deg.to_radians().cos(),
+            ros0 * 60.0 * k_slope(3.533, t) as f64 * deg.to_radians().cos(),
             up,
+            1e-4,
         ));
     }
     CaseOutcome {
         checks,
-        note: "Planar slope, no wind. 5 %: the rates come from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells, interpolated bilinearly, and the slope is one-sided at the domain edge.".into(),
+        note: "Planar slope, no wind; rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells, interpolated bilinearly. On the plane the ratio is eq 17's to 4e-7 (the measurement's bias is the same up and down), held to 1e-5. The upslope rate is eq 14's rate x K_t x cos(slope) (eq 21) to 3e-7, held to 1e-4.".into(),
     }
 }
 
@@ -667,6 +689,22 @@ fn case_firebreak() -> CaseOutcome {
     }
 }
 
+/// Hand estimate of the delay light water `water_kg_m2` puts on [`water_on_front`]'s front
+/// (s): the unburnt crown fuel ahead of the front, from its position at the drop (eq 14's rate
+/// from the line ignition at x = 10 m) to the band's far edge (x = 620 m), needs the energy to
+/// warm and boil the water on top of eq 14's Q_ig, so the front crosses it slower by
+/// `q_water / q_ig`.
+pub fn light_water_delay_s(water_kg_m2: f64, drop_s: f64) -> f64 {
+    let p = Params::default();
+    let f = crown_fuel();
+    let ros0 = ros0_crown_mps();
+    let ahead_m = 31.0 * 20.0 - (10.0 + ros0 * drop_s);
+    let q_water =
+        water_kg_m2 * (p.c_water_j_kg_k * (p.t_evap_k - p.t_ambient_k) + p.l_evap_j_kg) as f64;
+    let q_ig = p.q_ignition_j_m2(f.load_kg_m2, f.moisture) as f64;
+    ahead_m / ros0 * q_water / q_ig
+}
+
 fn case_water() -> CaseOutcome {
     let heavy = water_on_front(4.0);
     let light = water_on_front(0.5);
@@ -675,8 +713,9 @@ fn case_water() -> CaseOutcome {
             Check::abs("burning cells in a 4 L/m^2 band after the drop", 0.0, heavy.burning_after as f64, 0.0),
             Check::abs("4 L/m^2: fire reaches the far side (1 = yes)", 0.0, heavy.far_arrival_s.is_finite() as u8 as f64, 0.0),
             Check::report("0.5 L/m^2: burning cells in the band (ref: before the drop; got: after)", light.burning_before as f64, light.burning_after as f64),
-            Check::report("0.5 L/m^2: delay at the far side (s)", 0.0, light.far_arrival_s - light.far_arrival_dry_s),
+            Check::abs("0.5 L/m^2: fire reaches the far side (1 = yes)", 1.0, light.far_arrival_s.is_finite() as u8 as f64, 0.0),
+            Check::rel("0.5 L/m^2: delay at the far side (s)", light_water_delay_s(0.5, light.drop_s), light.far_arrival_s - light.far_arrival_dry_s, 0.05),
         ],
-        note: "Planar windless front; water on columns 15-30 when it is near column 20. Heavy water boils off only partly on burning cells (stays at T_ev < T_ig: out) and wets the fuel ahead beyond what the dying front can dry; light water flashes off burning fuel and only adds moisture ahead.".into(),
+        note: "Planar windless front; water on columns 15-30 when it is near column 20. Heavy water boils off only partly on burning cells (stays at T_ev < T_ig: out) and wets the fuel ahead beyond what the dying front can dry; light water flashes off burning fuel and only adds moisture ahead: its delay is the hand estimate (light_water_delay_s: the wetted fuel ahead of the front crossed slower by q_water / Q_ig) within 5 % (achieved -2.7 %; the cell just ahead of the front had begun heating before the drop). The burning cells in the light band are reported (no reference).".into(),
     }
 }

@@ -5,37 +5,43 @@ use airattack_fire::validation::*;
 use airattack_fire::{BedWind, Params, Wavelet};
 
 #[test]
-fn point_fire_without_wind_is_round_within_three_percent_over_sixteen_directions() {
+fn point_fire_without_wind_is_round_within_0_2_percent_over_sixteen_directions() {
     let r = isotropy_radii();
     assert!(r.iter().all(|x| x.is_finite()), "{r:?}");
+    // VALIDATION.md asks < 3 %; the spread vector achieves 0.02 %.
     let spread = spread_of(&r);
-    assert!(spread < 0.03, "radius spread {spread}, radii {r:?}");
-    // And it is the eq 14 rate: 10.5 m/min for the calibration fuel, over 1500 s.
-    let mean = r.iter().sum::<f32>() / r.len() as f32;
-    assert!((mean - 262.5).abs() < 0.05 * 262.5, "mean radius {mean}");
+    assert!(spread < 0.002, "radius spread {spread}, radii {r:?}");
+    // And it is the eq 14 rate (about 10.5 m/min for the calibration fuel) over 1500 s.
+    let mean = r.iter().sum::<f32>() as f64 / r.len() as f64;
+    let want = ros0_crown_mps() * 1500.0;
+    assert!(
+        (mean - want).abs() < 1e-3 * want,
+        "mean radius {mean} vs {want}"
+    );
 }
 
 #[test]
-fn head_rate_of_spread_follows_cruz_2005_within_35_percent_from_10_to_40_kmh() {
+fn head_rate_of_spread_follows_cruz_2005_within_15_percent_from_10_to_40_kmh() {
     let p = Params::default();
     for u in [10.0f32, 25.0, 40.0] {
         let (ros, _) = wind_fire(&p, u, 0.0);
         let want = cruz_2005_cros(u as f64, CALIBRATION_CBD_KG_M3, CALIBRATION_EFFM_PCT);
         assert!(
-            (ros - want).abs() <= 0.35 * want,
+            (ros - want).abs() <= CRUZ_BAND * want,
             "U10 {u}: {ros} m/min vs Cruz {want}"
         );
     }
 }
 
 #[test]
-fn turning_the_wind_to_the_diagonal_changes_head_ros_and_lb_by_less_than_five_percent() {
+fn turning_the_wind_to_the_diagonal_changes_head_ros_by_under_4_5_and_lb_under_1_percent() {
+    // VALIDATION.md asks < 5 %; achieved 0.8 / 3.1 % (head, 20 / 40 km/h) and 0.5 % (LB).
     let p = Params::default();
-    for u in [20.0f32, 40.0] {
+    for (u, tol_ros) in [(20.0f32, 0.015), (40.0, 0.045)] {
         let (r0, lb0) = wind_fire(&p, u, 0.0);
         let (r45, lb45) = wind_fire(&p, u, 45.0);
-        assert!((r45 - r0).abs() / r0 < 0.05, "ROS {r0} vs {r45}");
-        assert!((lb45 - lb0).abs() / lb0 < 0.05, "LB {lb0} vs {lb45}");
+        assert!((r45 - r0).abs() / r0 < tol_ros, "ROS {r0} vs {r45}");
+        assert!((lb45 - lb0).abs() / lb0 < 0.01, "LB {lb0} vs {lb45}");
     }
 }
 
@@ -43,7 +49,7 @@ fn turning_the_wind_to_the_diagonal_changes_head_ros_and_lb_by_less_than_five_pe
 fn default_wavelet_gives_alexander_shapes_and_the_paper_wavelet_gives_round_ones() {
     let (_, lb) = wind_fire(&Params::default(), 20.0, 0.0);
     assert!(
-        (lb - alexander_lb(20.0)).abs() < 0.1 * alexander_lb(20.0),
+        (lb - alexander_lb(20.0)).abs() < 0.03 * alexander_lb(20.0),
         "LB {lb}"
     );
     let paper = Params {
@@ -54,8 +60,8 @@ fn default_wavelet_gives_alexander_shapes_and_the_paper_wavelet_gives_round_ones
     assert!(lb_paper < 1.2, "paper wavelet LB {lb_paper}");
 }
 
-// Tolerance 5 %: rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m
-// cells with bilinear interpolation; the slope is exact on the plane.
+// Rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells with
+// bilinear interpolation; on the plane the ratio is eq 17's to 4e-7 (the same bias up and down).
 #[test]
 fn upslope_over_downslope_spread_is_kt_up_over_kt_down() {
     for deg in [10.0f64, 20.0] {
@@ -63,7 +69,7 @@ fn upslope_over_downslope_spread_is_kt_up_over_kt_down() {
         let t = deg.to_radians().tan() as f32;
         let want = (k_slope(3.533, t) / k_slope(3.533, -t)) as f64;
         assert!(
-            (up / down - want).abs() < 0.05 * want,
+            (up / down - want).abs() < 1e-5 * want,
             "{deg} deg: {up}/{down} vs {want}"
         );
     }
@@ -83,9 +89,11 @@ fn enough_water_puts_a_front_out_and_less_only_delays_it() {
     assert!(heavy.far_arrival_s.is_infinite(), "{heavy:?}");
     let light = water_on_front(0.5);
     assert!(light.far_arrival_s.is_finite(), "{light:?}");
+    let delay = light.far_arrival_s - light.far_arrival_dry_s;
+    let want = light_water_delay_s(0.5, light.drop_s);
     assert!(
-        light.far_arrival_s > light.far_arrival_dry_s + 30.0,
-        "{light:?}"
+        (delay - want).abs() < 0.05 * want,
+        "delay {delay} vs {want}: {light:?}"
     );
 }
 
@@ -117,4 +125,21 @@ fn rothermel_bed_takes_its_head_from_the_bed_wind_and_its_shape_from_the_10m_win
     );
     assert!(lb_crown > 2.5 * lb, "{lb_crown} vs {lb}");
     println!("GR2 at 10 mph 20-ft: head {ros:.1} m/min (crown bed at V/wa {ros_crown:.1}), LB {lb:.3} (was {lb_crown:.3})");
+}
+
+#[test]
+fn every_fire_validation_check_is_within_its_tolerance() {
+    use airattack_core::validate::Verdict;
+    let mut failed = vec![];
+    for case in airattack_fire::validation_cases() {
+        for c in (case.run)().checks {
+            if c.verdict() == Verdict::Fail {
+                failed.push(format!(
+                    "{}: {} want {} got {} tol {:?}",
+                    case.name, c.quantity, c.want, c.got, c.tol
+                ));
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{failed:#?}");
 }
