@@ -94,18 +94,20 @@ fn nasa_cc2() -> CaseOutcome {
     let h = |s: &BodyState| (s.att * (mp.inertia_kgm2 * s.rates_body_rps)).length();
     CaseOutcome {
         checks: vec![
-            Check::abs("p at 30 s (deg/s)", 12.61842, w.x, 0.01),
-            Check::abs("q at 30 s (deg/s)", -17.39744, w.y, 0.01),
-            Check::abs("r at 30 s (deg/s)", 31.11960, w.z, 0.01),
-            Check::abs("roll at 30 s (deg)", -56.15128, e.0, 0.3),
-            Check::abs("pitch at 30 s (deg)", -3.81963, e.1, 0.3),
-            Check::abs("heading at 30 s (deg)", -4.28929, e.2, 0.3),
-            Check::abs("relative energy change", 0.0, (energy(&s) - energy(&s0)) / energy(&s0), 1e-8),
-            Check::abs("relative |angular momentum| change", 0.0, (h(&s) - h(&s0)) / h(&s0), 1e-8),
+            Check::abs("p at 30 s (deg/s)", 12.61842, w.x, 1e-4),
+            Check::abs("q at 30 s (deg/s)", -17.39744, w.y, 1e-4),
+            Check::abs("r at 30 s (deg/s)", 31.11960, w.z, 1e-4),
+            Check::abs("roll at 30 s (deg)", -56.15128, e.0, 0.15),
+            Check::abs("pitch at 30 s (deg)", -3.81963, e.1, 0.02),
+            Check::abs("heading at 30 s (deg)", -4.28929, e.2, 0.02),
+            Check::abs("relative energy change", 0.0, (energy(&s) - energy(&s0)) / energy(&s0), 1e-11),
+            Check::abs("relative |angular momentum| change", 0.0, (h(&s) - h(&s0)) / h(&s0), 1e-11),
         ],
         note: "RK4 at 0.01 s, flat non-rotating Earth. Body rates are torque-free (Euler's equations) and \
-               match to 0.01 deg/s; the published Euler angles include the Earth's rotation \
-               (7.3e-5 rad/s, 0.13 deg over 30 s), hence the 0.3 deg tolerance on angles."
+               match to 3e-5 deg/s (held to 1e-4, the published values' 5 decimals plus margin); the published \
+               Euler angles include the Earth's rotation (7.3e-5 rad/s, up to 0.13 deg over 30 s): roll is \
+               0.125 deg off (held to 0.15), pitch and heading 0.009 deg (held to 0.02). Energy and angular \
+               momentum drift 1e-13 (held to 1e-11)."
             .into(),
     }
 }
@@ -140,10 +142,10 @@ fn nasa_cc4() -> CaseOutcome {
     let exact = Euler::from_quat(spin(w, 30.0)).to_deg();
     CaseOutcome {
         checks: vec![
-            Check::abs("roll at 30 s (deg)", 17.925302, e.0, 1e-3),
-            Check::abs("pitch at 30 s (deg)", 17.746633, e.1, 1e-3),
-            Check::abs("heading at 30 s (deg)", 37.453221, e.2, 1e-3),
-            Check::abs("heading vs exact rotation (deg)", exact.2, e.2, 1e-6),
+            Check::abs("roll at 30 s (deg)", 17.925302, e.0, 2e-6),
+            Check::abs("pitch at 30 s (deg)", 17.746633, e.1, 2e-6),
+            Check::abs("heading at 30 s (deg)", 37.453221, e.2, 2e-6),
+            Check::abs("heading vs exact rotation (deg)", exact.2, e.2, 1e-8),
         ],
         note: "Quaternion kinematics dq/dt = q (0, omega) / 2 by RK4 at 0.01 s with renormalisation; a constant \
                body rate is an exact rotation about a fixed axis, which the last row compares against."
@@ -246,17 +248,19 @@ fn rk4_order() -> CaseOutcome {
     let f_prod = fw_pulse(0.01);
     CaseOutcome {
         checks: vec![
-            Check::abs("observed order, dt 0.2 -> 0.1 s", 4.0, order1, 0.3),
-            Check::abs("observed order, dt 0.1 -> 0.05 s", 4.0, order2, 0.3),
-            Check::rel("helicopter roll 3 s after a cyclic doublet, dt 0.01 vs 0.0025 s (deg)", h_ref, h_prod, 0.01),
-            Check::rel("airtanker pitch 4 s after an elevator pulse, dt 0.01 vs 0.0025 s (deg)", f_ref, f_prod, 0.01),
-            Check::report("helicopter roll after the doublet at dt 0.02 s (the coupled tick) (deg)", h_ref, h_tick),
+            Check::abs("observed order, dt 0.2 -> 0.1 s", 4.0, order1, 0.05),
+            Check::abs("observed order, dt 0.1 -> 0.05 s", 4.0, order2, 0.05),
+            Check::rel("helicopter roll 3 s after a cyclic doublet, dt 0.01 vs 0.0025 s (deg)", h_ref, h_prod, 0.001),
+            Check::rel("airtanker pitch 4 s after an elevator pulse, dt 0.01 vs 0.0025 s (deg)", f_ref, f_prod, 0.0005),
+            Check::rel("helicopter roll after the doublet at dt 0.02 s (the coupled tick) (deg)", h_ref, h_tick, 0.02),
         ],
         note: "Order from successive halvings of the step on the tumbling brick (no aerodynamics). The production \
                step of both aircraft is 0.01 s; their responses to a control pulse are compared with dt = 0.0025 s \
                (the rotor turns 15 deg per production step). At 0.02 s (31 deg per step, the blade passage at 2.2 rad per \
-               step, near RK4's limit) the doublet's roll is about 1.2 % off, past VALIDATION.md's 1 %; at 0.0125 s \
-               it is 0.14 % off."
+               step, near RK4's limit) the doublet's roll is about 1.2 % off, past VALIDATION.md's 1 % (held to 2 %); \
+               at 0.0125 s it is 0.14 % off. Achieved: orders 4.015 and 4.007 (held to +-0.05); the production \
+               step 0.040 % (helicopter, held to 0.1 %) and 0.008 % (airtanker, held to 0.05 %) off dt -> 0, \
+               well inside VALIDATION.md's 1 %."
             .into(),
     }
 }
@@ -334,16 +338,19 @@ fn uh60_hover() -> CaseOutcome {
     let fm = p_ideal / hp.power_w;
     CaseOutcome {
         checks: vec![
-            Check::rel("induced velocity (m/s)", 11.76, hp.inflow_mps, 0.02),
-            Check::rel("ideal power T v_i (kW)", 837.0, hp.thrust_n * hp.inflow_mps / 1000.0, 0.03),
-            Check::rel("C_T", 0.00567, ct, 0.01),
-            Check::abs("figure of merit", 0.725, fm, 0.075),
+            Check::abs("induced velocity (m/s)", 11.76, hp.inflow_mps, 0.01),
+            Check::abs("ideal power T v_i (kW)", 837.0, hp.thrust_n * hp.inflow_mps / 1000.0, 1.0),
+            Check::abs("C_T", 0.00567, ct, 5e-6),
+            Check::abs("figure of merit", 0.725, fm, 0.02),
             Check::abs("collective at 0.75 R (deg)", 10.5, col.to_degrees(), 2.5),
-            Check::report("rotor shaft power (kW)", 837.0 / 0.725, hp.power_w / 1000.0),
+            Check::rel("rotor shaft power (kW)", 837.0 / 0.725, hp.power_w / 1000.0, 0.02),
         ],
         note: "Isolated UH-60A-class rotor (4 Gauss-Legendre stations per blade for the span integral of eqs 48-59, flapping CSER, lagged \
                uniform momentum inflow) on a fixed hub at 27 rad/s, collective found so that thrust = 7257 kg g. \
-               With uniform inflow and no tip loss the figure of merit sits high in the 0.65-0.80 band."
+               With uniform inflow and no tip loss the figure of merit sits high in the 0.65-0.80 band. \
+               Momentum theory's v_i, T v_i and C_T agree to the printed digits of the reference (held to their \
+               last digit); FM 0.731 is held to 0.725 +- 0.02, the shaft power (-0.9 %) to 2 % of T v_i / 0.725; \
+               the collective (8.7 deg) keeps the +-2.5 deg of the flight-test range."
             .into(),
     }
 }
@@ -426,7 +433,7 @@ fn heli_trim() -> CaseOutcome {
             "hover power at 10 t, sea level (MW)",
             1.9,
             powers[0] / 1e6,
-            0.3,
+            0.1,
         ),
     );
     checks.insert(
@@ -443,7 +450,9 @@ fn heli_trim() -> CaseOutcome {
         note: "Whole helicopter (rotor, tail rotor, tails, fuselage with download) trimmed by Newton on \
                revolution-averaged accelerations. Hover power: momentum power T v_i / FM (~0.72) plus ~10 % tail \
                rotor for 98 kN of thrust; the power bucket near 80 kt falls to about half the hover power as on \
-               the UH-60A."
+               the UH-60A. Hover power 1.921 MW is held to 1.9 +- 0.1 MW (the reference's 'about'); the \
+               collective, pedal and pitch attitude rows are reported (no published trim values for this \
+               airframe)."
             .into(),
     }
 }
@@ -558,21 +567,23 @@ fn heli_hover() -> CaseOutcome {
     let (h2, z2, p2, ok2) = hover_hold(gusty_crosswind());
     CaseOutcome {
         checks: vec![
-            Check::abs("calm: largest horizontal deviation (m)", 0.0, h0, 1.0),
-            Check::abs("calm: largest height error (m)", 0.0, z0, 0.6),
-            Check::abs("calm: largest heading error (deg)", 0.0, p0, 5.0),
-            Check::abs("10 m/s crosswind: largest horizontal deviation (m)", 0.0, h1, 1.0),
-            Check::abs("10 m/s crosswind: largest height error (m)", 0.0, z1, 0.6),
-            Check::abs("10 m/s crosswind: largest heading error (deg)", 0.0, p1, 5.0),
+            Check::abs("calm: largest horizontal deviation (m)", 0.0, h0, 0.01),
+            Check::abs("calm: largest height error (m)", 0.0, z0, 0.01),
+            Check::abs("calm: largest heading error (deg)", 0.0, p0, 0.02),
+            Check::abs("10 m/s crosswind: largest horizontal deviation (m)", 0.0, h1, 0.01),
+            Check::abs("10 m/s crosswind: largest height error (m)", 0.0, z1, 0.01),
+            Check::abs("10 m/s crosswind: largest heading error (deg)", 0.0, p1, 0.02),
             Check::abs("gusting crosswind: largest horizontal deviation (m)", 0.0, h2, 1.0),
-            Check::abs("gusting crosswind: largest height error (m)", 0.0, z2, 0.6),
+            Check::abs("gusting crosswind: largest height error (m)", 0.0, z2, 0.3),
             Check::abs("gusting crosswind: largest heading error (deg)", 0.0, p2, 5.0),
             Check::abs("controls inside their limits (1 = yes)", 1.0, f64::from(u8::from(ok0 && ok1 && ok2)), 0.0),
         ],
         note: "10 t helicopter at 100 m, heading north, trimmed for the mean wind, then held by the autopilot for \
                60 s at dt = 0.01 s; the crosswind blows from the west (from the left), steady or with +-3 m/s \
                gusts of 8 s period. A steady wind is trimmed out exactly, so its rows test the trim and the \
-               loops' equilibrium; the gusts test the regulation."
+               loops' equilibrium (achieved under 1 mm and 0.003 deg: held to 1 cm and 0.02 deg); the gusts \
+               test the regulation against VALIDATION.md's 1 m, 0.6 m, 5 deg (achieved 0.63 m, 0.14 m, 2.1 deg; \
+               height held to 0.3 m)."
             .into(),
     }
 }
@@ -628,18 +639,19 @@ fn fw_track() -> CaseOutcome {
     let (c2, z2, ok2) = track(gusty_crosswind());
     CaseOutcome {
         checks: vec![
-            Check::abs("calm: cross-track RMS (m)", 0.0, c0, 5.0),
-            Check::abs("calm: largest altitude error (m)", 0.0, z0, 5.0),
-            Check::abs("10 m/s crosswind: cross-track RMS (m)", 0.0, c1, 5.0),
-            Check::abs("10 m/s crosswind: largest altitude error (m)", 0.0, z1, 5.0),
-            Check::abs("gusting crosswind: cross-track RMS (m)", 0.0, c2, 5.0),
-            Check::abs("gusting crosswind: largest altitude error (m)", 0.0, z2, 5.0),
+            Check::abs("calm: cross-track RMS (m)", 0.0, c0, 0.01),
+            Check::abs("calm: largest altitude error (m)", 0.0, z0, 1e-4),
+            Check::abs("10 m/s crosswind: cross-track RMS (m)", 0.0, c1, 0.01),
+            Check::abs("10 m/s crosswind: largest altitude error (m)", 0.0, z1, 1e-4),
+            Check::abs("gusting crosswind: cross-track RMS (m)", 0.0, c2, 1.0),
+            Check::abs("gusting crosswind: largest altitude error (m)", 0.0, z2, 3.0),
             Check::abs("controls inside their limits (1 = yes)", 1.0, f64::from(u8::from(ok0 && ok1 && ok2)), 0.0),
         ],
         note: "40 t airtanker at 70 m/s starting 40 m beside and 20 m above a northbound leg, trimmed in the air \
                mass (so a crosswind first drifts it off); errors measured from 120 s to 240 s after the start (the \
                capture takes about a minute with L1 at 1.1 turn radii). Gusts: +-3 m/s, 8 s period, along the \
-               10 m/s westerly."
+               10 m/s westerly. VALIDATION.md asks < 5 m; a steady wind is tracked to under 1 mm (held to \
+               1 cm cross-track, 0.1 mm in altitude), the gusts to 0.48 m RMS and 1.8 m (held to 1 m and 3 m)."
             .into(),
     }
 }
@@ -846,23 +858,23 @@ fn steps_case() -> CaseOutcome {
     };
     CaseOutcome {
         checks: vec![
-            Check::abs("altitude +50 m: error after 120 s (m)", 0.0, alt.final_err, 2.0),
-            Check::abs("altitude: peak-to-peak over the last 20 s (m)", 0.0, alt.late_swing, 2.0),
+            Check::abs("altitude +50 m: error after 120 s (m)", 0.0, alt.final_err, 1e-3),
+            Check::abs("altitude: peak-to-peak over the last 20 s (m)", 0.0, alt.late_swing, 1e-3),
             Check::report("altitude: overshoot (m)", 0.0, alt.overshoot),
-            Check::abs("speed +10 m/s: error after 120 s (m/s)", 0.0, spd.final_err, 0.5),
-            Check::abs("speed: peak-to-peak over the last 20 s (m/s)", 0.0, spd.late_swing, 0.5),
+            Check::abs("speed +10 m/s: error after 120 s (m/s)", 0.0, spd.final_err, 1e-3),
+            Check::abs("speed: peak-to-peak over the last 20 s (m/s)", 0.0, spd.late_swing, 1e-3),
             Check::report("speed: overshoot (m/s)", 0.0, spd.overshoot),
-            Check::abs("course +30 deg: error after 150 s (deg)", 0.0, crs.final_err, 1.0),
-            Check::abs("course: peak-to-peak over the last 20 s (deg)", 0.0, crs.late_swing, 1.0),
+            Check::abs("course +30 deg: error after 150 s (deg)", 0.0, crs.final_err, 3e-3),
+            Check::abs("course: peak-to-peak over the last 20 s (deg)", 0.0, crs.late_swing, 5e-3),
             Check::report("course: overshoot (deg)", 0.0, crs.overshoot),
-            Check::abs("helicopter height +20 m in hover: error after 60 s (m)", 0.0, h_alt.final_err, 0.3),
-            Check::abs("helicopter height: peak-to-peak over the last 20 s (m)", 0.0, h_alt.late_swing, 0.3),
+            Check::abs("helicopter height +20 m in hover: error after 60 s (m)", 0.0, h_alt.final_err, 1e-3),
+            Check::abs("helicopter height: peak-to-peak over the last 20 s (m)", 0.0, h_alt.late_swing, 1e-3),
             Check::report("helicopter height: overshoot (m)", 0.0, h_alt.overshoot),
-            Check::abs("helicopter hover -> 20 m/s: error after 60 s (m/s)", 0.0, h_spd.final_err, 0.3),
-            Check::abs("helicopter speed: peak-to-peak over the last 20 s (m/s)", 0.0, h_spd.late_swing, 0.3),
+            Check::abs("helicopter hover -> 20 m/s: error after 60 s (m/s)", 0.0, h_spd.final_err, 0.01),
+            Check::abs("helicopter speed: peak-to-peak over the last 20 s (m/s)", 0.0, h_spd.late_swing, 0.15),
             Check::report("helicopter speed: overshoot (m/s)", 0.0, h_spd.overshoot),
-            Check::abs("helicopter track +60 deg: error after 60 s (deg)", 0.0, h_crs.final_err, 1.0),
-            Check::abs("helicopter track: peak-to-peak over the last 20 s (deg)", 0.0, h_crs.late_swing, 1.0),
+            Check::abs("helicopter track +60 deg: error after 60 s (deg)", 0.0, h_crs.final_err, 0.1),
+            Check::abs("helicopter track: peak-to-peak over the last 20 s (deg)", 0.0, h_crs.late_swing, 0.4),
             Check::report("helicopter track: overshoot (deg)", 0.0, h_crs.overshoot),
             Check::abs(
                 "controls inside their limits (1 = yes)",
@@ -873,7 +885,10 @@ fn steps_case() -> CaseOutcome {
         ],
         note: "40 t airtanker trimmed at 70 m/s and 300 m, then given a new leg; the 10 t helicopter trimmed in hover \
                (or at 20 m/s) at 100 m, then given a new hover point or leg. 'Settled' means a small error and \
-               no swing left in the last 20 s."
+               no swing left in the last 20 s. VALIDATION.md's bands (2 m, 0.5 m/s, 1 deg; 0.3 m, 0.3 m/s, \
+               1 deg) are far wider than achieved: each row is held to about 3x its achieved value (the \
+               airtanker settles to 1e-6; the helicopter's speed and track keep 0.06 m/s and 0.2 deg of \
+               blade-passage swing). Overshoots are reported (no reference)."
             .into(),
     }
 }
@@ -985,19 +1000,22 @@ fn drop_transient() -> CaseOutcome {
     };
     CaseOutcome {
         checks: vec![
-            Check::abs("lift excess the instant 12 t have gone (g)", 0.3, instant, 0.02),
+            Check::abs("lift excess the instant 12 t have gone (g)", 0.3, instant, 0.01),
             Check::abs("peak load-factor rise over the 4.9 s MAFFS release, controls frozen (g)", 0.3, maffs.0, 0.08),
             Check::report("peak load-factor rise over a 0.6 s release (g)", 0.3, quick.0),
-            Check::report("weight ratio before / after - 1", 0.3, maffs.4),
-            Check::abs("tank + released - loaded (kg)", 0.0, maffs.1, 1e-6),
-            Check::abs("on + off the grid - released (kg)", 0.0, maffs.2, 1e-6),
-            Check::report("MAFFS release time (s)", 5.0, maffs.3),
+            Check::abs("weight ratio before / after - 1", 0.3, maffs.4, 1e-12),
+            Check::abs("tank + released - loaded (kg)", 0.0, maffs.1, 1e-9),
+            Check::abs("on + off the grid - released (kg)", 0.0, maffs.2, 1e-9),
+            Check::abs("MAFFS release time (s)", 5.0, maffs.3, 0.5),
         ],
         note: "52 t airtanker trimmed at 72 m/s releases its 12 t with the controls frozen (the autopilot not yet \
                answering). At the instant the water has gone the lift is still that of 52 t on a 40 t aircraft, \
                n = 52/40 = 1.3. Released over 0.6 s or 4.9 s the excess lift already accelerates the aircraft \
                upward, which lowers the angle of attack (heave damping, about 0.5 deg), so the peak rise is \
-               ~0.24 g; the +-0.08 g band is the 'about' of the reference."
+               ~0.24 g; the +-0.08 g band is the 'about' of the reference (the 0.6 s release's 0.243 g is \
+               reported beside it). The instant excess 0.2974 g is held to 0.3 +- 0.01 g; the weight ratio is \
+               exact (52/40); water is conserved to 2e-11 kg (held to 1e-9); the 4.9 s release is held to \
+               the fact sheet's ~5 s +- 0.5 s."
             .into(),
     }
 }
@@ -1069,12 +1087,14 @@ fn maffs() -> CaseOutcome {
         checks: vec![
             Check::abs("line length at coverage level 1 (m)", 400.0, len, 60.0),
             Check::abs("line width at coverage level 1 (m)", 24.0, wid, 6.0),
-            Check::abs("water on + off the grid (kg)", 12_000.0, map.on_grid_kg + map.missed_kg, 1e-6),
-            Check::report("water off the grid (kg)", 0.0, map.missed_kg),
+            Check::abs("water on + off the grid (kg)", 12_000.0, map.on_grid_kg + map.missed_kg, 1e-9),
+            Check::abs("water off the grid (kg)", 0.0, map.missed_kg, 1.0),
         ],
         note: "Flown by the autopilot with the drop flag at the first waypoint; the pressurised tank empties in about \
                4.9 s. Length and width of the area wetted to >= 1 GPC (0.4075 L/m^2) on a 2 m grid; the drop cloud's \
-               break-up spectrum and spreading rate were calibrated to these published figures."
+               break-up spectrum and spreading rate were calibrated to these published figures (achieved 364 m \
+               and 26.7 m, inside the published ranges). Water is conserved to rounding (held to 1e-9 kg) and \
+               less than 1 kg of the 12 t falls off the grid (achieved 0.1 kg)."
             .into(),
     }
 }
