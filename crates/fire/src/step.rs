@@ -111,7 +111,10 @@ pub struct Scratch {
 const LEVEL_M: f32 = 0.5;
 
 impl Scratch {
-    /// Precompute the view factors (eq 12) and the per-cell constants for `fuel` and `p`.
+    /// Precompute the view factors (eq 12) and the per-cell constants for `fuel` and `p`. Build
+    /// it once the fuel bed is final: a later change of the bed's load, thickness or wind laws
+    /// ([`FuelBed::wind_law`]) needs a new scratch (the cell winds are refreshed only when the
+    /// 10-m wind changes).
     pub fn new(fuel: &FuelBed, p: &Params) -> Self {
         let d = fuel.dims;
         let a = fuel.cell_m as f64;
