@@ -5,13 +5,17 @@
 
 use crate::factors::{alexander_lb, cruz_2005_cros, k_slope, k_wind};
 use crate::metrics::{length_to_breadth, radius_at, ros_between};
-use crate::params::{FireParams, Wavelet};
-use crate::step::{ignite, step, FireInputs, FireScratch};
+use crate::params::{Params, Wavelet};
+use crate::step::{ignite, step, Inputs, Scratch};
 use crate::view_factor::{opposed_rectangles_closed_form, phi_ft};
-use crate::{CellFuel, FireState, FuelBed};
+use crate::{BedWind, CellFuel, FuelBed, State};
 use airattack_core::terrain::TerrainShape;
 use airattack_core::validate::{Case, CaseOutcome, Check};
 use airattack_core::{Dims2, Terrain};
+
+/// Two-sided band of the head rate around Cruz et al. (2005) over 10-40 km/h (fraction): the
+/// largest gap the calibration leaves is 13.0 %, at 20 km/h.
+pub const CRUZ_BAND: f64 = 0.15;
 
 /// Canopy bulk density of the calibration stand, kg/m^3 (Cruz et al. 2005 input).
 pub const CALIBRATION_CBD_KG_M3: f64 = 0.15;
@@ -33,6 +37,15 @@ pub fn crown_fuel() -> CellFuel {
     }
 }
 
+/// Eq 14's no-wind, flat rate of spread of the crown fuel bed on the experiments' 20-m cells
+/// (the model's own, from [`Scratch::ros0_mps`]), m/s.
+pub fn ros0_crown_mps() -> f64 {
+    let e = Experiment::flat(1, 1, 0.0);
+    let fuel = e.fuel();
+    let sc = Scratch::new(&fuel, &e.params);
+    sc.ros0_mps(fuel.dims.idx(0, 0), &e.params) as f64
+}
+
 /// A small fire experiment.
 #[derive(Clone, Debug)]
 pub struct Experiment {
@@ -45,7 +58,7 @@ pub struct Experiment {
     /// Terrain.
     pub terrain: TerrainShape,
     /// Parameters.
-    pub params: FireParams,
+    pub params: Params,
     /// 10-m open wind, km/h.
     pub u10_kmh: f32,
     /// Direction the wind blows toward, degrees counter-clockwise from east.
@@ -68,7 +81,7 @@ impl Experiment {
             ny,
             cell_m: 20.0,
             terrain: TerrainShape::Flat { base_m: 0.0 },
-            params: FireParams::default(),
+            params: Params::default(),
             u10_kmh: 0.0,
             wind_toward_deg: 0.0,
             ignition: ((nx / 2) as f32 * 20.0 + 10.0, (ny / 2) as f32 * 20.0 + 10.0),
@@ -78,11 +91,11 @@ impl Experiment {
         }
     }
 
-    /// Fuel-bed wind vector (u, v), m/s.
-    pub fn wind_uv(&self) -> (f32, f32) {
-        let v = self.u10_kmh / 3.6 * self.params.wind_adjustment;
+    /// 10-m wind vector (u east, v north), m/s.
+    pub fn wind_u10_uv(&self) -> (f32, f32) {
+        let u10 = self.u10_kmh / 3.6;
         let th = self.wind_toward_deg.to_radians();
-        (v * th.cos(), v * th.sin())
+        (u10 * th.cos(), u10 * th.sin())
     }
 
     /// The fuel bed of this experiment (uniform crown fuel).
@@ -95,19 +108,19 @@ impl Experiment {
     }
 
     /// Run on `fuel` with `water` applied once at `water_at_s` (if given); returns the state.
-    pub fn run_on(&self, fuel: &FuelBed, water: Option<(f64, &[f32])>) -> FireState {
+    pub fn run_on(&self, fuel: &FuelBed, water: Option<(f64, &[f32])>) -> State {
         let p = &self.params;
         let d = fuel.dims;
-        let mut s = FireState::new(fuel, p);
-        let mut sc = FireScratch::new(fuel, p);
-        let (u, v) = self.wind_uv();
+        let mut s = State::new(fuel, p);
+        let mut sc = Scratch::new(fuel, p);
+        let (u, v) = self.wind_u10_uv();
         let (wu, wv) = (d.filled(u), d.filled(v));
         // The experiments are built with in-domain ignitions on fuel: failure is a bug here.
         ignite(
             &mut s,
+            p,
             fuel,
             &mut sc,
-            p,
             self.ignition.0 as f64,
             self.ignition.1 as f64,
             0.0,
@@ -118,7 +131,7 @@ impl Experiment {
                 let (x, y) = fuel.centre(i, j);
                 let r = ((x - self.ignition.0).powi(2) + (y - self.ignition.1).powi(2)).sqrt();
                 if r > 0.0 && r <= self.ignition_radius_m {
-                    ignite(&mut s, fuel, &mut sc, p, x as f64, y as f64, 0.0)
+                    ignite(&mut s, p, fuel, &mut sc, x as f64, y as f64, 0.0)
                         .expect("experiment ignition lies on fuel");
                 }
             }
@@ -132,18 +145,19 @@ impl Experiment {
                 }
                 _ => None,
             };
-            let inp = FireInputs {
-                wind_u_mps: &wu,
-                wind_v_mps: &wv,
+            let inp = Inputs {
+                fuel,
+                wind_u10_mps: &wu,
+                wind_v10_mps: &wv,
                 water_kg_m2: w,
             };
-            step(&mut s, fuel, p, &inp, &mut sc, self.dt_s).expect("fire experiment step");
+            step(&mut s, p, &inp, &mut sc, self.dt_s).expect("fire experiment step");
         }
         s
     }
 
     /// Run on this experiment's own fuel.
-    pub fn run(&self) -> (FuelBed, FireState) {
+    pub fn run(&self) -> (FuelBed, State) {
         let fuel = self.fuel();
         let s = self.run_on(&fuel, None);
         (fuel, s)
@@ -153,13 +167,13 @@ impl Experiment {
 /// Radii (m) of the region burnt by 1500 s from a point ignition on flat ground without wind, in
 /// 16 directions starting 5 degrees off the x axis (so no ray runs along a lattice line).
 pub fn isotropy_radii() -> Vec<f32> {
-    isotropy_radii_with(FireParams::default())
+    isotropy_radii_with(Params::default())
 }
 
 /// [`isotropy_radii`] with other parameters. The paper's lattice (`Spread::Lattice`) is lit on a
 /// 50-m disk: with eq 15's weights a single burning cell gives each neighbour only half its
 /// radiation and burns out before they ignite.
-pub fn isotropy_radii_with(params: FireParams) -> Vec<f32> {
+pub fn isotropy_radii_with(params: Params) -> Vec<f32> {
     let disk = if params.spread == crate::params::Spread::Lattice {
         50.0
     } else {
@@ -191,8 +205,14 @@ pub fn spread_of(radii: &[f32]) -> f64 {
 /// Head rate of spread (m/min, from arrival times between 200 m and the front's reach at 80 % of
 /// the run) and length-to-breadth ratio of a point-ignition fire in a 10-m wind of `u10_kmh`
 /// blowing toward `toward_deg` (counter-clockwise from east).
-pub fn wind_fire(params: &FireParams, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
-    let v = u10_kmh / 3.6 * params.wind_adjustment;
+pub fn wind_fire(params: &Params, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
+    wind_fire_on(params, BedWind::Crown, u10_kmh, toward_deg)
+}
+
+/// [`wind_fire`] with every cell's fuel-bed wind following `law` (the crown fuel bed's load,
+/// moisture and thickness either way).
+pub fn wind_fire_on(params: &Params, law: BedWind, u10_kmh: f32, toward_deg: f32) -> (f64, f64) {
+    let v = law.bed_speed_mps(u10_kmh / 3.6, params.k_w_s_m, params.wind_adjustment);
     let head_est = 10.5 / 60.0 * (params.k_w_s_m * v).exp();
     // Long enough for the head to travel about 1.5 km; measured at 60 % of the run so the cells
     // just outside the measured front have ignited by the end.
@@ -211,7 +231,16 @@ pub fn wind_fire(params: &FireParams, u10_kmh: f32, toward_deg: f32) -> (f64, f6
         ignition,
         ..Experiment::flat(n, n, duration)
     };
-    let (fuel, s) = e.run();
+    let mut fuel = e.fuel();
+    if law != BedWind::Crown {
+        for j in 0..n {
+            for i in 0..n {
+                fuel.set_wind_law(i, j, law)
+                    .expect("a valid law on the grid");
+            }
+        }
+    }
+    let s = e.run_on(&fuel, None);
     let reach = radius_at(&fuel, &s.arrival_s, e.ignition, th, t_meas).unwrap_or(f32::NAN);
     let ros = ros_between(&fuel, &s.arrival_s, e.ignition, th, 100.0, reach).unwrap_or(f32::NAN);
     let lb = length_to_breadth(&fuel, &s.arrival_s, e.ignition, th, t_meas).unwrap_or(f32::NAN);
@@ -309,6 +338,8 @@ pub struct WaterOutcome {
     pub far_arrival_s: f64,
     /// Arrival time there without water, s.
     pub far_arrival_dry_s: f64,
+    /// When the water fell, s.
+    pub drop_s: f64,
 }
 
 /// A windless planar front (line ignition along the west edge) meets a band of `water_kg_m2`
@@ -330,32 +361,34 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
         }
     }
     let run = |w: Option<&[f32]>| {
-        let mut s = FireState::new(&fuel, p);
-        let mut sc = FireScratch::new(&fuel, p);
+        let mut s = State::new(&fuel, p);
+        let mut sc = Scratch::new(&fuel, p);
         let (wu, wv) = (d.zeros(), d.zeros());
         for j in 0..ny {
-            ignite(&mut s, &fuel, &mut sc, p, 10.0, j as f64 * 20.0 + 10.0, 0.0)
+            ignite(&mut s, p, &fuel, &mut sc, 10.0, j as f64 * 20.0 + 10.0, 0.0)
                 .expect("edge ignition");
         }
-        let count = |s: &FireState| {
+        let count = |s: &State| {
             (0..ny)
                 .flat_map(|j| (0..nx).map(move |i| (i, j)))
                 .filter(|&(i, j)| band(i) && s.state(d.idx(i, j)) == crate::CellState::Burning)
                 .count()
         };
-        let (mut before, mut after) = (0, 0);
+        let (mut before, mut after, mut drop_s) = (0, 0, f64::NAN);
         let mut dropped = false;
         while s.t_s < 6.0 * 3600.0 {
             let now = !dropped && s.t_s >= t_drop;
             if now {
                 before = count(&s);
+                drop_s = s.t_s;
             }
-            let inp = FireInputs {
-                wind_u_mps: &wu,
-                wind_v_mps: &wv,
+            let inp = Inputs {
+                fuel: &fuel,
+                wind_u10_mps: &wu,
+                wind_v10_mps: &wv,
                 water_kg_m2: if now { w } else { None },
             };
-            step(&mut s, &fuel, p, &inp, &mut sc, 2.0).expect("water experiment step");
+            step(&mut s, p, &inp, &mut sc, 2.0).expect("water experiment step");
             if now {
                 after = count(&s);
                 dropped = true;
@@ -364,15 +397,16 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
                 break;
             }
         }
-        (before, after, s.arrival_s[d.idx(40, ny / 2)] as f64)
+        (before, after, s.arrival_s[d.idx(40, ny / 2)] as f64, drop_s)
     };
-    let (_, _, dry) = run(None);
-    let (before, after, far) = run(Some(&water));
+    let (_, _, dry, _) = run(None);
+    let (before, after, far, drop_s) = run(Some(&water));
     WaterOutcome {
         burning_before: before,
         burning_after: after,
         far_arrival_s: far,
         far_arrival_dry_s: dry,
+        drop_s,
     }
 }
 
@@ -482,7 +516,7 @@ fn case_view_factor() -> CaseOutcome {
 }
 
 fn case_cell_energy() -> CaseOutcome {
-    let p = FireParams::default();
+    let p = Params::default();
     let r = crate::energy::heat(&p, 298.15, 0.1, 2.0, 50e3, 60.0);
     CaseOutcome {
         checks: vec![Check::abs(
@@ -502,17 +536,18 @@ fn case_isotropy() -> CaseOutcome {
         "max |r - mean| / mean over 16 directions",
         0.0,
         spread,
-        0.03,
+        0.002,
     )];
     let mean = r.iter().map(|&x| x as f64).sum::<f64>() / r.len() as f64;
-    checks.push(Check::report(
+    checks.push(Check::rel(
         "mean radius at 1500 s (m)",
-        10.5 / 60.0 * 1500.0,
+        ros0_crown_mps() * 1500.0,
         mean,
+        0.001,
     ));
-    let lattice = isotropy_radii_with(FireParams {
+    let lattice = isotropy_radii_with(Params {
         spread: crate::params::Spread::Lattice,
-        ..FireParams::default()
+        ..Params::default()
     });
     checks.push(Check::report(
         "same with the paper's eq 15 lattice: max |r - mean| / mean",
@@ -526,12 +561,12 @@ fn case_isotropy() -> CaseOutcome {
     ));
     CaseOutcome {
         checks,
-        note: "Point ignition, flat, uniform crown fuel, no wind; radii from the interpolated arrival-time field. A plain Moore-neighbour CA (one neighbour per step) lags 7.6 % at 22.5 deg; the paper's summed eq 15 lattice is shown for contrast.".into(),
+        note: "Point ignition, flat, uniform crown fuel, no wind; radii from the interpolated arrival-time field. VALIDATION.md asks < 3 %; the spread vector achieves 0.02 %, held to 0.2 % (the arrival-time interpolation's resolution, a tenth of a percent of the 263 m radius). The mean radius is eq 14's rate (Scratch::ros0_mps) times 1500 s within 0.1 % (achieved -0.03 %). A plain Moore-neighbour CA (one neighbour per step) lags 7.6 % at 22.5 deg; the paper's summed eq 15 lattice is shown for contrast (reported: no reference).".into(),
     }
 }
 
 fn case_cruz() -> CaseOutcome {
-    let p = FireParams::default();
+    let p = Params::default();
     let checks = [10.0f32, 20.0, 30.0, 40.0]
         .iter()
         .map(|&u| {
@@ -541,14 +576,14 @@ fn case_cruz() -> CaseOutcome {
                 format!("head ROS at U10 = {u} km/h (m/min)"),
                 want,
                 ros,
-                0.35,
+                CRUZ_BAND,
             )
         })
         .collect();
     CaseOutcome {
         checks,
         note: format!(
-            "Crown fuel bed of validation::crown_fuel (3.0 kg/m^2, H_mu 0.9, 15 m); Cruz evaluated at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %. Fuel-bed wind = {} x U10. +-35 % is the issue's band around the empirical correlation.",
+            "Crown fuel bed of validation::crown_fuel (3.0 kg/m^2, H_mu 0.9, 15 m); Cruz evaluated at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %. Fuel-bed wind = {} x U10. The calibration makes eq 16's exp(k_w V) follow Cruz's U10^0.9 over 10-40 km/h; the two curves cross, and the largest gap is 13.0 % (20 km/h, low; +12.6 % at 40 km/h, +4.5 % at 10, -6.1 % at 30): +-15 % holds the documented 13 % with a 2-point margin.",
             p.wind_adjustment
         ),
     }
@@ -556,17 +591,18 @@ fn case_cruz() -> CaseOutcome {
 
 fn case_alexander() -> CaseOutcome {
     let mut checks = vec![];
-    let paper = FireParams {
+    let paper = Params {
         wavelet: Wavelet::Radiation,
-        ..FireParams::default()
+        ..Params::default()
     };
     for &u in &[10.0f32, 20.0, 30.0, 40.0] {
         let want = alexander_lb(u as f64);
-        let (_, lb) = wind_fire(&FireParams::default(), u, 0.0);
-        checks.push(Check::report(
+        let (_, lb) = wind_fire(&Params::default(), u, 0.0);
+        checks.push(Check::rel(
             format!("LB at U10 = {u} km/h, ellipse wavelet (default)"),
             want,
             lb,
+            0.03,
         ));
         let (_, lb_paper) = wind_fire(&paper, u, 0.0);
         checks.push(Check::report(
@@ -577,37 +613,39 @@ fn case_alexander() -> CaseOutcome {
     }
     CaseOutcome {
         checks,
-        note: "Reported, not judged: the default wavelet takes its shape from Alexander by construction, so its row checks the mechanism; the paper's exp(k_w V cos theta) wavelet is shown for contrast.".into(),
+        note: "The default wavelet takes its shape from Alexander by construction, so its rows check the mechanism: the burnt shape's LB, measured on the arrival-time field, is within 1.8 % of Alexander's (-0.6, -1.8, -1.7, -0.4 % at 10-40 km/h), held to 3 %. The paper's exp(k_w V cos theta) wavelet is reported for contrast (it is not meant to follow Alexander: LB 1.00-1.20).".into(),
     }
 }
 
 fn case_rotation() -> CaseOutcome {
-    let p = FireParams::default();
+    let p = Params::default();
     let mut checks = vec![];
-    for &u in &[20.0f32, 40.0] {
+    // Bands (head, LB) per wind: about 1.5-2x the achieved change.
+    for &(u, tol_ros, tol_lb) in &[(20.0f32, 0.015, 0.01), (40.0, 0.045, 0.01)] {
         let (r0, lb0) = wind_fire(&p, u, 0.0);
         let (r45, lb45) = wind_fire(&p, u, 45.0);
         checks.push(Check::abs(
             format!("head ROS change axis -> 45 deg at {u} km/h (fraction)"),
             0.0,
-            (r45 - r0).abs() / r0,
-            0.05,
+            (r45 - r0) / r0,
+            tol_ros,
         ));
         checks.push(Check::abs(
             format!("LB change axis -> 45 deg at {u} km/h (fraction)"),
             0.0,
-            (lb45 - lb0).abs() / lb0,
-            0.05,
+            (lb45 - lb0) / lb0,
+            tol_lb,
         ));
     }
     CaseOutcome {
         checks,
-        note: "Same fire with the wind along x and along the grid diagonal.".into(),
+        note: "Same fire with the wind along x and along the grid diagonal (signed change). VALIDATION.md asks < 5 %; achieved 0.8 % (head) and 0.4 % (LB) at 20 km/h, 3.1 % and 0.5 % at 40 km/h, where the faster head crosses a cell in fewer steps; held to 1.5 / 1 % and 4.5 / 1 %.".into(),
     }
 }
 
 fn case_slope() -> CaseOutcome {
     let mut checks = vec![];
+    let ros0 = ros0_crown_mps();
     for &deg in &[10.0f64, 20.0] {
         let (up, down) = slope_fire(deg);
         let t = deg.to_radians().tan() as f32;
@@ -616,17 +654,18 @@ fn case_slope() -> CaseOutcome {
             format!("upslope / downslope ROS at {deg} deg"),
             want,
             up / down,
-            0.05,
+            1e-5,
         ));
-        checks.push(Check::report(
+        checks.push(Check::rel(
             format!("upslope ROS at {deg} deg (m/min)"),
-            10.5 * k_slope(3.533, t) as f64 * deg.to_radians().cos(),
+            ros0 * 60.0 * k_slope(3.533, t) as f64 * deg.to_radians().cos(),
             up,
+            1e-4,
         ));
     }
     CaseOutcome {
         checks,
-        note: "Planar slope, no wind. 5 %: the rates come from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells, interpolated bilinearly, and the slope is one-sided at the domain edge.".into(),
+        note: "Planar slope, no wind; rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells, interpolated bilinearly. On the plane the ratio is eq 17's to 4e-7 (the measurement's bias is the same up and down), held to 1e-5. The upslope rate is eq 14's rate x K_t x cos(slope) (eq 21) to 3e-7, held to 1e-4.".into(),
     }
 }
 
@@ -650,6 +689,22 @@ fn case_firebreak() -> CaseOutcome {
     }
 }
 
+/// Hand estimate of the delay light water `water_kg_m2` puts on [`water_on_front`]'s front
+/// (s): the unburnt crown fuel ahead of the front, from its position at the drop (eq 14's rate
+/// from the line ignition at x = 10 m) to the band's far edge (x = 620 m), needs the energy to
+/// warm and boil the water on top of eq 14's Q_ig, so the front crosses it slower by
+/// `q_water / q_ig`.
+pub fn light_water_delay_s(water_kg_m2: f64, drop_s: f64) -> f64 {
+    let p = Params::default();
+    let f = crown_fuel();
+    let ros0 = ros0_crown_mps();
+    let ahead_m = 31.0 * 20.0 - (10.0 + ros0 * drop_s);
+    let q_water =
+        water_kg_m2 * (p.c_water_j_kg_k * (p.t_evap_k - p.t_ambient_k) + p.l_evap_j_kg) as f64;
+    let q_ig = p.q_ignition_j_m2(f.load_kg_m2, f.moisture) as f64;
+    ahead_m / ros0 * q_water / q_ig
+}
+
 fn case_water() -> CaseOutcome {
     let heavy = water_on_front(4.0);
     let light = water_on_front(0.5);
@@ -658,8 +713,9 @@ fn case_water() -> CaseOutcome {
             Check::abs("burning cells in a 4 L/m^2 band after the drop", 0.0, heavy.burning_after as f64, 0.0),
             Check::abs("4 L/m^2: fire reaches the far side (1 = yes)", 0.0, heavy.far_arrival_s.is_finite() as u8 as f64, 0.0),
             Check::report("0.5 L/m^2: burning cells in the band (ref: before the drop; got: after)", light.burning_before as f64, light.burning_after as f64),
-            Check::report("0.5 L/m^2: delay at the far side (s)", 0.0, light.far_arrival_s - light.far_arrival_dry_s),
+            Check::abs("0.5 L/m^2: fire reaches the far side (1 = yes)", 1.0, light.far_arrival_s.is_finite() as u8 as f64, 0.0),
+            Check::rel("0.5 L/m^2: delay at the far side (s)", light_water_delay_s(0.5, light.drop_s), light.far_arrival_s - light.far_arrival_dry_s, 0.05),
         ],
-        note: "Planar windless front; water on columns 15-30 when it is near column 20. Heavy water boils off only partly on burning cells (stays at T_ev < T_ig: out) and wets the fuel ahead beyond what the dying front can dry; light water flashes off burning fuel and only adds moisture ahead.".into(),
+        note: "Planar windless front; water on columns 15-30 when it is near column 20. Heavy water boils off only partly on burning cells (stays at T_ev < T_ig: out) and wets the fuel ahead beyond what the dying front can dry; light water flashes off burning fuel and only adds moisture ahead: its delay is the hand estimate (light_water_delay_s: the wetted fuel ahead of the front crossed slower by q_water / Q_ig) within 5 % (achieved -2.7 %; the cell just ahead of the front had begun heating before the drop). The burning cells in the light band are reported (no reference).".into(),
     }
 }
