@@ -280,7 +280,7 @@ impl World {
         let sch = self.schedule;
         let t_next = t + sch.tick_s;
         for n in 0..self.sorties.len() {
-            self.sorties[n].manage(t, &self.fire, self.extent.centroid, self.origin);
+            self.sorties[n].manage(t, &self.fire, self.extent.centroid, self.origin)?;
             let so = &mut self.sorties[n];
             let agl = so.flight.state.dy.body.pos_enu_m.z
                 - so.flight.ground.height_at(so.position().x, so.position().y);

@@ -38,7 +38,7 @@
 //! fuel-bed depth (0.06-1.8 m), a surface bed radiates from a flame face so low that eq 14 gives
 //! it 0.1-3 m/min at a 15 m/s 10-m wind, against Rothermel's 10-60 m/min; and eq 16's
 //! `exp(k_w V)` grows far more slowly with wind than Rothermel's `1 + phi_w`. So every burnable
-//! cell without canopy fuel is fitted ([`surface_calibration`], [`SurfaceWind`]):
+//! cell without canopy fuel is fitted ([`surface_calibration`], with `airattack_fire::BedWind::Rothermel` as its wind law):
 //! - [`rothermel`] computes Rothermel's (1972) model with Albini's (1976) revisions exactly as
 //!   BehavePlus does (it reproduces BehavePlus's published GS4 test value 8.876216 ch/h to six
 //!   digits), from the models' loads, depths, SAVRs (Behave's `fuelModels.cpp`), heat contents
@@ -750,39 +750,6 @@ pub fn wind_adjustment_factor(
 /// 10-m over 20-ft (6.1 m) open wind, the factor the weather streams use (`mph_20ft`).
 pub const U10_OVER_U20FT: f64 = 1.15;
 
-/// How the 10-m wind reaches eq 16 over a surface fuel bed. The fire model's wind factor is
-/// `exp(k_w V)`, V its fuel-bed wind; Rothermel's is `1 + phi_w(U_mid)`, a power of the midflame
-/// wind. Over a surface bed V is the wind that makes the two equal,
-/// `V = ln(1 + C' (waf U10)^B) / k_w`, so the fire model's head rate is Rothermel's at every
-/// wind; under a crown fuel bed (and where `waf` is 0) V stays `wind_adjustment x U10`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SurfaceWind {
-    /// Midflame over 10-m wind: the wind adjustment factor over 1.15; 0 = not a surface bed.
-    pub waf: f32,
-    /// Rothermel's wind coefficient C' (U in ft/min).
-    pub c: f32,
-    /// Rothermel's wind exponent B.
-    pub b: f32,
-}
-
-impl SurfaceWind {
-    /// True for a surface bed with its own wind law.
-    pub fn is_surface(&self) -> bool {
-        self.waf > 0.0
-    }
-
-    /// Fuel-bed wind speed V for eq 16 at 10-m wind speed `u10_mps`, with the fire model's wind
-    /// constant `k_w_s_m` and (for non-surface beds) its `wind_adjustment`, m/s.
-    pub fn bed_speed(&self, u10_mps: f32, k_w_s_m: f32, wind_adjustment: f32) -> f32 {
-        if !self.is_surface() {
-            return wind_adjustment * u10_mps;
-        }
-        let u_ft_min = (self.waf * u10_mps).max(0.0) as f64 / M_PER_FT * 60.0;
-        let phi = self.c as f64 * u_ft_min.powf(self.b as f64);
-        ((1.0 + phi).ln() / k_w_s_m as f64) as f32
-    }
-}
-
 /// A surface fuel bed fitted to Rothermel's rate of spread.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceFit {
@@ -802,7 +769,7 @@ pub struct SurfaceFit {
 /// `h_m`, load `rho` and moisture `h_mu` on cells of `cell_m`, m/s: computed by the fire crate
 /// itself on a one-cell bed, so the view-factor table and its levels are exactly the run's.
 pub fn fire_model_ros0(
-    params: &airattack_fire::FireParams,
+    params: &airattack_fire::Params,
     cell_m: f64,
     h_m: f64,
     rho: f64,
@@ -820,7 +787,7 @@ pub fn fire_model_ros0(
             heat_j_kg: 1.86e7,
         },
     );
-    let sc = airattack_fire::FireScratch::new(&bed, params);
+    let sc = airattack_fire::Scratch::new(&bed, params);
     sc.ros0_mps(d.idx(0, 0), params) as f64
 }
 
@@ -835,7 +802,7 @@ pub fn surface_calibration(
     m: &SurfaceModel,
     w: &Moistures,
     cell_m: f64,
-    params: &airattack_fire::FireParams,
+    params: &airattack_fire::Params,
 ) -> Option<SurfaceFit> {
     let roth = rothermel(m, w)?;
     let bed = cell_bed(m, &Canopy::default(), w);
@@ -1057,7 +1024,7 @@ mod tests {
             wet.r0_mps,
             dry.r0_mps
         );
-        let p = airattack_fire::FireParams::default();
+        let p = airattack_fire::Params::default();
         for a in [10.0, 30.0, 60.0, 120.0] {
             let f = surface_calibration(&gr2, &at(0.06), a, &p).unwrap();
             assert!(

@@ -96,8 +96,8 @@ fn air_window_matches_the_whole_domain() {
         for i in 0..d.nx {
             if wa.window.has(i, j) {
                 let k = d.idx(i, j);
-                let du = a.fire.wind_u[k] - b.fire.wind_u[k];
-                let dv = a.fire.wind_v[k] - b.fire.wind_v[k];
+                let du = a.fire.wind_u10_mps[k] - b.fire.wind_u10_mps[k];
+                let dv = a.fire.wind_v10_mps[k] - b.fire.wind_v10_mps[k];
                 let e = (du * du + dv * dv).sqrt();
                 sum2 += (e * e) as f64;
                 n += 1;
@@ -433,15 +433,15 @@ fn weather_stream_turns_the_air_inflow_in_a_coupled_run() {
         "the inflow turned to the south wind: {}",
         a.params.inflow_from_deg()
     );
-    // A fire cell outside the window: the stream's 10-m wind times the wind adjustment.
+    // A fire cell outside the window: the stream's 10-m wind.
     let fd = w.fire.fuel.dims;
     let cell = (0..fd.ny)
         .flat_map(|j| (0..fd.nx).map(move |i| (i, j)))
         .find(|&(i, j)| !a.window.has(i, j));
     if let Some((i, j)) = cell {
         let k = fd.idx(i, j);
-        let (u, v) = (w.fire.wind_u[k], w.fire.wind_v[k]);
-        println!("fuel-bed wind outside the window: ({u:.2}, {v:.2}) m/s");
+        let (u, v) = (w.fire.wind_u10_mps[k], w.fire.wind_v10_mps[k]);
+        println!("10-m wind outside the window: ({u:.2}, {v:.2}) m/s");
         assert!(v > 3.0 && u.abs() < 1.0, "from the south: ({u}, {v})");
     }
     let _ = std::fs::remove_dir_all(&d);

@@ -3,14 +3,16 @@
 //! weather driving the fuel-bed wind and the moisture of unheated cells.
 
 use airattack_core::geo::GeoOrigin;
-use airattack_fire::{CellState, FireParams};
+use airattack_fire as fire;
+use airattack_fire::BedWind;
+use airattack_fire::CellState;
 use airattack_io::ascii_grid::GridGeo;
 use airattack_io::geotiff::{write_geotiff, Crs};
 use airattack_io::lcp::{write_lcp, Lcp, LcpUnits, BAND_NAMES};
 use airattack_io::proj::MapCrs;
 use airattack_sim::fuel_models::{
     lookup, rothermel, surface_calibration, wind_adjustment_factor, Canopy, FuelClass, FuelCodes,
-    Moistures, SurfaceWind, KG_M2_PER_TON_ACRE,
+    Moistures, KG_M2_PER_TON_ACRE,
 };
 use airattack_sim::landscape::load;
 use airattack_sim::output::gis::local_prj;
@@ -481,7 +483,7 @@ fn weather_csv_sets_the_fuel_bed_wind_and_dries_unheated_cells_over_time() {
     )
     .unwrap();
     let mut w = build_fire(&s, "synthetic.toml").unwrap();
-    let p = FireParams::default();
+    let p = fire::Params::default();
     let k = w.fuel.dims.idx(3, 3);
     // Initial moisture from the stream at the ignition (t = 0): GR2 fully cured at 30 % herb.
     assert!(
@@ -511,13 +513,17 @@ fn weather_csv_sets_the_fuel_bed_wind_and_dries_unheated_cells_over_time() {
     let waf = wind_adjustment_factor(gr2.depth_m, 0.0, 0.0, 0.0);
     assert!((waf - 1.83 / (20.36f64 / 0.13).ln()).abs() < 1e-12);
     let phi = roth.phi_wind(waf * 10.0 / 1.15);
-    let got = (p.k_w_s_m as f64 * w.wind_u[k] as f64).exp();
+    // The fire's fuel-bed wind law on the surface cell gives Rothermel's wind factor.
+    let sw = &w.fuel.wind_law;
+    assert!(matches!(sw[k], BedWind::Rothermel { .. }), "{:?}", sw[k]);
+    assert!((w.wind_u10_mps[k] - 10.0).abs() < 1e-6 && w.wind_v10_mps[k].abs() < 1e-6);
+    let bed = sw[k].bed_speed_mps(w.wind_u10_mps[k], p.k_w_s_m, p.wind_adjustment);
+    let got = (p.k_w_s_m as f64 * bed as f64).exp();
     assert!((got / (1.0 + phi) - 1.0).abs() < 1e-3, "{got} {phi}");
-    assert!(w.wind_v[k].abs() < 1e-4);
     // A crown cell keeps wind_adjustment x the 10-m wind.
-    let sw = w.surface_wind.as_ref().unwrap();
-    if let Some(kc) = (0..sw.len()).find(|&kc| w.fuel.burnable(kc) && !sw[kc].is_surface()) {
-        assert!((w.wind_u[kc] - p.wind_adjustment * 10.0).abs() < 1e-4);
+    if let Some(kc) = (0..sw.len()).find(|&kc| w.fuel.burnable(kc) && sw[kc] == BedWind::Crown) {
+        let bed = sw[kc].bed_speed_mps(w.wind_u10_mps[kc], p.k_w_s_m, p.wind_adjustment);
+        assert!((bed - p.wind_adjustment * 10.0).abs() < 1e-4);
     }
     apply(&mut w, &s, "synthetic.toml", 1800.0).unwrap();
     assert!(
@@ -595,16 +601,13 @@ fn gridded_weather_interpolates_in_time_and_refuses_mismatched_band_counts() {
     apply(&mut w, &s, "synthetic.toml", 1800.0).unwrap();
     // 15 mph at 20 ft from the north at t = 1800 s: toward the south, 15 x 0.44704 x 1.15 m/s.
     let k = w.fuel.dims.idx(10, 8);
-    let p = FireParams::default();
-    let law = w.surface_wind.as_ref().unwrap()[k];
-    let want =
-        -(law.bed_speed((15.0 * 0.44704 * 1.15) as f32, p.k_w_s_m, p.wind_adjustment) as f64);
+    let want = -(15.0 * 0.44704 * 1.15);
     assert!(
-        (w.wind_v[k] as f64 - want).abs() < 1e-4,
+        (w.wind_v10_mps[k] as f64 - want).abs() < 1e-4,
         "{} {want}",
-        w.wind_v[k]
+        w.wind_v10_mps[k]
     );
-    assert!(w.wind_u[k].abs() < 1e-5);
+    assert!(w.wind_u10_mps[k].abs() < 1e-5);
     // Hourly dead-moisture bands drive the moisture of unheated cells over time: 1-h 12 % at
     // 0 s, 4 % at 3600 s (10-h and 100-h one and two points above), read every update.
     for (name, add) in [("m1.tif", 0.0f32), ("m10.tif", 1.0), ("m100.tif", 2.0)] {
@@ -686,7 +689,7 @@ fn surface_beds_spread_at_rothermel_head_rates() {
     use airattack_fire::metrics::ros_between;
     use airattack_fire::validation::Experiment;
     use airattack_fire::FuelBed;
-    let p = FireParams::default();
+    let p = fire::Params::default();
     let w = Moistures {
         m1: 0.06,
         m10: 0.07,
@@ -719,12 +722,12 @@ fn surface_beds_spread_at_rothermel_head_rates() {
         for a in [20.0, 60.0] {
             let fit = surface_calibration(&m, &w, a, &p).unwrap();
             let bed = airattack_sim::fuel_models::cell_bed(&m, &Canopy::default(), &w);
-            let law = SurfaceWind {
+            let law = BedWind::Rothermel {
                 waf: (waf / 1.15) as f32,
                 c: roth.wind_c as f32,
                 b: roth.wind_b as f32,
             };
-            let v = law.bed_speed((u20_mps * 1.15) as f32, p.k_w_s_m, p.wind_adjustment);
+            let v = law.bed_speed_mps((u20_mps * 1.15) as f32, p.k_w_s_m, p.wind_adjustment);
             let (nx, ny) = (30, 9);
             let r_mps = head_ref / 60.0;
             let ex = Experiment {

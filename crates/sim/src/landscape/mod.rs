@@ -41,12 +41,12 @@ use crate::fuel_models::Canopy;
 use crate::fuel_models::CellLoads;
 use crate::fuel_models::FuelClass;
 use crate::fuel_models::Moistures;
-use crate::fuel_models::SurfaceWind;
 use crate::fuel_models::U10_OVER_U20FT;
 use crate::scenario::landscape::LandscapeSpec;
 use crate::scenario::Domain;
 use crate::scenario::Scenario;
 use airattack_core::{Dims2, Terrain};
+use airattack_fire::BedWind;
 use airattack_fire::{CellFuel, FuelBed};
 use airattack_io::proj::MapCrs;
 use airattack_io::raster_in::InputRaster;
@@ -76,7 +76,7 @@ pub struct Landscape {
     pub notes: Vec<String>,
     /// The wind law of each cell (padded): surface beds carry their midflame wind adjustment
     /// and, once [`Landscape::calibrate_surface`] ran, Rothermel's wind coefficients.
-    pub surface_wind: Vec<SurfaceWind>,
+    pub wind_law: Vec<BedWind>,
     /// What each fuel code of the domain means (table or override).
     pub classes: BTreeMap<i32, FuelClass>,
 }
@@ -91,7 +91,7 @@ impl Landscape {
     pub fn calibrate_surface(
         &mut self,
         reference: &Moistures,
-        params: &airattack_fire::FireParams,
+        params: &airattack_fire::Params,
     ) -> Vec<String> {
         let d = self.fuel.dims;
         let a = self.fuel.cell_m as f64;
@@ -100,9 +100,9 @@ impl Landscape {
         for j in 0..d.ny {
             for i in 0..d.nx {
                 let k = d.idx(i, j);
-                if !self.surface_wind[k].is_surface() {
+                let BedWind::Rothermel { waf, .. } = self.wind_law[k] else {
                     continue;
-                }
+                };
                 let Some(code) = self.codes[j * d.nx + i] else {
                     continue;
                 };
@@ -138,10 +138,13 @@ impl Landscape {
                         l.dead_100h *= sc;
                         l.live_water *= sc;
                         l.total *= sc;
-                        self.surface_wind[k].c = f.rothermel.wind_c as f32;
-                        self.surface_wind[k].b = f.rothermel.wind_b as f32;
+                        self.wind_law[k] = BedWind::Rothermel {
+                            waf,
+                            c: f.rothermel.wind_c as f32,
+                            b: f.rothermel.wind_b as f32,
+                        };
                     }
-                    None => self.surface_wind[k] = SurfaceWind::default(),
+                    None => self.wind_law[k] = BedWind::Crown,
                 }
             }
         }
@@ -487,7 +490,7 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
     let terrain = Terrain::from_rows(dims, d.cell_m, &z);
     let mut bed = FuelBed::uniform(&terrain, CellFuel::NONE);
     let mut loads = vec![CellLoads::default(); dims.len()];
-    let mut surface_wind = vec![SurfaceWind::default(); dims.len()];
+    let mut wind_law = vec![BedWind::Crown; dims.len()];
     let w = spec.moistures();
     let (mut nodata, mut nonburn, mut crown) = (0usize, 0usize, 0usize);
     for j in 0..d.ny {
@@ -531,7 +534,12 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
                             canopy.height_m,
                             ratio,
                         );
-                        surface_wind[dims.idx(i, j)].waf = (waf / U10_OVER_U20FT) as f32;
+                        // Rothermel's C' and B follow from the fit (`fit_surface_fuels`).
+                        wind_law[dims.idx(i, j)] = BedWind::Rothermel {
+                            waf: (waf / U10_OVER_U20FT) as f32,
+                            c: 0.0,
+                            b: 1.0,
+                        };
                     }
                 }
             }
@@ -568,7 +576,7 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
         code_counts,
         crs,
         notes,
-        surface_wind,
+        wind_law,
         classes,
     })
 }
@@ -604,8 +612,6 @@ pub struct LandscapeBed {
     pub fuel: FuelBed,
     /// Fuel loads by moisture class (padded), for the weather stream's moisture updates.
     pub loads: Vec<CellLoads>,
-    /// The wind law of each cell (padded).
-    pub surface_wind: Vec<SurfaceWind>,
     /// [`Landscape::summary`] for the run's summary.
     pub summary: serde_json::Value,
     /// Fraction of the domain that is nodata.
@@ -621,7 +627,7 @@ pub fn fuel_bed(
     spec: &LandscapeSpec,
     s: &Scenario,
     file: &str,
-    params: &airattack_fire::FireParams,
+    params: &airattack_fire::Params,
 ) -> Result<LandscapeBed, SimError> {
     let mut l = load(spec, s, file)?;
     let mut reference = spec.moistures();
@@ -652,12 +658,13 @@ pub fn fuel_bed(
     for n in &l.notes {
         eprintln!("{n}");
     }
+    let summary = l.summary();
+    l.fuel.wind_law = l.wind_law;
     Ok(LandscapeBed {
-        summary: l.summary(),
+        summary,
         nodata_fraction: l.nodata_fraction,
         fuel: l.fuel,
         loads: l.loads,
-        surface_wind: l.surface_wind,
     })
 }
 

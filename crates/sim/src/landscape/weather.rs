@@ -26,7 +26,8 @@
 
 use crate::fuel_models::CellLoads;
 use airattack_core::Dims2;
-use airattack_fire::{CellState, FireState};
+use airattack_fire as fire;
+use airattack_fire::CellState;
 use airattack_io::proj::MapCrs;
 use airattack_io::weather_csv::read_weather_csv;
 
@@ -441,7 +442,7 @@ impl WeatherDriver {
 
     /// Set the moisture of the cells the fire has not heated (unburnt, at ambient temperature
     /// `ambient_k`, no water) from the stream's dead moistures at time `t`.
-    pub fn refresh_moisture(&self, d: Dims2, st: &mut FireState, ambient_k: f32, t: f64) {
+    pub fn refresh_moisture(&self, d: Dims2, st: &mut fire::State, ambient_k: f32, t: f64) {
         let (Some(loads), Some(dead)) = (&self.loads, &self.dead) else {
             return;
         };

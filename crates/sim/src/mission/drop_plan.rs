@@ -8,8 +8,9 @@
 //! source).
 
 use crate::scenario::coupled::DropStrategy;
+use airattack_fire as fire;
 
-use airattack_fire::{CellState, FireState, FuelBed};
+use airattack_fire::{CellState, FuelBed};
 
 /// A planned drop line.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,7 +34,7 @@ pub struct DropLine {
 /// ignition point. None if nothing burns.
 pub fn plan_drop(
     strategy: DropStrategy,
-    fire: &FireState,
+    fire: &fire::State,
     fuel: &FuelBed,
     normal: impl Fn(usize, usize) -> (f32, f32),
     wind: (f64, f64),
@@ -94,8 +95,8 @@ pub fn plan_drop(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use airattack_fire::front_normal;
     use airattack_fire::validation::Experiment;
-    use airattack_fire::{front_normal, FireInputs, FireScratch};
 
     #[test]
     fn strategies_pick_the_hottest_the_head_and_the_flank_of_a_wind_driven_fire() {
@@ -107,15 +108,16 @@ mod tests {
         let (fuel, s) = e.run();
         let from = (e.ignition.0 as f64, e.ignition.1 as f64);
         let d = fuel.dims;
-        let (u, v) = e.wind_uv();
+        let (u, v) = e.wind_u10_uv();
         let (wu, wv) = (d.filled(u), d.filled(v));
-        let inp = FireInputs {
-            wind_u_mps: &wu,
-            wind_v_mps: &wv,
+        let inp = fire::Inputs {
+            fuel: &fuel,
+            wind_u10_mps: &wu,
+            wind_v10_mps: &wv,
             water_kg_m2: None,
         };
-        let sc = FireScratch::new(&fuel, &e.params);
-        let normal = |i, j| front_normal(&s, &fuel, &e.params, &sc, &inp, i, j);
+        let sc = fire::Scratch::new(&fuel, &e.params);
+        let normal = |i, j| front_normal(&s, &e.params, &inp, &sc, i, j);
         let hot = plan_drop(
             DropStrategy::HottestCell,
             &s,
@@ -148,7 +150,7 @@ mod tests {
     fn nothing_burning_means_no_drop() {
         let e = Experiment::flat(20, 20, 0.0);
         let fuel = e.fuel();
-        let s = FireState::new(&fuel, &e.params);
+        let s = fire::State::new(&fuel, &e.params);
         assert!(plan_drop(
             DropStrategy::HottestCell,
             &s,

@@ -24,7 +24,8 @@ use airattack_aircraft::model::{Params as AcParams, State as AcState, Telemetry}
 use airattack_aircraft::plan::{Plan, Waypoint};
 use airattack_aircraft::wind::Wind;
 use airattack_core::Terrain;
-use airattack_fire::{front_normal, CellState, FireInputs};
+use airattack_fire as fire;
+use airattack_fire::{front_normal, CellState};
 use glam::DVec3;
 use serde::Serialize;
 use std::sync::Arc;
@@ -323,39 +324,31 @@ impl Sortie {
         fire: &FireWorld,
         centroid: Option<(f64, f64)>,
         from: (f64, f64),
-    ) {
+    ) -> Result<(), SimError> {
         let pos = self.position();
         let next = self.drops.len();
         match self.phase.clone() {
             Phase::Ready => {
                 let Some(&t_drop) = self.spec.drop_times_s.get(next) else {
                     self.phase = Phase::Done;
-                    return;
+                    return Ok(());
                 };
                 let probe = centroid.unwrap_or(self.source());
                 if t + lead_time(&self.spec, (pos.x, pos.y), probe) < t_drop {
-                    return;
+                    return Ok(());
                 }
                 let wind = (
-                    fire.wind_u.iter().sum::<f32>() as f64,
-                    fire.wind_v.iter().sum::<f32>() as f64,
+                    fire.wind_u10_mps.iter().sum::<f32>() as f64,
+                    fire.wind_v10_mps.iter().sum::<f32>() as f64,
                 );
-                let inputs = FireInputs {
-                    wind_u_mps: &fire.wind_u,
-                    wind_v_mps: &fire.wind_v,
+                let inputs = fire::Inputs {
+                    fuel: &fire.fuel,
+                    wind_u10_mps: &fire.wind_u10_mps,
+                    wind_v10_mps: &fire.wind_v10_mps,
                     water_kg_m2: None,
                 };
-                let normal = |i, j| {
-                    front_normal(
-                        &fire.state,
-                        &fire.fuel,
-                        &fire.params,
-                        &fire.scratch,
-                        &inputs,
-                        i,
-                        j,
-                    )
-                };
+                let normal =
+                    |i, j| front_normal(&fire.state, &fire.params, &inputs, &fire.scratch, i, j);
                 let Some(mut line) = plan_drop(
                     self.spec.strategy,
                     &fire.state,
@@ -364,7 +357,7 @@ impl Sortie {
                     wind,
                     from,
                 ) else {
-                    return;
+                    return Ok(());
                 };
                 // The front moves on while the aircraft flies there: lay the line where the
                 // front will be at the drop time, from the local spread rate (the spacing of
@@ -424,15 +417,17 @@ impl Sortie {
             }
             Phase::Refill(until) => {
                 if t >= until {
-                    let cap = self.load_kg();
-                    self.flight.state.tank.water_kg = cap;
-                    self.flight.state.tank.door = 0.0;
-                    self.flight.state.mass = self.flight.params.mass_props(cap);
+                    // Through the aircraft model: tank, mass, CG and inertia together.
+                    let load = self.load_kg();
+                    self.flight.refill(load).map_err(|e| {
+                        SimError::Model(format!("aircraft `{}`: refill: {e}", self.spec.name))
+                    })?;
                     self.phase = Phase::Ready;
                 }
             }
             Phase::Done => {}
         }
+        Ok(())
     }
 }
 

@@ -6,6 +6,7 @@
 //! `scenarios/*.toml`, embedded at build time.
 
 use crate::scenario::coupled::AirframeKind;
+use airattack_fire as fire;
 
 pub mod air;
 pub mod coupled;
@@ -15,7 +16,6 @@ pub mod weather;
 
 use crate::error::{check_range, SimError};
 use airattack_core::terrain::TerrainShape;
-use airattack_fire::FireParams;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -52,9 +52,9 @@ pub struct Scenario {
     /// replaces `[wind]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weather: Option<crate::scenario::weather::WeatherSpec>,
-    /// Fire-model parameters (every field optional; defaults documented in `FireParams`).
+    /// Fire-model parameters (every field optional; defaults documented in `fire::Params`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fire: Option<FireParams>,
+    pub fire: Option<fire::Params>,
     /// Prescribed wind.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind: Option<WindSpec>,

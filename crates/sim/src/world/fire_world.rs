@@ -8,10 +8,8 @@ use crate::scenario::Scenario;
 use crate::scenario::TerrainSpec;
 use airattack_core::geo::GeoOrigin;
 use airattack_core::{Dims2, Terrain};
-use airattack_fire::{
-    ignite, step, CellFuel, CellState, FireError, FireInputs, FireParams, FireScratch, FireState,
-    FuelBed,
-};
+use airattack_fire as fire;
+use airattack_fire::{ignite, step, CellFuel, CellState, FireError, FuelBed};
 use airattack_io::ascii_grid::{read_ascii_grid, GridGeo};
 use airattack_io::image::{hillshade, shade, Rgb};
 
@@ -59,24 +57,22 @@ pub struct FireWorld {
     /// Static fuel and terrain.
     pub fuel: FuelBed,
     /// Parameters.
-    pub params: FireParams,
+    pub params: fire::Params,
     /// Evolving state.
-    pub state: FireState,
+    pub state: fire::State,
     /// Derived constants and buffers.
-    pub scratch: FireScratch,
-    /// Fuel-bed wind east, m/s (padded).
-    pub wind_u: Vec<f32>,
-    /// Fuel-bed wind north, m/s (padded).
-    pub wind_v: Vec<f32>,
+    pub scratch: fire::Scratch,
+    /// 10-m wind toward the east, m/s (padded): the prescribed wind, the weather stream's or
+    /// the air model's; the fire turns it into each cell's fuel-bed wind (its `BedWind` law).
+    pub wind_u10_mps: Vec<f32>,
+    /// 10-m wind toward the north, m/s (padded).
+    pub wind_v10_mps: Vec<f32>,
     /// Geographic position of the domain centre.
     pub centre: GeoOrigin,
     /// Ignitions not yet lit: (x, y, t, index in the scenario).
     pending: Vec<(f64, f64, f64, usize)>,
     /// The scenario's weather stream, loaded by `weather::apply` on its first call.
     pub weather: Option<crate::landscape::weather::WeatherDriver>,
-    /// Per-cell wind law (padded) of a landscape's surface fuel beds; None without a landscape
-    /// (every cell then takes `wind_adjustment` x the 10-m wind).
-    pub surface_wind: Option<Vec<crate::fuel_models::SurfaceWind>>,
     /// A landscape's fuel loads by moisture class (padded), for the weather stream.
     pub landscape_loads: Option<Vec<crate::fuel_models::CellLoads>>,
     /// A landscape's key figures (CRS, nodata fraction, codes) for the run summary.
@@ -133,9 +129,9 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
             }
         }
     }
-    let state = FireState::new(&fuel, &params);
-    let scratch = FireScratch::new(&fuel, &params);
-    let (wind_u, wind_v) = fuel_bed_wind(s, file, dims, 1.0)?;
+    let state = fire::State::new(&fuel, &params);
+    let scratch = fire::Scratch::new(&fuel, &params);
+    let (wind_u10_mps, wind_v10_mps) = wind_10m(s, file, dims)?;
     let mut pending: Vec<(f64, f64, f64, usize)> = s
         .ignition
         .iter()
@@ -155,9 +151,9 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
             }
         }
     }
-    let mut w = FireWorld {
-        wind_u,
-        wind_v,
+    let w = FireWorld {
+        wind_u10_mps,
+        wind_v10_mps,
         centre: GeoOrigin {
             lat_deg: d.center_lat_deg,
             lon_deg: d.center_lon_deg,
@@ -168,26 +164,14 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
         scratch,
         pending,
         weather: None,
-        surface_wind: land.as_ref().map(|b| b.surface_wind.clone()),
         landscape_loads: land.as_ref().map(|b| b.loads.clone()),
         landscape_summary: land.map(|b| b.summary),
     };
-    // The 10-m wind read above becomes the fuel-bed wind of each cell's law.
-    for k in 0..dims.len() {
-        let (u, v) = (w.wind_u[k], w.wind_v[k]);
-        w.set_wind_10m(k, u, v);
-    }
     Ok(w)
 }
 
-/// The fuel-bed wind per cell (padded): the scenario's uniform 10-m wind or its prescribed field,
-/// times the fire model's wind adjustment.
-fn fuel_bed_wind(
-    s: &Scenario,
-    file: &str,
-    dims: Dims2,
-    adjust: f32,
-) -> Result<(Vec<f32>, Vec<f32>), SimError> {
+/// The 10-m wind per cell (padded): the scenario's uniform 10-m wind or its prescribed field.
+fn wind_10m(s: &Scenario, file: &str, dims: Dims2) -> Result<(Vec<f32>, Vec<f32>), SimError> {
     let Some(w) = &s.wind else {
         return Ok((dims.zeros(), dims.zeros()));
     };
@@ -218,7 +202,7 @@ fn fuel_bed_wind(
                 for i in 0..dims.nx {
                     match g.values[j * dims.nx + i] {
                         Some(x) if x.is_finite() && x.abs() <= 60.0 => {
-                            out[dims.idx(i, j)] = x as f32 * adjust
+                            out[dims.idx(i, j)] = x as f32
                         }
                         other => {
                             return Err(SimError::config(
@@ -235,26 +219,19 @@ fn fuel_bed_wind(
         };
         return Ok((read("wind.u_10m_asc", u)?, read("wind.v_10m_asc", v)?));
     }
-    let fb = w.speed_10m_mps * adjust as f64;
     let th = w.from_deg.to_radians();
     Ok((
-        dims.filled((-fb * th.sin()) as f32),
-        dims.filled((-fb * th.cos()) as f32),
+        dims.filled((-w.speed_10m_mps * th.sin()) as f32),
+        dims.filled((-w.speed_10m_mps * th.cos()) as f32),
     ))
 }
 
 impl FireWorld {
-    /// Set the fuel-bed wind of cell `k` (padded index) from the 10-m wind (u east, v north,
-    /// m/s): `wind_adjustment` x the 10-m wind, except over a landscape's surface fuel beds,
-    /// whose speed follows [`crate::fuel_models::SurfaceWind::bed_speed`] (Rothermel's wind
-    /// factor through eq 16), in the same direction.
+    /// Set the 10-m wind of cell `k` (padded index; u east, v north, m/s). The fire model owns
+    /// how it reaches the fuel bed (`airattack_fire::BedWind`, per cell).
     pub fn set_wind_10m(&mut self, k: usize, u10: f32, v10: f32) {
-        let law = self.surface_wind.as_ref().map(|s| s[k]).unwrap_or_default();
-        let speed = (u10 * u10 + v10 * v10).sqrt();
-        let bed = law.bed_speed(speed, self.params.k_w_s_m, self.params.wind_adjustment);
-        let f = if speed > 0.0 { bed / speed } else { 0.0 };
-        self.wind_u[k] = u10 * f;
-        self.wind_v[k] = v10 * f;
+        self.wind_u10_mps[k] = u10;
+        self.wind_v10_mps[k] = v10;
     }
 
     /// The CRS of the domain's plane (transverse Mercator about the domain centre, scale 1,
@@ -297,9 +274,9 @@ impl FireWorld {
             self.pending.remove(0);
             ignite(
                 &mut self.state,
+                &self.params,
                 &self.fuel,
                 &mut self.scratch,
-                &self.params,
                 x,
                 y,
                 t,
@@ -325,20 +302,14 @@ impl FireWorld {
         dt_s: f64,
         water: Option<&[f32]>,
     ) -> Result<airattack_fire::StepReport, SimError> {
-        let inp = FireInputs {
-            wind_u_mps: &self.wind_u,
-            wind_v_mps: &self.wind_v,
+        let inp = fire::Inputs {
+            fuel: &self.fuel,
+            wind_u10_mps: &self.wind_u10_mps,
+            wind_v10_mps: &self.wind_v10_mps,
             water_kg_m2: water,
         };
-        step(
-            &mut self.state,
-            &self.fuel,
-            &self.params,
-            &inp,
-            &mut self.scratch,
-            dt_s,
-        )
-        .map_err(|e| SimError::Model(e.to_string()))
+        step(&mut self.state, &self.params, &inp, &mut self.scratch, dt_s)
+            .map_err(|e| SimError::Model(e.to_string()))
     }
 
     /// Farthest distance (m) from `from` of a cell that has ignited.
