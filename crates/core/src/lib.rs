@@ -10,6 +10,7 @@ pub mod consts;
 pub mod geo;
 pub mod grid;
 pub mod terrain;
+pub mod units;
 pub mod validate;
 
 pub use grid::{Dims2, Dims3};
