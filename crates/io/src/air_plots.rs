@@ -283,7 +283,8 @@ mod tests {
             .collect();
         let u = vec![3.0f32; nx * nz];
         let w: Vec<f32> = (0..nx * nz).map(|k| (k % 5) as f32 - 2.0).collect();
-        let dir = std::env::temp_dir().join(format!("aa-air-plot-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("t.png");
         let s = Slice {
             nx,
@@ -318,6 +319,5 @@ mod tests {
             None
         )
         .is_err());
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

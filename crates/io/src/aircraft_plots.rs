@@ -263,7 +263,8 @@ mod tests {
 
     #[test]
     fn path_and_stats_plots_write_decodable_pngs() {
-        let dir = std::env::temp_dir().join(format!("aa-acplot-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let t = Track3d {
             label: "path".into(),
             color: [200, 0, 0],
@@ -301,6 +302,5 @@ mod tests {
             .read_info()
             .is_ok());
         assert_eq!(depth_color(0.0, 1.0), [245, 245, 240]);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

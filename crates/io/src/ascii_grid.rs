@@ -143,7 +143,8 @@ mod tests {
 
     #[test]
     fn ascii_grid_round_trips_values_nodata_and_georeferencing() {
-        let dir = std::env::temp_dir().join(format!("aa-asc-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("g.asc");
         let geo = GridGeo {
             ncols: 3,
@@ -164,6 +165,5 @@ mod tests {
         // First data row in the file is the north row.
         let text = std::fs::read_to_string(&p).unwrap();
         assert!(text.lines().nth(6).unwrap().starts_with("10.25"));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -65,13 +65,13 @@ mod tests {
 
     #[test]
     fn atomic_write_replaces_content_and_leaves_no_temporary() {
-        let dir = std::env::temp_dir().join(format!("aa-atomic-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("sub/x.txt");
         write_atomic(&p, b"one").unwrap();
         write_atomic(&p, b"two").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         let n = std::fs::read_dir(p.parent().unwrap()).unwrap().count();
         assert_eq!(n, 1);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -393,7 +393,8 @@ mod tests {
 
     #[test]
     fn geotiff_round_trips_bands_georeferencing_nodata_and_keys() {
-        let dir = std::env::temp_dir().join(format!("aa-gtiff-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("r.tif");
         let geo = GridGeo {
             ncols: 4,
@@ -424,18 +425,16 @@ mod tests {
         assert!(
             matches!(r.keys.get(&GT_CITATION), Some(GeoKey::Ascii(s)) if s.contains("airattack"))
         );
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn a_file_that_is_not_a_tiff_is_refused_with_its_name() {
-        let dir = std::env::temp_dir().join(format!("aa-gtiff-bad-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("x.tif");
         std::fs::write(&p, b"hello").unwrap();
         let e = read_geotiff(&p).unwrap_err().to_string();
         assert!(e.contains("x.tif") && e.contains("TIFF"), "{e}");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -419,7 +419,8 @@ mod tests {
 
     #[test]
     fn lcp_round_trips_bands_placement_units_and_description() {
-        let dir = std::env::temp_dir().join(format!("aa-lcp-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         for nb in [5, 7, 8, 10] {
             let p = dir.join(format!("t{nb}.lcp"));
             let l = sample(nb);
@@ -431,13 +432,12 @@ mod tests {
             let r = read_lcp(&p).unwrap();
             assert_eq!(r, l, "{nb} bands");
         }
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn truncated_or_foreign_files_are_refused_by_name() {
-        let dir = std::env::temp_dir().join(format!("aa-lcp-bad-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("cut.lcp");
         write_lcp(&p, &sample(8)).unwrap();
         let bytes = std::fs::read(&p).unwrap();
@@ -450,6 +450,5 @@ mod tests {
         assert!(e.contains("notlcp.lcp") && e.contains("flag"), "{e}");
         std::fs::write(&q, b"short").unwrap();
         assert!(read_lcp(&q).unwrap_err().to_string().contains("7316"));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -277,7 +277,8 @@ mod tests {
 
     #[test]
     fn line_plot_and_map_write_decodable_pngs() {
-        let dir = std::env::temp_dir().join(format!("aa-plot-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("l.png");
         let s = Series {
             label: "burning".into(),
@@ -315,6 +316,5 @@ mod tests {
             .read_info()
             .unwrap();
         assert!(r.info().width > 800);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -79,7 +79,8 @@ mod tests {
 
     #[test]
     fn report_lists_rows_figures_and_files_with_escaping() {
-        let dir = std::env::temp_dir().join(format!("aa-report-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("report.html");
         write_report(
             &p,
@@ -100,6 +101,5 @@ mod tests {
                 && h.contains("12.5")
                 && h.contains("href=\"summary.json\"")
         );
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -53,10 +53,10 @@ mod tests {
 
     #[test]
     fn csv_has_header_and_formatted_numbers() {
-        let dir = std::env::temp_dir().join(format!("aa-csv-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let p = dir.join("t.csv");
         write_csv(&p, &["t_s", "x"], [[0.0, 1.5], [2.0, f64::NAN]]).unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "t_s,x\n0,1.5\n2,\n");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -247,7 +247,8 @@ mod tests {
 
     #[test]
     fn geojson_and_kml_are_written_in_lon_lat() {
-        let dir = std::env::temp_dir().join(format!("aa-vec-{}", std::process::id()));
+        let tmp_dir = tempfile::tempdir().unwrap();
+        let dir = tmp_dir.path();
         let f = Feature {
             name: "heli <1>".into(),
             coords: vec![(102.0, 28.6, 2000.0), (102.01, 28.61, 2050.0)],
@@ -261,6 +262,5 @@ mod tests {
         write_kml(&dir.join("t.kml"), "run", &[f]).unwrap();
         let k = std::fs::read_to_string(dir.join("t.kml")).unwrap();
         assert!(k.contains("heli &lt;1&gt;") && k.contains("102.0100000,28.6100000,2050.0"));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -42,10 +42,9 @@ fn tubbs(name: &str) -> Option<PathBuf> {
 
 const TUBBS_PROJ: &str = "+proj=lcc +lat_0=35.5 +lon_0=-122.7 +lat_1=35.5 +lat_2=41.5 +x_0=0 +y_0=0 +R=6371200 +units=m +no_defs";
 
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("aa-gis-in-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+/// A fresh temporary folder, removed when the returned guard drops.
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
 }
 
 /// Compare a GDAL-warped raster with our own reprojection of its source, cell by cell (nearest).
@@ -167,11 +166,12 @@ fn compressed_geotiffs_read_the_same_values_or_are_refused_by_name() {
 #[test]
 fn truncated_or_garbled_geotiffs_are_refused_as_corrupt() {
     let bytes = std::fs::read(data("dem_lcc.tif")).unwrap();
-    let cut = tmp("cut.tif");
+    let dir = tmp();
+    let cut = dir.path().join("cut.tif");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
     let e = read_raster(&cut).unwrap_err().to_string();
     assert!(e.contains("cut.tif") && e.contains("corrupt"), "{e}");
-    let junk = tmp("junk.tif");
+    let junk = dir.path().join("junk.tif");
     let mut b = bytes.clone();
     for x in b.iter_mut().skip(8).take(64) {
         *x = 0xff;
@@ -183,7 +183,8 @@ fn truncated_or_garbled_geotiffs_are_refused_as_corrupt() {
 
 #[test]
 fn ascii_grid_takes_its_crs_from_the_prj_and_reports_a_missing_nodata() {
-    let asc = tmp("g.asc");
+    let dir = tmp();
+    let asc = dir.path().join("g.asc");
     std::fs::write(
         &asc,
         "ncols 2\nnrows 2\nxllcorner 500000\nyllcorner 4200000\ncellsize 30\n1 2\n3 -9999\n",
