@@ -48,6 +48,7 @@ pub struct WeatherSeries {
 /// The 20-ft to 10-m open wind ratio (Turner & Lawson 1978), kept under its old name here.
 pub use airattack_core::units::U10_OVER_U20FT as WIND_10M_OVER_20FT;
 
+use airattack_core::units::MPS_PER_KMH;
 /// Metres per second in one mile per hour, kept at its old path here.
 pub use airattack_core::units::MPS_PER_MPH;
 
@@ -185,7 +186,7 @@ fn wind_10m_mps(
 ) -> Result<(Vec<f64>, &'static str), IoError> {
     let speeds = [
         ("wind_speed_10m_mps", 1.0, "10-m wind in m/s"),
-        ("wind_speed_10m_kmh", 1.0 / 3.6, "10-m wind in km/h"),
+        ("wind_speed_10m_kmh", MPS_PER_KMH, "10-m wind in km/h"),
         (
             "wind_speed_20ft_mph",
             MPS_PER_MPH * WIND_10M_OVER_20FT,
