@@ -10,8 +10,8 @@
 use crate::factors::{alexander_lb, eccentricity, k_wind};
 use crate::params::Params;
 
-/// Metres per foot (Rothermel's wind law is written in ft/min).
-const M_PER_FT: f64 = 0.3048;
+/// Rothermel's wind law is written in ft/min.
+use airattack_core::units::M_PER_FT;
 
 /// How the 10-m wind becomes the fuel-bed wind V of eq 16 at one cell.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -45,12 +45,7 @@ pub struct WeatherSeries {
     pub wind_note: String,
 }
 
-/// The 20-ft to 10-m open wind ratio (Turner & Lawson 1978), kept under its old name here.
-pub use airattack_core::units::U10_OVER_U20FT as WIND_10M_OVER_20FT;
-
-use airattack_core::units::MPS_PER_KMH;
-/// Metres per second in one mile per hour, kept at its old path here.
-pub use airattack_core::units::MPS_PER_MPH;
+use airattack_core::units::{MPS_PER_KMH, MPS_PER_MPH, U10_OVER_U20FT};
 
 /// The column names a weather CSV may have.
 const KNOWN: [&str; 14] = [
@@ -189,12 +184,12 @@ fn wind_10m_mps(
         ("wind_speed_10m_kmh", MPS_PER_KMH, "10-m wind in km/h"),
         (
             "wind_speed_20ft_mph",
-            MPS_PER_MPH * WIND_10M_OVER_20FT,
+            MPS_PER_MPH * U10_OVER_U20FT,
             "20-ft wind in mph x 0.44704 m/s per mph x 1.15 (Turner & Lawson 1978) = 10-m wind",
         ),
         (
             "wind_speed_20ft_mps",
-            WIND_10M_OVER_20FT,
+            U10_OVER_U20FT,
             "20-ft wind in m/s x 1.15 (Turner & Lawson 1978) = 10-m wind",
         ),
     ];

@@ -57,16 +57,11 @@
 //! 10-m wind over surface beds, so surface fires are more elongated at low wind); canopy cells
 //! keep the crown fuel bed (no crown-fire initiation test).
 
+pub use airattack_core::units::{
+    J_KG_PER_BTU_LB, KG_M2_PER_LB_FT2, KG_M2_PER_TON_ACRE, M_PER_FT, U10_OVER_U20FT,
+};
 use serde::{Deserialize, Serialize};
 
-/// kg/m^2 per US short ton per acre: 907.18474 kg / 4046.8564224 m^2.
-pub const KG_M2_PER_TON_ACRE: f64 = 907.184_74 / 4_046.856_422_4;
-/// kg/m^2 per lb/ft^2: 0.45359237 kg / 0.09290304 m^2.
-pub const KG_M2_PER_LB_FT2: f64 = 0.453_592_37 / 0.092_903_04;
-/// Metres per foot.
-pub const M_PER_FT: f64 = 0.3048;
-/// J/kg per BTU/lb: 1055.05585262 J / 0.45359237 kg.
-pub const J_KG_PER_BTU_LB: f64 = 1_055.055_852_62 / 0.453_592_37;
 /// Heat of combustion of canopy fuel, J/kg (FBP system, ST-X-3).
 pub const CANOPY_HEAT_J_KG: f64 = 1.8e7;
 
@@ -746,9 +741,6 @@ pub fn wind_adjustment_factor(
         }
     }
 }
-
-/// 10-m over 20-ft (6.1 m) open wind, the factor the weather streams use (`mph_20ft`).
-pub const U10_OVER_U20FT: f64 = 1.15;
 
 /// A surface fuel bed fitted to Rothermel's rate of spread.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -45,6 +45,7 @@ use crate::fuel_models::U10_OVER_U20FT;
 use crate::scenario::landscape::LandscapeSpec;
 use crate::scenario::Domain;
 use crate::scenario::Scenario;
+use airattack_core::units::{KG_M3_PER_LB_FT3, M_PER_FT};
 use airattack_core::{Dims2, Terrain};
 use airattack_fire::BedWind;
 use airattack_fire::{CellFuel, FuelBed};
@@ -216,7 +217,7 @@ fn open_layers(
         let u = l.units;
         let hscale = |c: i16| match c {
             1 => 1.0,
-            2 => 0.3048,
+            2 => M_PER_FT,
             3 => 0.1,
             _ => 0.03048,
         };
@@ -233,14 +234,14 @@ fn open_layers(
         add(
             "ELEVATION",
             "dem",
-            if u.elevation == 1 { 0.3048 } else { 1.0 },
+            if u.elevation == 1 { M_PER_FT } else { 1.0 },
         );
         add("FUEL_MODEL", "fuel", 1.0);
         add("CANOPY_COV", "cc", 1.0);
         add("CANOPY_HT", "ch", hscale(u.height));
         add("CBH", "cbh", hscale(u.base));
         // 1 lb/ft^3 = 0.45359237 kg / 0.028316846592 m^3 = 16.0185 kg/m^3.
-        let lbft3 = 0.453_592_37 / 0.028_316_846_592;
+        let lbft3 = KG_M3_PER_LB_FT3;
         add(
             "CBD",
             "cbd",

@@ -2,8 +2,8 @@
 //! moisture, their wind-speed unit and the update interval.
 
 use crate::error::{check_range, SimError};
+use airattack_core::units::{MPS_PER_KMH, MPS_PER_MPH, U10_OVER_U20FT};
 use airattack_io::proj::MapCrs;
-use airattack_io::weather_csv::{MPS_PER_MPH, WIND_10M_OVER_20FT};
 use serde::{Deserialize, Serialize};
 
 /// Unit and height of a gridded wind-speed raster.
@@ -38,10 +38,10 @@ impl WindSpeedUnit {
     /// Factor to the 10-m wind in m/s.
     pub fn to_10m_mps(self) -> f64 {
         match self {
-            WindSpeedUnit::Mph20ft => MPS_PER_MPH * WIND_10M_OVER_20FT,
-            WindSpeedUnit::Mps20ft => WIND_10M_OVER_20FT,
+            WindSpeedUnit::Mph20ft => MPS_PER_MPH * U10_OVER_U20FT,
+            WindSpeedUnit::Mps20ft => U10_OVER_U20FT,
             WindSpeedUnit::Mps10m => 1.0,
-            WindSpeedUnit::Kmh10m => 1.0 / 3.6,
+            WindSpeedUnit::Kmh10m => MPS_PER_KMH,
         }
     }
 }
