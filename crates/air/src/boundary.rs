@@ -15,17 +15,13 @@
 //! Paper formulation: eq 46 literally (ambient values in every open ghost cell) and eq 47 literally
 //! (zero normal gradient of every velocity component at the ground, so air can pass through it).
 
+use crate::chemistry::NS;
 use crate::params::{Formulation, Params};
-use crate::state::State;
 use airattack_core::Dims3;
 use rayon::prelude::*;
 
-/// Apply the velocity boundary conditions to `s.u`, `s.v`, `s.w`.
-pub fn velocity(s: &mut State, p: &Params) {
-    velocity_fields(&mut s.u, &mut s.v, &mut s.w, p);
-}
-
-/// Apply the velocity boundary conditions to separate velocity arrays. The three components'
+/// Apply the velocity boundary conditions to the velocity arrays (`State::apply_velocity_boundary`
+/// on a whole state). The three components'
 /// conditions are independent, so they run side by side on rayon (the strided walks along the
 /// ghost columns wait on memory; serial, they left the other threads idle).
 pub fn velocity_fields(u: &mut [f32], v: &mut [f32], w: &mut [f32], p: &Params) {
@@ -210,14 +206,20 @@ fn fill_layer(f: &mut [f32], d: Dims3, pk: usize, v: f32) {
     f[pk * sz..(pk + 1) * sz].fill(v);
 }
 
-/// Apply the scalar boundary conditions to temperature and every gas, the fields side by side
-/// on rayon.
-pub fn scalars(s: &mut State, p: &Params) {
-    let (u, v, w) = (&s.u, &s.v, &s.w);
-    let mut fields: Vec<(&mut Vec<f32>, &[f32])> = vec![(&mut s.theta, &p.ambient.theta_k)];
+/// Apply the scalar boundary conditions to the temperature `theta` and every gas in `gas`, in
+/// the velocity `u`, `v`, `w`, the fields side by side on rayon (`State::apply_scalar_boundary`
+/// on a whole state).
+pub fn scalars(
+    theta: &mut Vec<f32>,
+    gas: &mut [Vec<f32>; NS],
+    u: &[f32],
+    v: &[f32],
+    w: &[f32],
+    p: &Params,
+) {
+    let mut fields: Vec<(&mut Vec<f32>, &[f32])> = vec![(theta, &p.ambient.theta_k)];
     fields.extend(
-        s.gas
-            .iter_mut()
+        gas.iter_mut()
             .zip(p.ambient.gas_mol.iter().map(|a| a.as_slice())),
     );
     fields

@@ -61,11 +61,10 @@ pub use atmosphere::{Atmosphere, InflowProfile};
 pub use chemistry::{AirComposition, Chemistry, Species, NS};
 pub use inputs::{CellForce, Inputs};
 pub use params::{
-    Advection, AirConfig, AirError, FireHeating, Formulation, InflowSides, Lateral, Params,
-    ScalarAdvection,
+    Advection, AirConfig, AirError, EddyViscosity, FireHeating, Formulation, InflowSides, Lateral,
+    Params, ScalarAdvection,
 };
 pub use sampler::{sample, visibility_field, AirSample};
 pub use state::{State, Totals};
 pub use step::{step, Scratch, StepReport};
-pub use turbulence::EddyViscosity;
 pub use validate::validation_cases;

@@ -2,7 +2,6 @@
 
 use crate::atmosphere::{Atmosphere, InflowProfile};
 use crate::chemistry::{AirComposition, Chemistry, Species, NS};
-use crate::turbulence::EddyViscosity;
 use airattack_core::{Dims3, Terrain};
 use serde::{Deserialize, Serialize};
 
@@ -134,6 +133,34 @@ impl Default for FireHeating {
             convective_fraction: 0.7,
             heat_of_combustion_j_kg: 1.86e7,
             limit_to_fuel_energy: true,
+        }
+    }
+}
+
+/// How the eddy viscosity is set (the nu of eq 24, computed by the `turbulence` module).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EddyViscosity {
+    /// nu_t = background + (C_s a)^2 |S|.
+    Smagorinsky {
+        /// Smagorinsky constant C_s (0.17 for isotropic turbulence, Lilly 1967; 0.1-0.2 used in
+        /// atmospheric LES).
+        coefficient: f64,
+        /// A floor added everywhere, m^2/s (0 by default).
+        background_m2_s: f64,
+    },
+    /// The same value everywhere, m^2/s.
+    Constant {
+        /// nu, m^2/s.
+        m2_s: f64,
+    },
+}
+
+impl Default for EddyViscosity {
+    fn default() -> Self {
+        EddyViscosity::Smagorinsky {
+            coefficient: 0.17,
+            background_m2_s: 0.0,
         }
     }
 }

@@ -1023,7 +1023,7 @@ mod tests {
         s.u = random_field(d, 1);
         s.v = random_field(d, 2);
         s.w = random_field(d, 3);
-        crate::boundary::velocity(&mut s, &p);
+        s.apply_velocity_boundary(&p);
         let mut proj = Projection::new(&p);
         assert!(proj.depth() >= 2);
         let rep = proj.project(&mut s, &p);
@@ -1064,7 +1064,7 @@ mod tests {
         s.u = random_field(d, 4);
         s.v = random_field(d, 5);
         s.w = random_field(d, 6);
-        crate::boundary::velocity(&mut s, &p);
+        s.apply_velocity_boundary(&p);
         let mut t = s.clone();
         let mut fast = Projection::new(&p);
         assert!(fast.levels[0].plain.iter().any(|&x| x));

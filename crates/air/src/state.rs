@@ -8,6 +8,7 @@
 //! solid faces" is simply a zero on the face. The paper stores velocities at cell centres; the
 //! sampler interpolates each component from its own face grid to any point.
 
+use crate::boundary;
 use crate::chemistry::{Species, NS};
 use crate::params::Params;
 use airattack_core::Dims3;
@@ -68,9 +69,20 @@ impl State {
             psi: d.zeros(),
             time_s: 0.0,
         };
-        crate::boundary::velocity(&mut s, p);
-        crate::boundary::scalars(&mut s, p);
+        s.apply_velocity_boundary(p);
+        s.apply_scalar_boundary(p);
         s
+    }
+
+    /// Apply the velocity boundary conditions (eqs 46-47, [`boundary`]) to `u`, `v`, `w`.
+    pub fn apply_velocity_boundary(&mut self, p: &Params) {
+        boundary::velocity_fields(&mut self.u, &mut self.v, &mut self.w, p);
+    }
+
+    /// Apply the scalar boundary conditions (eqs 46-47, [`boundary`]) to the temperature and
+    /// every gas, in the current velocity.
+    pub fn apply_scalar_boundary(&mut self, p: &Params) {
+        boundary::scalars(&mut self.theta, &mut self.gas, &self.u, &self.v, &self.w, p);
     }
 
     /// Air temperature of padded cell `idx` in layer `pk`, K.

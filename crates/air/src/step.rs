@@ -14,7 +14,6 @@
 //! an O(dt^2) difference, and halves the solver's cost).
 
 use crate::advection::{maccormack, semi_lagrangian};
-use crate::boundary;
 use crate::chemistry::{Species, NS};
 use crate::diffusion::{diffuse, iterations};
 use crate::forces;
@@ -131,14 +130,14 @@ pub fn step(
     };
     let mut clock = Laps::start();
     // 1. Velocity (forces use the previous step's temperature).
-    boundary::velocity(s, p);
+    s.apply_velocity_boundary(p);
     add_forces(s, p, inp, w, dt as f32); // eqs 25-30
-    boundary::velocity(s, p);
+    s.apply_velocity_boundary(p);
     clock.lap(&mut report, w, 0);
     eddy_viscosity(s, p, w); // the nu of eq 24 (Smagorinsky)
     clock.lap(&mut report, w, 1);
     diffuse_velocity(s, p, w, dt); // nu laplacian(u) of eq 24, Gauss-Seidel
-    boundary::velocity(s, p);
+    s.apply_velocity_boundary(p);
     clock.lap(&mut report, w, 2);
     // 2. The velocity's advection and projection, and beside them (rayon::join) the fire
     // sources and the scalar diffusion, which the paper's order puts after them: neither half
@@ -168,7 +167,7 @@ pub fn step(
     }
     // The scalars' boundary constraint counts with their diffusion, as before the split.
     let t_bnd = std::time::Instant::now();
-    boundary::scalars(s, p);
+    s.apply_scalar_boundary(p);
     report.phase_s[6] += t_bnd.elapsed().as_secs_f64();
     w.traffic_bytes += scal_bytes[0] + scal_bytes[1];
     clock.skip(w);
@@ -182,7 +181,7 @@ pub fn step(
         return Err(nonfinite("temperature"));
     }
     report.heat.gas_combustion_j = q_gas;
-    boundary::scalars(s, p);
+    s.apply_scalar_boundary(p);
     clock.lap(&mut report, w, 8);
     s.time_s = t_end;
     Ok(report)
@@ -239,7 +238,7 @@ fn velocity_half(
     if !advect_velocity(s, p, w, dt) {
         return Err("velocity");
     }
-    boundary::velocity(s, p);
+    s.apply_velocity_boundary(p);
     let (t1, b1) = (std::time::Instant::now(), w.traffic_bytes);
     let mut report = ProjectionReport::default();
     if p.projected() {
@@ -252,7 +251,7 @@ fn velocity_half(
         if !report.final_divergence.is_finite() {
             return Err("velocity");
         }
-        boundary::velocity(s, p);
+        s.apply_velocity_boundary(p);
     }
     let times = [(t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64()];
     Ok((report, times, [b1 - b0, w.traffic_bytes - b1]))
@@ -702,7 +701,7 @@ fn advect_scalars_fv(
         // The next substep reads the ghosts; after the last one the chemistry, which reads no
         // ghost, comes first, and the step's last boundary constraint sets them all.
         if i + 1 < n {
-            boundary::scalars(s, p);
+            s.apply_scalar_boundary(p);
         }
     }
     ok

@@ -10,38 +10,9 @@
 //! plume rise against Briggs at 5 m cells.
 
 use crate::grid::layers_mut;
-use crate::params::Params;
+use crate::params::{EddyViscosity, Params};
 use crate::state::State;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-
-/// How the eddy viscosity is set.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum EddyViscosity {
-    /// nu_t = background + (C_s a)^2 |S|.
-    Smagorinsky {
-        /// Smagorinsky constant C_s (0.17 for isotropic turbulence, Lilly 1967; 0.1-0.2 used in
-        /// atmospheric LES).
-        coefficient: f64,
-        /// A floor added everywhere, m^2/s (0 by default).
-        background_m2_s: f64,
-    },
-    /// The same value everywhere, m^2/s.
-    Constant {
-        /// nu, m^2/s.
-        m2_s: f64,
-    },
-}
-
-impl Default for EddyViscosity {
-    fn default() -> Self {
-        EddyViscosity::Smagorinsky {
-            coefficient: 0.17,
-            background_m2_s: 0.0,
-        }
-    }
-}
 
 /// Write the eddy viscosity of every interior cell into `nu` (ghosts hold the background) and
 /// each layer's largest value into `layer_max`; return the largest, m^2/s.

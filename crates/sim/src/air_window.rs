@@ -223,8 +223,8 @@ pub fn embed(
         }
     }
     dst.time_s = src.time_s;
-    airattack_air::boundary::velocity(dst, to.0);
-    airattack_air::boundary::scalars(dst, to.0);
+    dst.apply_velocity_boundary(to.0);
+    dst.apply_scalar_boundary(to.0);
 }
 
 #[cfg(test)]
