@@ -2,14 +2,14 @@
 //! band, and the step's share of the machine's memory-bandwidth roofline.
 //!
 //! Prints cell-steps per second and the fraction of the roofline: the bytes the step's passes
-//! must move (each pass's arrays read and written once, counted by `Scratch::traffic_bytes`)
+//! must move (each pass's arrays read and written once, the model of `airattack_air::traffic`)
 //! divided by the step time, over a STREAM-triad bandwidth (a[i] = b[i] + s c[i], 3 arrays of
 //! 2^25 f32, rayon over all threads) measured in the same run: the best of 3 passes right
 //! before each measured step, since the bandwidth of this shared virtual machine drifts by
 //! tens of per cent within minutes (29-53 GB/s seen in one afternoon) and a figure taken
 //! once per block set the fraction more than the code did. The fraction is the median over
 //! the steps, with its range. Then the mean wall time, bytes and roofline fraction of each
-//! stage of the step (`StepReport::phase_s`, `StepReport::phase_bytes`). It measures twice:
+//! stage of the step (`step_timed`, `traffic::stage_bytes`). It measures twice:
 //! 7 steps while the plume forms (after 10 steps of warm-up, t = 10-17 s), and 7 steps once it
 //! has grown (t = 50-57 s: more projection iterations, more transport substeps, more diffusion
 //! iterations), both at fixed times so that every run measures the same steps; criterion's
@@ -17,7 +17,7 @@
 
 #![allow(missing_docs)] // reason: criterion's macros generate undocumented items.
 
-use airattack_air::{step, AirConfig, Inputs, Params, Scratch, State};
+use airattack_air::{step, step_timed, traffic, AirConfig, Inputs, Params, Scratch, Stage, State};
 use criterion::{criterion_group, criterion_main, Criterion};
 use rayon::prelude::*;
 use std::time::Instant;
@@ -124,18 +124,20 @@ fn measure(
     for _ in 0..n {
         let bw = triad.best(3);
         let t = Instant::now();
-        let r = step(s, p, inp, sc, dt).expect("step");
+        let (r, stage_s) = step_timed(s, p, inp, sc, dt).expect("step");
         let secs = t.elapsed().as_secs_f64();
-        bytes += sc.traffic_bytes;
+        let stage_bytes = traffic::stage_bytes(p, &r, sc);
+        let step_bytes: u64 = stage_bytes.iter().sum();
+        bytes += step_bytes;
         iters += r.projection.iterations;
         substeps += r.scalar_substeps;
         times.push(secs);
         bws.push(bw);
-        fractions.push(sc.traffic_bytes as f64 / secs / bw);
-        for (a, b) in phases.iter_mut().zip(r.phase_s) {
+        fractions.push(step_bytes as f64 / secs / bw);
+        for (a, b) in phases.iter_mut().zip(stage_s.0) {
             *a += b / n as f64;
         }
-        for (a, b) in phase_bytes.iter_mut().zip(r.phase_bytes) {
+        for (a, b) in phase_bytes.iter_mut().zip(stage_bytes) {
             *a += b as f64 / n as f64;
         }
     }
@@ -175,13 +177,10 @@ fn measure(
          sources and diffuse scalars, so those four overlap (their shares add up to more than \
          their part of the step) and each one's fraction is over a machine it shares"
     );
-    for ((name, t), b) in airattack_air::step::PHASES
-        .iter()
-        .zip(phases)
-        .zip(phase_bytes)
-    {
+    for ((stage, t), b) in Stage::ALL.iter().zip(phases).zip(phase_bytes) {
         println!(
-            "  {name:<18} {t:>7.3} s  {:>5.1} %  {:>6.2} GB  {:>5.1} %",
+            "  {:<18} {t:>7.3} s  {:>5.1} %  {:>6.2} GB  {:>5.1} %",
+            stage.name(),
             100.0 * t / mean_step,
             b / 1e9,
             100.0 * b / t.max(1e-12) / bw

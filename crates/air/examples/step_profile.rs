@@ -1,12 +1,12 @@
 //! A fixed air workload for instruction-count profiling (`valgrind --tool=callgrind`), whose
 //! counts do not depend on what else the machine is doing: the benchmark's burning band on a
 //! smaller grid (default 160 x 160 x 32), a few steps to form the plume, then the measured ones;
-//! prints the step time, bytes moved, solver iterations and transport substeps, each phase's
+//! prints the step time, bytes moved (`traffic`), solver iterations and transport substeps, each phase's
 //! wall time, and a hash of the final state's bits.
 //!
 //! `cargo run --release -p airattack-air --example step_profile -- [NX] [STEPS]`
 
-use airattack_air::{step, AirConfig, Inputs, Params, Scratch, State};
+use airattack_air::{step, step_timed, traffic, AirConfig, Inputs, Params, Scratch, Stage, State};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -38,11 +38,11 @@ fn main() {
     let t0 = std::time::Instant::now();
     let (mut bytes, mut iters, mut substeps, mut phases) = (0u64, 0usize, 0usize, [0.0f64; 9]);
     for _ in 0..steps {
-        let r = step(&mut s, &p, &inp, &mut sc, 1.0).expect("step");
-        bytes += sc.traffic_bytes;
+        let (r, times) = step_timed(&mut s, &p, &inp, &mut sc, 1.0).expect("step");
+        bytes += traffic::step_bytes(&p, &r, &sc);
         iters += r.projection.iterations;
         substeps += r.scalar_substeps;
-        for (a, b) in phases.iter_mut().zip(r.phase_s) {
+        for (a, b) in phases.iter_mut().zip(times.0) {
             *a += b;
         }
     }
@@ -56,8 +56,8 @@ fn main() {
         iters as f64 / n,
         substeps as f64 / n
     );
-    for (name, t) in airattack_air::step::PHASES.iter().zip(phases) {
-        println!("{name:<18} {:>8.4} s/step", t / steps as f64);
+    for (stage, t) in Stage::ALL.iter().zip(phases) {
+        println!("{:<18} {:>8.4} s/step", stage.name(), t / steps as f64);
     }
     // A hash of the final state's bits, to check that an optimisation changed nothing.
     let mut h = 0xcbf2_9ce4_8422_2325u64;

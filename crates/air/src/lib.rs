@@ -54,6 +54,7 @@ pub mod sampler;
 pub mod sources;
 pub mod state;
 pub mod step;
+pub mod traffic;
 pub mod turbulence;
 mod validate;
 
@@ -66,5 +67,7 @@ pub use params::{
 };
 pub use sampler::{sample, visibility_field, AirSample};
 pub use state::{State, Totals};
-pub use step::{step, Scratch, StepReport};
+pub use step::{
+    step, step_observed, step_timed, Observer, Scratch, Stage, StageClock, StageTimes, StepReport,
+};
 pub use validate::validation_cases;

@@ -12,6 +12,10 @@
 //! The projection runs once per step, after advection (Stam 1999 projects before and after
 //! advecting; projecting only at the end advects with the forced, not yet solenoidal velocity,
 //! an O(dt^2) difference, and halves the solver's cost).
+//!
+//! The step is the algorithm only: each [`Stage`] runs inside an [`Observer`], a no-op for
+//! [`step`]; [`step_timed`] records each stage's wall time. The bytes a stage moves are a model
+//! of its passes in the `traffic` module, from the work counts in [`StepReport`].
 
 use crate::advection::{maccormack, semi_lagrangian};
 use crate::chemistry::{Species, NS};
@@ -40,8 +44,6 @@ pub struct Scratch {
     nu_max: f32,
     nu_layer_max: Vec<f32>,
     face: [Vec<f32>; 4],
-    /// Bytes the last step's passes had to move (each pass's arrays read and written once).
-    pub traffic_bytes: u64,
 }
 
 impl Scratch {
@@ -63,13 +65,17 @@ impl Scratch {
             nu_max: 0.0,
             nu_layer_max: Vec::new(),
             face: Default::default(),
-            traffic_bytes: 0,
         }
     }
 
     /// The eddy viscosity of the last step at cell centres, m^2/s (padded layout).
     pub fn eddy_viscosity_m2_s(&self) -> &[f32] {
         &self.nu
+    }
+
+    /// The projection solver (for its own traffic count, read by the `traffic` module).
+    pub(crate) fn projection(&self) -> &Projection {
+        &self.projection
     }
 
     fn ensure(&mut self, d: Dims3, n: usize) {
@@ -91,12 +97,127 @@ pub struct StepReport {
     /// Net amount of each species that entered through the domain's boundaries, mol (flux-form
     /// scalar advection only; zero otherwise).
     pub boundary_inflow_mol: [f64; NS],
-    /// Advection substeps of the scalars.
+    /// Advection substeps of the scalars (flux form; zero for the back-trace).
     pub scalar_substeps: usize,
-    /// Wall time of each phase of the step, s (names in [`PHASES`]).
-    pub phase_s: [f64; 9],
-    /// Bytes each phase's passes had to move (as `Scratch::traffic_bytes`, split by phase).
-    pub phase_bytes: [u64; 9],
+    /// Red-black iterations of the velocity's diffusion (each component the same; 0: skipped).
+    pub velocity_diffusion_iterations: usize,
+    /// Red-black iterations of the scalars' diffusion (0: skipped).
+    pub scalar_diffusion_iterations: usize,
+}
+
+/// The stages of a step, in the paper's order (Fig. 7). Each boundary constraint belongs to
+/// the stage it follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// Body forces (eqs 25-30, with the previous step's temperature).
+    Forces,
+    /// The eddy viscosity, the nu of eq 24 (Smagorinsky), at centres and faces.
+    EddyViscosity,
+    /// The velocity's diffusion, nu laplacian(u) of eq 24.
+    DiffuseVelocity,
+    /// The velocity's advection, -(u . grad) u of eq 24 (back-trace).
+    AdvectVelocity,
+    /// The pressure projection (the pressure term of eq 23).
+    Projection,
+    /// The fire's heat and gases (eqs 36-38, wood combustion).
+    FireSources,
+    /// The scalars' diffusion, the kappa laplacian of eqs 31-32.
+    DiffuseScalars,
+    /// The scalars' advection, -(u . grad) of eqs 31-32.
+    AdvectScalars,
+    /// Gas-phase reactions 33-35, their heat by eq 39.
+    GasChemistry,
+}
+
+impl Stage {
+    /// Every stage, in step order.
+    pub const ALL: [Stage; 9] = [
+        Stage::Forces,
+        Stage::EddyViscosity,
+        Stage::DiffuseVelocity,
+        Stage::AdvectVelocity,
+        Stage::Projection,
+        Stage::FireSources,
+        Stage::DiffuseScalars,
+        Stage::AdvectScalars,
+        Stage::GasChemistry,
+    ];
+
+    /// The stage's name, as the bench prints it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Forces => "forces",
+            Stage::EddyViscosity => "eddy viscosity",
+            Stage::DiffuseVelocity => "diffuse velocity",
+            Stage::AdvectVelocity => "advect velocity",
+            Stage::Projection => "projection",
+            Stage::FireSources => "fire sources",
+            Stage::DiffuseScalars => "diffuse scalars",
+            Stage::AdvectScalars => "advect scalars",
+            Stage::GasChemistry => "gas chemistry",
+        }
+    }
+
+    /// The stage's place in [`Stage::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Watches the stages of a step: [`step_observed`] runs each stage's work inside
+/// [`Observer::stage`]. The two halves of the step that run side by side share it, hence `&self`
+/// and `Sync`.
+pub trait Observer: Sync {
+    /// Run `work`, part of `stage` (a stage may come in more than one call), and return its
+    /// result.
+    fn stage<R>(&self, stage: Stage, work: impl FnOnce() -> R) -> R;
+}
+
+/// No observation: the stages run as plain calls ([`step`]).
+impl Observer for () {
+    #[inline(always)]
+    fn stage<R>(&self, _: Stage, work: impl FnOnce() -> R) -> R {
+        work()
+    }
+}
+
+/// Wall time of each stage of a step, s, indexed by [`Stage`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes(pub [f64; 9]);
+
+impl std::ops::Index<Stage> for StageTimes {
+    type Output = f64;
+
+    fn index(&self, stage: Stage) -> &f64 {
+        &self.0[stage.index()]
+    }
+}
+
+/// An [`Observer`] that adds up each stage's wall time.
+#[derive(Debug, Default)]
+pub struct StageClock(std::sync::Mutex<StageTimes>);
+
+impl StageClock {
+    /// The times added up so far.
+    pub fn times(&self) -> StageTimes {
+        *self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Observer for StageClock {
+    fn stage<R>(&self, stage: Stage, work: impl FnOnce() -> R) -> R {
+        let t = std::time::Instant::now();
+        let r = work();
+        let secs = t.elapsed().as_secs_f64();
+        self.0.lock().unwrap_or_else(|e| e.into_inner()).0[stage.index()] += secs;
+        r
+    }
 }
 
 /// Advance the air by `dt` seconds.
@@ -107,6 +228,74 @@ pub fn step(
     w: &mut Scratch,
     dt: f64,
 ) -> Result<StepReport, AirError> {
+    step_observed(s, p, inp, w, dt, &())
+}
+
+/// [`step`], also returning each stage's wall time (for the bench and the profile example).
+pub fn step_timed(
+    s: &mut State,
+    p: &Params,
+    inp: &Inputs,
+    w: &mut Scratch,
+    dt: f64,
+) -> Result<(StepReport, StageTimes), AirError> {
+    let clock = StageClock::default();
+    let report = step_observed(s, p, inp, w, dt, &clock)?;
+    Ok((report, clock.times()))
+}
+
+/// [`step`], each stage's work run inside `o`.
+pub fn step_observed<O: Observer>(
+    s: &mut State,
+    p: &Params,
+    inp: &Inputs,
+    w: &mut Scratch,
+    dt: f64,
+    o: &O,
+) -> Result<StepReport, AirError> {
+    check_step(p, inp, dt)?;
+    let t_end = s.time_s + dt;
+    let nonfinite = |field| AirError::NonFinite {
+        field,
+        time_s: t_end,
+    };
+    let mut report = StepReport::default();
+    // 1. The velocity: forces, eddy viscosity, diffusion.
+    o.stage(Stage::Forces, || add_forces(s, p, inp, w, dt as f32));
+    o.stage(Stage::EddyViscosity, || eddy_viscosity(s, p, w));
+    report.velocity_diffusion_iterations =
+        o.stage(Stage::DiffuseVelocity, || diffuse_velocity(s, p, w, dt));
+    // 2. The velocity's advection and projection, and beside them (rayon::join) the fire
+    // sources and the scalar diffusion, which the paper's order puts after them: neither half
+    // reads what the other writes (the velocity half takes u, v, w and psi; the scalar half
+    // temperature, the gases and the eddy viscosity, and the diffusion reads no ghost value,
+    // every edge face being closed), so the result is the same bits as in sequence, while the
+    // compute-bound advection overlaps the memory-bound diffusion.
+    let mut half = ScalarHalf::take(s, w);
+    let (velocity, scalars) = rayon::join(
+        || velocity_half(s, p, w, dt, o),
+        || scalar_half(&mut half, p, inp, dt, o),
+    );
+    half.put_back(s, w);
+    report.projection = velocity.map_err(nonfinite)?;
+    (report.heat, report.scalar_diffusion_iterations) = scalars;
+    // The scalars' boundary constraint needs the new velocity: after both halves.
+    o.stage(Stage::DiffuseScalars, || s.apply_scalar_boundary(p));
+    // 3. Temperature and gases in the new velocity: advection, then the gas-phase reactions.
+    if !o.stage(Stage::AdvectScalars, || {
+        advect_scalars(s, p, w, dt, &mut report)
+    }) {
+        return Err(nonfinite("temperature or gas"));
+    }
+    report.heat.gas_combustion_j = o
+        .stage(Stage::GasChemistry, || gas_chemistry(s, p))
+        .ok_or_else(|| nonfinite("temperature"))?;
+    s.time_s = t_end;
+    Ok(report)
+}
+
+/// The step's arguments that a caller can get wrong.
+fn check_step(p: &Params, inp: &Inputs, dt: f64) -> Result<(), AirError> {
     if !(dt.is_finite() && dt > 0.0 && dt <= 3600.0) {
         return Err(AirError::Config {
             field: "dt".into(),
@@ -121,140 +310,22 @@ pub fn step(
             allowed: format!("the air grid's {} x {}", p.dims.nx, p.dims.ny),
         });
     }
-    w.traffic_bytes = 0;
-    let mut report = StepReport::default();
-    let t_end = s.time_s + dt;
-    let nonfinite = |field| AirError::NonFinite {
-        field,
-        time_s: t_end,
-    };
-    let mut clock = Laps::start();
-    // 1. Velocity (forces use the previous step's temperature).
-    s.apply_velocity_boundary(p);
-    add_forces(s, p, inp, w, dt as f32); // eqs 25-30
-    s.apply_velocity_boundary(p);
-    clock.lap(&mut report, w, 0);
-    eddy_viscosity(s, p, w); // the nu of eq 24 (Smagorinsky)
-    clock.lap(&mut report, w, 1);
-    diffuse_velocity(s, p, w, dt); // nu laplacian(u) of eq 24, Gauss-Seidel
-    s.apply_velocity_boundary(p);
-    clock.lap(&mut report, w, 2);
-    // 2. The velocity's advection and projection, and beside them (rayon::join) the fire
-    // sources and the scalar diffusion, which the paper's order puts after them: neither half
-    // reads what the other writes (the velocity half takes u, v, w and psi; the scalar half
-    // temperature, the gases and the eddy viscosity, and the diffusion reads no ghost value,
-    // every edge face being closed), so the result is the same bits as in sequence, while the
-    // compute-bound advection overlaps the memory-bound diffusion. The scalars' boundary
-    // constraints need the new velocity: after both.
-    let mut half = ScalarHalf::take(s, w);
-    let (velocity, scalars) = rayon::join(
-        || velocity_half(s, p, w, dt),
-        || scalar_half(&mut half, p, inp, dt),
-    );
-    half.put_back(s, w);
-    let (projection, vel_s, vel_bytes) = velocity.map_err(nonfinite)?;
-    let (heat, scal_s, scal_bytes) = scalars;
-    report.projection = projection;
-    report.heat = heat; // eqs 36-38, wood combustion
-    for (k, secs, b) in [
-        (3, vel_s[0], vel_bytes[0]),
-        (4, vel_s[1], vel_bytes[1]),
-        (5, scal_s[0], scal_bytes[0]),
-        (6, scal_s[1], scal_bytes[1]),
-    ] {
-        report.phase_s[k] = secs;
-        report.phase_bytes[k] = b;
-    }
-    // The scalars' boundary constraint counts with their diffusion, as before the split.
-    let t_bnd = std::time::Instant::now();
-    s.apply_scalar_boundary(p);
-    report.phase_s[6] += t_bnd.elapsed().as_secs_f64();
-    w.traffic_bytes += scal_bytes[0] + scal_bytes[1];
-    clock.skip(w);
-    if !advect_scalars(s, p, w, dt, &mut report) {
-        return Err(nonfinite("temperature or gas")); // -(u . grad) of eqs 31-32
-    }
-    clock.lap(&mut report, w, 7);
-    let (q_gas, finite) = sources::gas_phase(s, p); // reactions 33-35, heat by eq 39
-    w.traffic_bytes += bytes(p.dims, 1);
-    if !finite {
-        return Err(nonfinite("temperature"));
-    }
-    report.heat.gas_combustion_j = q_gas;
-    s.apply_scalar_boundary(p);
-    clock.lap(&mut report, w, 8);
-    s.time_s = t_end;
-    Ok(report)
+    Ok(())
 }
 
-/// Names of the phases timed in `StepReport::phase_s`, in step order.
-pub const PHASES: [&str; 9] = [
-    "forces",
-    "eddy viscosity",
-    "diffuse velocity",
-    "advect velocity",
-    "projection",
-    "fire sources",
-    "diffuse scalars",
-    "advect scalars",
-    "gas chemistry",
-];
-
-/// The clock and the traffic counter at the start of the current phase.
-struct Laps(std::time::Instant, u64);
-
-impl Laps {
-    fn start() -> Self {
-        Self(std::time::Instant::now(), 0)
-    }
-
-    /// Start the next phase now, the phases since the last lap being timed elsewhere.
-    fn skip(&mut self, w: &Scratch) {
-        self.0 = std::time::Instant::now();
-        self.1 = w.traffic_bytes;
-    }
-
-    fn lap(&mut self, r: &mut StepReport, w: &Scratch, k: usize) {
-        let now = std::time::Instant::now();
-        r.phase_s[k] = (now - self.0).as_secs_f64();
-        r.phase_bytes[k] = w.traffic_bytes - self.1;
-        self.0 = now;
-        self.1 = w.traffic_bytes;
-    }
-}
-
-/// The velocity half of the step's second part: advection (-(u . grad) u of eq 24, back-trace)
-/// and the projection (the pressure term of eq 23), each followed by the boundary constraints.
-/// Returns the projection's report and, for the two phases, their wall times and bytes (also
-/// added to `w.traffic_bytes`), or the name of the field that went non-finite.
-#[allow(clippy::type_complexity)] // reason: a private helper's tuple of the two phases' figures.
-fn velocity_half(
+/// The velocity half of the step's second part: advection and the projection. Returns the
+/// projection's report, or the name of the field that went non-finite.
+fn velocity_half<O: Observer>(
     s: &mut State,
     p: &Params,
     w: &mut Scratch,
     dt: f64,
-) -> Result<(ProjectionReport, [f64; 2], [u64; 2]), &'static str> {
-    let (t0, b0) = (std::time::Instant::now(), w.traffic_bytes);
-    if !advect_velocity(s, p, w, dt) {
+    o: &O,
+) -> Result<ProjectionReport, &'static str> {
+    if !o.stage(Stage::AdvectVelocity, || advect_velocity(s, p, w, dt)) {
         return Err("velocity");
     }
-    s.apply_velocity_boundary(p);
-    let (t1, b1) = (std::time::Instant::now(), w.traffic_bytes);
-    let mut report = ProjectionReport::default();
-    if p.projected() {
-        if !w.projection.matches(p) {
-            // The inflow moved to other sides (`Params::set_inflow`): rebuild the operator.
-            w.projection = Projection::new(p);
-        }
-        report = w.projection.project(s, p);
-        w.traffic_bytes += w.projection.last_traffic_bytes();
-        if !report.final_divergence.is_finite() {
-            return Err("velocity");
-        }
-        s.apply_velocity_boundary(p);
-    }
-    let times = [(t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64()];
-    Ok((report, times, [b1 - b0, w.traffic_bytes - b1]))
+    o.stage(Stage::Projection, || project(s, p, w))
 }
 
 /// What the scalar half of the step's second part takes out of the state and the work arrays
@@ -289,23 +360,23 @@ impl ScalarHalf {
     }
 }
 
-/// The scalar half: the fire's sources (eqs 36-38, wood combustion), then the scalar
-/// diffusion (the kappa laplacian of eqs 31-32). Returns the heat added and the two phases'
-/// wall times and bytes.
-fn scalar_half(
+/// The scalar half: the fire's sources, then the scalar diffusion. Returns the heat added and
+/// the diffusion's iterations.
+fn scalar_half<O: Observer>(
     h: &mut ScalarHalf,
     p: &Params,
     inp: &Inputs,
     dt: f64,
-) -> (HeatAdded, [f64; 2], [u64; 2]) {
-    let t0 = std::time::Instant::now();
-    let heat = sources::fire(&mut h.theta, &mut h.gas, p, inp, dt);
-    let t1 = std::time::Instant::now();
-    let b = diffuse_scalars(h, p, dt);
-    let times = [(t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64()];
-    (heat, times, [0, b])
+    o: &O,
+) -> (HeatAdded, usize) {
+    let heat = o.stage(Stage::FireSources, || {
+        sources::fire(&mut h.theta, &mut h.gas, p, inp, dt)
+    });
+    let iterations = o.stage(Stage::DiffuseScalars, || diffuse_scalars(h, p, dt));
+    (heat, iterations)
 }
 
+/// The eddy viscosity at cell centres and faces, and its largest value.
 fn eddy_viscosity(s: &State, p: &Params, w: &mut Scratch) {
     w.nu_max = crate::turbulence::eddy_viscosity(
         s,
@@ -315,14 +386,29 @@ fn eddy_viscosity(s: &State, p: &Params, w: &mut Scratch) {
         &mut w.nu_layer_max,
     );
     crate::turbulence::at_faces(p, &w.nu, &mut w.nu_face);
-    // u, v, w and the fluid flags (1 byte) read, nu written; then nu read, three face arrays
-    // written.
-    w.traffic_bytes += bytes(p.dims, 3 + 1 + 1 + 3) + p.dims.len() as u64;
+}
+
+/// The projection (if the formulation has one), then the velocity's boundary constraints.
+/// Returns its report (default if it did not run), or the field that went non-finite.
+fn project(s: &mut State, p: &Params, w: &mut Scratch) -> Result<ProjectionReport, &'static str> {
+    if !p.projected() {
+        return Ok(ProjectionReport::default());
+    }
+    if !w.projection.matches(p) {
+        // The inflow moved to other sides (`Params::set_inflow`): rebuild the operator.
+        w.projection = Projection::new(p);
+    }
+    let report = w.projection.project(s, p);
+    if !report.final_divergence.is_finite() {
+        return Err("velocity");
+    }
+    s.apply_velocity_boundary(p);
+    Ok(report)
 }
 
 /// Temperature and gases: flux form, or the velocity's scheme. The flux form keeps constant
 /// fields constant only in a solenoidal velocity, so without the projection (the paper's
-/// formulation) the scalars take the paper's back-trace too.
+/// formulation) the scalars take the paper's back-trace too. False on a non-finite value.
 fn advect_scalars(
     s: &mut State,
     p: &Params,
@@ -330,18 +416,33 @@ fn advect_scalars(
     dt: f64,
     report: &mut StepReport,
 ) -> bool {
-    if p.config().scalar_advection == ScalarAdvection::FiniteVolume && p.projected() {
+    if scalars_in_flux_form(p) {
         advect_scalars_fv(s, p, w, dt, report)
     } else {
         advect_scalars_sl(s, p, w, dt)
     }
 }
 
-fn bytes(d: Dims3, streams: usize) -> u64 {
-    (d.len() * 4 * streams) as u64
+/// Whether the scalars move in flux form (else by the velocity's back-trace).
+pub(crate) fn scalars_in_flux_form(p: &Params) -> bool {
+    p.config().scalar_advection == ScalarAdvection::FiniteVolume && p.projected()
 }
 
+/// The gas-phase reactions, then the scalars' boundary constraints. Returns the heat of
+/// combustion, J, or None on a non-finite temperature.
+fn gas_chemistry(s: &mut State, p: &Params) -> Option<f64> {
+    let (q_gas, finite) = sources::gas_phase(s, p); // reactions 33-35, heat by eq 39
+    if !finite {
+        return None;
+    }
+    s.apply_scalar_boundary(p);
+    Some(q_gas)
+}
+
+/// The velocity's boundary constraints, the body forces (eq 25, eq 28's confinement force if
+/// on, eq 29's aircraft forces), the constraints again.
 fn add_forces(s: &mut State, p: &Params, inp: &Inputs, w: &mut Scratch, dt: f32) {
+    s.apply_velocity_boundary(p);
     let d = p.dims;
     let eps = p.config().vorticity_confinement_per_s as f32;
     let conf = if eps > 0.0 {
@@ -352,22 +453,21 @@ fn add_forces(s: &mut State, p: &Params, inp: &Inputs, w: &mut Scratch, dt: f32)
         }
         forces::confinement(s, p, eps, &mut out, &mut mag); // eqs 26-28
         w.mag = mag;
-        w.traffic_bytes += bytes(d, 7 + 7);
         Some(out)
     } else {
         None
     };
     forces::add_body_forces(s, p, conf.as_ref(), dt); // eq 25 (+ eq 28's force)
-    w.traffic_bytes += bytes(d, if conf.is_some() { 10 } else { 3 });
     if let Some(c) = conf {
         w.conf = c;
     }
     forces::add_cell_forces(s, p, &inp.forces, dt); // eq 29
+    s.apply_velocity_boundary(p);
 }
 
 /// The faces advection updates: all but those the boundary fixes (inflow sides, walls,
-/// the ground).
-fn face_ranges(p: &Params) -> [Option<Range3>; 3] {
+/// the ground); None for a component not advected.
+pub(crate) fn face_ranges(p: &Params) -> [Option<Range3>; 3] {
     let d = p.dims;
     let (nx, ny, nz) = (d.nx, d.ny, d.nz);
     let sides = p.inflow_sides();
@@ -396,18 +496,12 @@ fn face_ranges(p: &Params) -> [Option<Range3>; 3] {
     [Some(u), v, Some(w)]
 }
 
-fn diffuse_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
+/// The faces the velocity's diffusion updates: interior faces only (the open boundary faces
+/// are the projection's, the others fixed); None for a component not diffused.
+pub(crate) fn diffusion_ranges(p: &Params) -> [Option<Range3>; 3] {
     let d = p.dims;
-    let scale = dt / (p.cell_m() * p.cell_m());
-    let nnb = if p.is_2d() { 4 } else { 6 };
-    let it = iterations(scale * w.nu_max as f64, nnb, 1e-2);
-    if it == 0 {
-        return;
-    }
-    let zero = vec![0.0f32; d.nz + 2];
-    // Interior faces only: the open boundary faces are the projection's, the others fixed.
     let (nx, ny, nz) = (d.nx, d.ny, d.nz);
-    let ranges = [
+    [
         Some(Range3 {
             lo: [2, 1, 1],
             hi: [nx, ny, nz],
@@ -420,19 +514,38 @@ fn diffuse_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
             lo: [1, 1, 2],
             hi: [nx, ny, nz],
         }),
-    ];
+    ]
+}
+
+/// The velocity's eddy diffusion (red-black Gauss-Seidel, eq 24), then its boundary
+/// constraints. Returns the iterations (0: the diffusion was negligible and skipped).
+fn diffuse_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> usize {
+    let scale = dt / (p.cell_m() * p.cell_m());
+    let nnb = if p.is_2d() { 4 } else { 6 };
+    let it = iterations(scale * w.nu_max as f64, nnb, 1e-2);
+    if it > 0 {
+        diffuse_faces(s, p, w, scale as f32, it);
+    }
+    s.apply_velocity_boundary(p);
+    it
+}
+
+/// `it` iterations of the velocity's diffusion with factor `scale` = dt / a^2.
+fn diffuse_faces(s: &mut State, p: &Params, w: &mut Scratch, scale: f32, it: usize) {
+    let d = p.dims;
+    let zero = vec![0.0f32; d.nz + 2];
     let fields: [(&mut Vec<f32>, &[f32]); 3] = [
         (&mut s.u, &p.ambient.u_mps),
         (&mut s.v, &p.ambient.v_mps),
         (&mut s.w, &zero),
     ];
-    for (a, ((f, bg), r)) in fields.into_iter().zip(ranges).enumerate() {
+    for (a, ((f, bg), r)) in fields.into_iter().zip(diffusion_ranges(p)).enumerate() {
         if let Some(r) = r {
             let nu: &[f32] = &w.nu_face[a];
             diffuse(
                 d,
                 r,
-                scale as f32,
+                scale,
                 &[nu],
                 !p.is_2d(),
                 it,
@@ -440,14 +553,13 @@ fn diffuse_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) {
                 &mut [f],
                 &mut w.diff,
             );
-            w.traffic_bytes += bytes(d, 4 * 2 * it - 1);
         }
     }
 }
 
 /// The scalar diffusion of `h`'s temperature and gases with its eddy viscosity; returns the
-/// bytes its passes had to move.
-fn diffuse_scalars(h: &mut ScalarHalf, p: &Params, dt: f64) -> u64 {
+/// iterations (0: negligible and skipped).
+fn diffuse_scalars(h: &mut ScalarHalf, p: &Params, dt: f64) -> usize {
     let d = p.dims;
     // kappa_1 = kappa_2 = nu_t / Pr_t (eqs 31-32).
     let scale = dt / (p.cell_m() * p.cell_m() * p.config().turbulent_prandtl);
@@ -456,7 +568,7 @@ fn diffuse_scalars(h: &mut ScalarHalf, p: &Params, dt: f64) -> u64 {
     let amax = scale * h.nu_max as f64;
     let it = iterations(amax, nnb, 1e-2 / (1.0 + nnb as f64 * amax));
     if it == 0 {
-        return 0;
+        return it;
     }
     let fluid = (!p.geometry.solid_cells.is_empty()).then_some(p.geometry.fluid.as_slice());
     let use_y = !p.is_2d();
@@ -481,13 +593,7 @@ fn diffuse_scalars(h: &mut ScalarHalf, p: &Params, dt: f64) -> u64 {
         &mut fields,
         &mut h.diff,
     );
-    let nf = 1 + NS;
-    // Face coefficients (nu read, three face arrays written; those read, the diagonal
-    // written: 8), the half-sweeps (each field's iterate read and written and its right-hand
-    // side read, 3 a field, the 4 coefficient arrays: the first half-sweep reads the field for
-    // both, 2 a field), the flux form (iterate read, field read and written, 3 coefficient
-    // arrays).
-    bytes(d, 8 + (3 * nf + 3) + it * 2 * (3 * nf + 4) - nf)
+    it
 }
 
 /// Advect `fields` (all at stagger `off`) by `vel` with factor `s` = dt / a, results swapped
@@ -504,15 +610,12 @@ fn advect_group(
     hat: &mut [Vec<f32>],
     out: &mut [Vec<f32>],
     bounds: &mut Vec<Vec<f32>>,
-    traffic: &mut u64,
 ) -> bool {
     let n = fields.len();
-    let vstreams = if vel.has_v { 3 } else { 2 };
     let hats = hat[..n].iter_mut().map(|v| v.as_mut_slice()).collect();
     match scheme {
         Advection::SemiLagrangian => {
             let ok = semi_lagrangian(d, off, range, vel, s, fields, hats, None);
-            *traffic += bytes(d, vstreams + 2 * n);
             for k in 0..n {
                 std::mem::swap(&mut hat[k], &mut out[k]);
             }
@@ -538,13 +641,14 @@ fn advect_group(
                 .zip(hi.iter())
                 .map(|(l, h)| (l.as_slice(), h.as_slice()))
                 .collect();
-            *traffic += bytes(d, vstreams + 4 * n) + bytes(d, vstreams + 5 * n);
             let outs = out[..n].iter_mut().map(|v| v.as_mut_slice()).collect();
             ok & maccormack(d, off, range, vel, s, fields, &hats, &b, outs)
         }
     }
 }
 
+/// The velocity's advection (the back-trace of eq 24), then its boundary constraints. False
+/// on a non-finite value (the constraints then skipped).
 fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool {
     let d = p.dims;
     w.ensure(d, NS + 1);
@@ -575,7 +679,6 @@ fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool 
                     hat,
                     out,
                     &mut w.bounds,
-                    &mut w.traffic_bytes,
                 );
             }
         }
@@ -586,9 +689,14 @@ fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool 
             std::mem::swap(f, &mut w.out[a]);
         }
     }
+    if ok {
+        s.apply_velocity_boundary(p);
+    }
     ok
 }
 
+/// The scalars' advection by the velocity's scheme (the paper's back-trace), smoke at its
+/// fraction of the air velocity. False on a non-finite value.
 fn advect_scalars_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool {
     let d = p.dims;
     w.ensure(d, NS + 1);
@@ -623,7 +731,6 @@ fn advect_scalars_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> boo
             &mut w.hat[..n],
             &mut w.out[..n],
             &mut w.bounds,
-            &mut w.traffic_bytes,
         );
         // Smoke at a fraction of the air velocity (the paper: 0.8).
         let fs = sc * cfg.smoke_advection_factor as f32;
@@ -639,7 +746,6 @@ fn advect_scalars_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> boo
             hat,
             out,
             &mut w.bounds,
-            &mut w.traffic_bytes,
         );
     }
     std::mem::swap(&mut s.theta, &mut w.out[0]);
@@ -665,14 +771,12 @@ fn advect_scalars_fv(
     let d = p.dims;
     w.ensure(d, NS + 1);
     let vmax = max_speeds(s, p);
-    w.traffic_bytes += bytes(d, 3);
     let n = crate::finite_volume::substeps(dt / p.cell_m(), vmax);
     report.scalar_substeps = n;
     let sub = (dt / p.cell_m() / n as f64) as f32;
     let mut factor = vec![1.0f32; NS + 1];
     factor[1 + Species::Smoke.index()] = p.config().smoke_advection_factor as f32;
     let mut ok = true;
-    let vstreams = if p.is_2d() { 2 } else { 3 };
     for i in 0..n {
         {
             let vel = Vel {
@@ -693,7 +797,6 @@ fn advect_scalars_fv(
                 report.boundary_inflow_mol[k] += inflow[k + 1];
             }
         }
-        w.traffic_bytes += bytes(d, vstreams + 2 * (NS + 1));
         std::mem::swap(&mut s.theta, &mut w.out[0]);
         for k in 0..NS {
             std::mem::swap(&mut s.gas[k], &mut w.out[k + 1]);
@@ -711,4 +814,86 @@ fn advect_scalars_fv(
 fn max_speeds(s: &State, p: &Params) -> [f64; 3] {
     let m = |f: &[f32]| crate::grid::max_abs(f) as f64;
     [m(&s.u), if p.is_2d() { 0.0 } else { m(&s.v) }, m(&s.w)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::AirConfig;
+    use std::sync::Mutex;
+
+    /// Records the order in which stages start.
+    #[derive(Default)]
+    struct Seen(Mutex<Vec<Stage>>);
+
+    impl Observer for Seen {
+        fn stage<R>(&self, stage: Stage, work: impl FnOnce() -> R) -> R {
+            self.0.lock().expect("not poisoned").push(stage);
+            work()
+        }
+    }
+
+    fn burning() -> (Params, Inputs) {
+        let cfg = AirConfig {
+            nx: 16,
+            ny: 12,
+            nz: 8,
+            inflow_speed_mps: 4.0,
+            ..AirConfig::default()
+        };
+        let p = Params::new(cfg, None).expect("valid config");
+        let mut inp = Inputs::calm(p.dims.horizontal());
+        for j in 4..8 {
+            let g = inp.dims.idx(4, j);
+            inp.burning[g] = 1;
+            inp.fire_temperature_k[g] = 1100.0;
+            inp.fuel_consumed_kg_m2[g] = 0.02;
+        }
+        (p, inp)
+    }
+
+    #[test]
+    fn observed_and_timed_steps_give_the_plain_steps_bits_and_see_every_stage() {
+        let (p, inp) = burning();
+        let (mut a, mut b, mut c) = (State::ambient(&p), State::ambient(&p), State::ambient(&p));
+        let (mut wa, mut wb, mut wc) = (Scratch::new(&p), Scratch::new(&p), Scratch::new(&p));
+        let mut total = StageTimes::default();
+        for _ in 0..4 {
+            let ra = step(&mut a, &p, &inp, &mut wa, 1.0).expect("step");
+            let (rb, times) = step_timed(&mut b, &p, &inp, &mut wb, 1.0).expect("step");
+            let seen = Seen::default();
+            let rc = step_observed(&mut c, &p, &inp, &mut wc, 1.0, &seen).expect("step");
+            assert_eq!(ra, rb);
+            assert_eq!(ra, rc);
+            let seen = seen.0.into_inner().expect("not poisoned");
+            for stage in Stage::ALL {
+                assert!(seen.contains(&stage), "{stage} not observed");
+            }
+            // The stages of the velocity come first, the scalars' advection and chemistry last.
+            assert_eq!(seen[..3], Stage::ALL[..3]);
+            assert_eq!(seen[seen.len() - 2..], Stage::ALL[7..]);
+            for (t, x) in total.0.iter_mut().zip(times.0) {
+                assert!(x >= 0.0);
+                *t += x;
+            }
+        }
+        for (x, y) in [(&a, &b), (&a, &c)] {
+            for (f, g) in [(&x.u, &y.u), (&x.w, &y.w), (&x.theta, &y.theta)] {
+                assert!(f.iter().zip(g).all(|(p, q)| p.to_bits() == q.to_bits()));
+            }
+        }
+        assert!(total[Stage::Projection] > 0.0 && total[Stage::AdvectVelocity] > 0.0);
+    }
+
+    #[test]
+    fn stage_names_are_distinct_and_all_lists_each_stage_at_its_index() {
+        for (k, stage) in Stage::ALL.iter().enumerate() {
+            assert_eq!(stage.index(), k);
+            assert_eq!(stage.to_string(), stage.name());
+        }
+        let mut names: Vec<&str> = Stage::ALL.iter().map(|s| s.name()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), Stage::ALL.len());
+    }
 }
