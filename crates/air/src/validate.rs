@@ -34,7 +34,7 @@ pub fn validation_cases() -> Vec<Case> {
         },
         Case {
             name: "air/divergence",
-            reference: "incompressibility after the projection: max |div u| a / U < 1e-3 (VALIDATION.md)",
+            reference: "incompressibility after the projection: max |div u| a / U < 1e-3 (VALIDATION.md), judged at the solver's 1e-4",
             run: divergence,
         },
         Case {
@@ -88,6 +88,14 @@ fn run(
         each(s, &rep, &scratch);
     }
     Ok(())
+}
+
+/// A judged row on the band `lo..=hi` around what the model achieves, for a quantity whose
+/// reference (named in `quantity`) is further from the model than the model's own variation:
+/// the band guards the model's result against change either way, the note says how it stands
+/// against the reference. Printed as want = the band's centre, tolerance = its half-width.
+fn band(quantity: impl Into<String>, got: f64, lo: f64, hi: f64) -> Check {
+    Check::abs(quantity, 0.5 * (lo + hi), got, 0.5 * (hi - lo))
 }
 
 fn failed(name: &str, e: String) -> CaseOutcome {
@@ -178,11 +186,13 @@ fn rest() -> CaseOutcome {
     if let Err(e) = run(&p, &mut s, 360, 10.0, |_, _| {}, |_, _, _| {}) {
         return failed("rest", e);
     }
+    // Exactly 0 is achieved (the ambient is in exact discrete balance); 1e-9 m/s, far inside
+    // the issue's 1e-6, leaves room for rounding only.
     checks.push(Check::abs(
         "max |u| after 1 h, projected (m/s)",
         0.0,
         s.totals(&p).max_speed_mps,
-        1e-6,
+        1e-9,
     ));
     // The paper's formulation on the same case, for as long as it stays finite.
     let p = match make(Formulation::PaperNoProjection) {
@@ -208,10 +218,12 @@ fn rest() -> CaseOutcome {
         0.0,
         v10,
     ));
-    checks.push(Check::report(
-        "w at mid-domain after 10 min, paper formulation (m/s)",
-        0.0,
+    // Free fall: w = -g t, -5884 m/s after 600 s (achieved within 0.04 %; 0.1 % allowed).
+    checks.push(Check::rel(
+        "w at mid-domain after 10 min, paper formulation: free fall -g t (m/s)",
+        -airattack_core::consts::G0 * 600.0,
         w10,
+        1e-3,
     ));
     checks.push(Check::report(
         "time the paper formulation stayed finite, of 3600 (s)",
@@ -225,7 +237,8 @@ fn rest() -> CaseOutcome {
              Projection on: the ambient is in exact discrete balance (buoyancy against the ambient at the same \
              height), so any motion is an error; the bound is the issue's 1e-6 m/s. The paper's formulation \
              (eq 24 without pressure, eq 25 with -lambda_D rho_a, eq 47 as a zero gradient) lets the same \
-             atmosphere fall through the ground at g (g x 600 s = 5884 m/s) and {}.",
+             atmosphere fall through the ground at g (g x 600 s = 5884 m/s, judged within 0.1 %) and {}; \
+             its largest speed and the time it stays finite have no reference and are reported.",
             if t_end < 3600.0 { format!("becomes non-finite at t = {t_end:.0} s") } else { "stays finite but meaningless".to_string() }
         ),
     }
@@ -289,13 +302,14 @@ fn inflow() -> CaseOutcome {
             format!("{label}: max |u - u_in| / u_in after 3 flow-throughs"),
             0.0,
             profile_error(&s, &p),
-            0.01,
+            1e-5,
         ));
     }
     CaseOutcome {
         checks,
         note: "32 x 16 x 12 cells of 20 m, 6 m/s, no fire, dt = 2 s; the departure includes |v - v_in| and |w|. \
-               The diagonal wind enters through the west and south sides. The bound is the issue's 1 %."
+               The diagonal wind enters through the west and south sides. The profile is kept exactly (0 achieved); \
+               the bound, 1e-5 (the issue asked 1 %), leaves room for f32 rounding only."
             .into(),
     }
 }
@@ -384,14 +398,15 @@ fn divergence() -> CaseOutcome {
     }
     CaseOutcome {
         checks: vec![
-            Check::abs("max |div u| a / U over 150 steps (solver's residual)", 0.0, worst, 1e-3),
-            Check::abs("max |div u| a / U of the final field, recomputed", 0.0, direct, 1e-3),
+            Check::abs("max |div u| a / U over 150 steps (solver's residual)", 0.0, worst, 1e-4),
+            Check::abs("max |div u| a / U of the final field, recomputed", 0.0, direct, 1e-4),
             Check::report("most PCG iterations in a step", 0.0, iters as f64),
         ],
         note: format!(
             "A 4 x 4-cell fire (1200 K, 0.03 kg/(m^2 s)) in 6 m/s over a 90 m hill, 40 x 24 x 16 cells of \
-             20 m, dt = 2 s, {n} steps. The solver stops at 1e-4 (projection_tolerance); the bound is the \
-             issue's 1e-3."
+             20 m, dt = 2 s, {n} steps. The solver stops at 1e-4 (projection_tolerance), which is the bound \
+             (the issue asked 1e-3): the residual reaches 1.0e-4, the recomputed field 3e-5. The \
+             iteration count has no reference and is reported."
         ),
     }
 }
@@ -473,16 +488,23 @@ fn elements() -> CaseOutcome {
     let smoke_up = t1.gas_mol[Species::Smoke.index()] / carbon_in;
     CaseOutcome {
         checks: vec![
-            Check::abs("chemistry: worst relative error of C, H, O, N over 465 mixtures", 0.0, worst, 1e-12),
-            Check::abs("domain: (C gained - C burnt - C in through boundaries) / C burnt", 0.0, c_rel, 1e-4),
-            Check::abs("domain: (N2 gained - N2 from fuel - N2 in) / N2 in domain", 0.0, n2_rel, 1e-6),
-            Check::report("domain: smoke in domain / C burnt", 0.5, smoke_up),
+            Check::abs("chemistry: worst relative error of C, H, O, N over 465 mixtures", 0.0, worst, 1e-14),
+            Check::abs("domain: (C gained - C burnt - C in through boundaries) / C burnt", 0.0, c_rel, 1e-5),
+            Check::abs("domain: (N2 gained - N2 from fuel - N2 in) / N2 in domain", 0.0, n2_rel, 3e-7),
+            Check::rel(
+                "domain: smoke in domain / C burnt = eq 36's yield at 1000 K",
+                p.config().chemistry.smoke_fraction(1000.0),
+                smoke_up,
+                1e-5,
+            ),
         ],
-        note: "Reactions move whole formula units in f64, so elements are conserved to rounding (1e-12). \
-               Domain budget: 2 x 2 burning cells (1000 K, 0.02 kg/(m^2 s)) in calm ISA air, 32 x 32 x 20 \
-               cells of 20 m, 60 s. Gases move in flux form, so the totals change only by the fuel and the \
-               boundary fluxes; the bounds allow the rounding of f32 cell amounts (about 1e-7 of a cell's \
-               content per update). With the paper's semi-Lagrangian transport of gases \
+        note: "Reactions move whole formula units in f64, so elements are conserved to rounding (3e-16 \
+               achieved, 1e-14 allowed). Domain budget: 2 x 2 burning cells (1000 K, 0.02 kg/(m^2 s)) in \
+               calm ISA air, 32 x 32 x 20 cells of 20 m, 60 s. Gases move in flux form, so the totals change \
+               only by the fuel and the boundary fluxes; the bounds, about 10 times what is achieved (C \
+               9e-7, N2 3e-8), allow the rounding of f32 cell amounts (about 1e-7 of a cell's content per \
+               update). Smoke neither burns nor reaches a boundary in 60 s, so the domain holds eq 36's \
+               yield of the fuel's carbon. With the paper's semi-Lagrangian transport of gases \
                (scalar_advection = same_as_velocity) the same budget is off by tens of percent."
             .into(),
     }
@@ -570,18 +592,24 @@ fn heat_flux() -> CaseOutcome {
                 format!("heat through z = {z} m / source power"),
                 1.0,
                 sum / n as f64 / src,
-                0.05,
+                0.02,
             )
         })
         .collect();
-    checks.push(Check::report("source power (MW)", power / 1e6, src / 1e6));
+    checks.push(Check::rel(
+        "source power, mean heat added (MW)",
+        power / 1e6,
+        src / 1e6,
+        1e-4,
+    ));
     CaseOutcome {
         checks,
         note: format!(
             "4 MW on 2 x 2 cells of 10 m in calm neutral air (theta constant, so no work against \
              stratification), 24 x 24 x 18 cells, dt = 1 s, averaged over t = {t_avg0}-{steps} s. The plane flux is \
              the flux-form scheme's face flux rho0 cp (w theta)_face less the ambient's share, plus the eddy \
-             flux; the bound is the issue's 5 % (the plume's own unsteadiness at the top plane is about 2 %)."
+             flux. Achieved within 1 % at every plane; the bound is 2 % (the issue asked 5 %), the plume's \
+             own unsteadiness at the top plane. The heat added is the prescribed flux (f32 per cell: 1e-4)."
         ),
     }
 }
@@ -663,19 +691,31 @@ fn briggs() -> CaseOutcome {
             }
         }
         let got = if den > 0.0 { num / den } else { 0.0 };
-        let label = format!("rise at x = {x} m: model / Briggs ({want:.1} m)");
-        // Judged where Briggs's rise spans at least 10 cells; nearer the source the plume is
-        // a few cells tall and still leaving the ground, so the ratio is reported only.
-        if want >= 10.0 * cell {
-            checks.push(Check::rel(label, 1.0, got / want, 0.35));
-        } else {
-            checks.push(Check::report(label, 1.0, got / want));
-        }
-        checks.push(Check::report(format!("rise at x = {x} m (m)"), want, got));
-        checks.push(Check::report(
+        // The model's ratio to Briggs on a band of +-0.05 around what it achieves (0.46, 0.60,
+        // 0.91 at 100, 200, 500 m): Briggs's own spread (+-20 %) is wider than the model's
+        // variation, so the band, not the reference, catches a change.
+        let (lo, hi) = match x as u32 {
+            100 => (0.41, 0.51),
+            200 => (0.55, 0.65),
+            _ => (0.86, 0.96),
+        };
+        checks.push(band(
+            format!("rise at x = {x} m: model / Briggs ({want:.1} m), band around the model's"),
+            got / want,
+            lo,
+            hi,
+        ));
+        checks.push(band(
+            format!("rise at x = {x} m (m), the same band"),
+            got,
+            lo * want,
+            hi * want,
+        ));
+        checks.push(Check::rel(
             format!("heat carried past x = {x} m, half plume (MW)"),
             q_total / 2e6,
             heat / 1e6,
+            0.01,
         ));
     }
     CaseOutcome {
@@ -683,12 +723,15 @@ fn briggs() -> CaseOutcome {
         note: format!(
             "10 MW from a 10 x 10 m ground source in 6 m/s, neutral air, cells of {cell} m (the half domain \
              600 x 100 x 200 m beside a free-slip symmetry wall), dt = {dt} s, excess temperature averaged over \
-             t = {avg_from}-{t_end} s; rise = centroid height of the excess over the cross-section. Judged \
-             only where Briggs's rise is at least 10 cells (x = 500 m), with 35 %: Briggs's 1.6 fits field \
-             plumes whose entrainment constant spans 0.4-0.7 (coefficient 1.4-2.0, about +-20 %), and a ground \
-             source with no stack momentum lifts off over its first few hundred metres. Nearer the source \
-             the model's rise is about half of Briggs's (a plume 2-5 cells tall). The heat rows check that the \
-             plume carries the source's 5 MW."
+             t = {avg_from}-{t_end} s; rise = centroid height of the excess over the cross-section. At \
+             x = 500 m, where Briggs's rise spans 15 cells, the model gives 0.91 of it, inside Briggs's own \
+             spread: his 1.6 fits field plumes whose entrainment constant spans 0.4-0.7 (coefficient \
+             1.4-2.0, about +-20 %), and a ground source with no stack momentum lifts off over its first \
+             few hundred metres. Nearer the source the model's rise is about half of Briggs's (a plume 2-5 \
+             cells tall). Each ratio is judged on a band of +-0.05 around the model's value, which its \
+             thread-count-independent bits reproduce; the band guards against change, the ratio says where \
+             the model stands. The heat rows check that the plume carries the source's 5 MW (within 0.5 %; \
+             1 % allowed: the eddy flux and the averaging window's unsteadiness are not counted)."
         ),
     }
 }
@@ -813,10 +856,18 @@ fn fig9() -> CaseOutcome {
             1e-9,
         ));
     }
-    // (e) Oxygen-starved: 60 mol of wood carbon in the same air at T_c leaves CO and soot.
+    // (e) Oxygen-starved: 60 mol of wood carbon in the same air at T_c leaves CO and soot. No
+    //     smoke at T_c (eq 36); the wood's methane share leaves as CH4, the oxygen atoms (the
+    //     wood's and the air's 42) go to water first, the rest of them to CO, and the carbon
+    //     left without oxygen is soot; with no O2 left, no gas burns.
     {
+        let c_wood = 60.0;
+        let ch4_w = c_wood * ym;
+        let water = (c_wood * w[1] - 4.0 * ch4_w) / 2.0;
+        let co_want = 42.0 + c_wood * w[2] - water;
+        let soot_want = c_wood - ch4_w - co_want;
         let mut g = air();
-        let soot = chem.burn_wood(&mut g, 60.0, 1398.15);
+        let soot = chem.burn_wood(&mut g, c_wood, 1398.15);
         chem.burn_gases(&mut g, 1398.15);
         checks.push(Check::abs(
             "60 mol C at 1398 K: O2 left (mol)",
@@ -824,15 +875,17 @@ fn fig9() -> CaseOutcome {
             g[Species::O2.index()],
             1e-9,
         ));
-        checks.push(Check::report(
+        checks.push(Check::abs(
             "60 mol C at 1398 K: CO (mol)",
-            0.0,
+            co_want,
             g[Species::Co.index()],
+            1e-9,
         ));
-        checks.push(Check::report(
+        checks.push(Check::abs(
             "60 mol C at 1398 K: soot for lack of O (mol)",
-            0.0,
+            soot_want,
             soot,
+            1e-9,
         ));
     }
     CaseOutcome {
@@ -892,10 +945,12 @@ fn strong_fire() -> CaseOutcome {
             0.0,
             vmax,
         ));
-        checks.push(Check::report(
-            format!("{label}: largest air temperature (K)"),
-            0.0,
+        // Bounded by physics: the air is heated toward the fire's 1398 K, never past it.
+        checks.push(band(
+            format!("{label}: largest air temperature, between ambient and the fire's (K)"),
             tmax,
+            p.config().atmosphere.temperature_k(0.0),
+            1398.15,
         ));
         if let Err(e) = res {
             notes.push(e);
@@ -909,7 +964,8 @@ fn strong_fire() -> CaseOutcome {
              (Courant numbers of tens). Every stage is unconditionally stable (back-traced momentum, \
              implicit diffusion and relaxation, sub-stepped flux-form scalars), so the run stays finite; \
              the speeds show what very large steps cost in accuracy (a back-trace over a step gains up \
-             to g dt of buoyancy). {}",
+             to g dt of buoyancy) and have no reference, so they are reported; the air's temperature \
+             stays between the ambient's and the fire's. {}",
             notes.join("; ")
         ),
     }
@@ -987,23 +1043,30 @@ fn heskestad() -> CaseOutcome {
                 "centreline dT at z = 3 m: model / Heskestad",
                 1.0,
                 dt0 / dt_ref,
-                0.4,
+                0.05,
             ),
-            Check::abs(
-                "centreline w at z = 3 m: model / Heskestad",
-                1.0,
+            band(
+                "centreline w at z = 3 m: model / Heskestad, band around the model's",
                 u0 / u_ref,
-                0.4,
+                0.66,
+                0.76,
             ),
-            Check::report("centreline dT at z = 3 m (K)", dt_ref, dt0),
-            Check::report("centreline w at z = 3 m (m/s)", u_ref, u0),
+            Check::rel("centreline dT at z = 3 m (K)", dt_ref, dt0, 0.05),
+            band(
+                "centreline w at z = 3 m (m/s), the same band",
+                u0,
+                0.66 * u_ref,
+                0.76 * u_ref,
+            ),
         ],
         note: format!(
             "{n} x {n} x {} cells of {cell} m, still air (ISA with 293.15 K at the ground), {} cells \
              carry 1 MW of prescribed heat flux; dt = {dt} s, mean over {:.0}-{t_end:.0} s at the \
-             centre, 3 m up. D / a = 4, the coarse end of plume resolution (D* = 0.96 m): the \
-             two-sided bound of +-40 % on the ratios covers that and the correlation's own scatter \
-             (about 20 %). The model's ambient (rho = 1.204 kg/m^3, c_p = 1.005 kJ/(kg K)) moves \
+             centre, 3 m up. D / a = 4, the coarse end of plume resolution (D* = 0.96 m). The \
+             excess temperature comes within 1 % of Heskestad's (judged within 5 %); the velocity is \
+             29 % low (0.71), more than the correlation's own scatter (about 20 %), as coarse cells \
+             spread the plume's momentum: it is judged on a band of +-0.05 around the model's value \
+             (the earlier +-40 % on both ratios could not catch a change). The model's ambient (rho = 1.204 kg/m^3, c_p = 1.005 kJ/(kg K)) moves \
              the reference by 0.3 %.",
             p.dims.nz,
             cells.len(),
