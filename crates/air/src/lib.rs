@@ -54,6 +54,7 @@ pub mod sampler;
 pub mod sources;
 pub mod state;
 pub mod step;
+pub mod traffic;
 pub mod turbulence;
 mod validate;
 
@@ -61,11 +62,12 @@ pub use atmosphere::{Atmosphere, InflowProfile};
 pub use chemistry::{AirComposition, Chemistry, Species, NS};
 pub use inputs::{CellForce, Inputs};
 pub use params::{
-    Advection, AirConfig, AirError, FireHeating, Formulation, InflowSides, Lateral, Params,
-    ScalarAdvection,
+    Advection, AirConfig, AirError, EddyViscosity, FireHeating, Formulation, InflowSides, Lateral,
+    Params, ScalarAdvection,
 };
 pub use sampler::{sample, visibility_field, AirSample};
 pub use state::{State, Totals};
-pub use step::{step, Scratch, StepReport};
-pub use turbulence::EddyViscosity;
+pub use step::{
+    step, step_observed, step_timed, Observer, Scratch, Stage, StageClock, StageTimes, StepReport,
+};
 pub use validate::validation_cases;
