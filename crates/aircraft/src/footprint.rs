@@ -130,25 +130,10 @@ pub struct Deposit {
     pub mean_fall_s: f64,
 }
 
-/// Standard normal CDF by erfc (Numerical Recipes' Chebyshev fit, |error| < 1.2e-7); mass
+/// Standard normal CDF, `erfc(-x / sqrt 2) / 2` (libm's erfc, to an ulp or two); mass
 /// conservation does not depend on it (the bins are renormalised).
 fn phi(x: f64) -> f64 {
-    let z = x.abs() / std::f64::consts::SQRT_2;
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = -z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let erfc = t * poly.exp();
-    if x >= 0.0 {
-        1.0 - 0.5 * erfc
-    } else {
-        0.5 * erfc
-    }
+    0.5 * libm::erfc(-x / std::f64::consts::SQRT_2)
 }
 
 /// 1-D bin masses of a unit Gaussian (mean mu, sd s) over cells [x0 + k a, x0 + (k+1) a] for
@@ -343,6 +328,20 @@ impl DepthMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn phi_is_the_normal_cdf_at_tabulated_points() {
+        // Abramowitz & Stegun table 26.1.
+        for (x, want) in [
+            (0.0, 0.5),
+            (1.0, 0.841_344_746_068_5),
+            (-1.0, 0.158_655_253_931_5),
+            (2.0, 0.977_249_868_051_8),
+            (-3.0, 0.001_349_898_031_6),
+        ] {
+            assert!((phi(x) - want).abs() < 1e-12, "phi({x}) = {}", phi(x));
+        }
+    }
 
     fn grid() -> GridSpec {
         GridSpec {

@@ -1,7 +1,17 @@
-//! Scenarios, the run drivers and (later) the coupler of airattack.
+//! Scenarios, landscapes, the coupled world and the run drivers of airattack: the only crate that
+//! knows the fire, the air and the aircraft meet.
 //!
-//! `scenario` parses and checks TOML scenarios; each `*_run` module turns a scenario into model
-//! states and runs it, writing its outputs. Only this crate knows that the models meet.
+//! A newcomer's map, in the order the data flows:
+//!
+//! | module | room |
+//! |---|---|
+//! | [`scenario`] | the typed scenario schema: parse, range-check, built-ins |
+//! | [`fuel_models`], [`landscape`] | fuel-model tables; rasters, fuel beds and weather streams on the domain |
+//! | [`world`] | the model worlds: the fire on its grid, the air over its window |
+//! | [`exchange`] | the one-way exchanges between the models |
+//! | [`mission`] | what each aircraft does: sorties, drop planning |
+//! | [`schedule`], [`coupler`] | the rates; the coupled world and its tick |
+//! | [`run`], [`output`] | the drivers of each kind of run, and what they write |
 
 pub mod coupler;
 pub mod error;
