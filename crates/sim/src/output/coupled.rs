@@ -10,6 +10,7 @@ use crate::mission::Sortie;
 use crate::output::gis::write_gis;
 use crate::output::gis::MAP_LEGEND;
 use crate::scenario::Scenario;
+use crate::world::air_world::AirWorld;
 use crate::world::fire_world::FireWorld;
 use airattack_air as air;
 use airattack_io::image::Rgb;
@@ -85,8 +86,57 @@ pub(crate) fn write_coupled_outputs(
 ) -> Result<serde_json::Value, SimError> {
     let drop_w = &twins[0].world;
     let base_w = twins.get(1).map(|t| &t.world);
-    let a2 = (drop_w.fire.fuel.cell_m as f64).powi(2);
-    // Time series: both twins on one clock.
+    write_twin_timeseries(out, drop_w, base_w)?;
+    let drops: Vec<&DropRecord> = drop_w
+        .sorties
+        .iter()
+        .flat_map(|so| so.drops.iter())
+        .collect();
+    burning_cells_plot(s, out, drop_w, base_w, &drops)?;
+    let gis = write_gis(
+        out,
+        &drop_w.fire,
+        &s.run
+            .as_ref()
+            .map(|r| r.map_times_s.clone())
+            .unwrap_or_default(),
+    )?;
+    let mut files: Vec<(String, String)> = vec![
+        ("summary.json".into(), "key figures".into()),
+        (
+            "timeseries.csv".into(),
+            "burning cells and burnt area with and without drops, water on the grid, cells put out"
+                .into(),
+        ),
+    ];
+    for g in &gis {
+        files.push((g.clone(), "GIS product of the run with drops".into()));
+    }
+    files.extend(write_tracks(s, out, drop_w)?);
+    let air_figs = match &drop_w.air {
+        Some(a) => air_slices(out, a, &drop_w.fire)?,
+        None => Vec::new(),
+    };
+    let totals = Totals::of(drop_w, base_w, &drops);
+    let summary = coupled_summary(s, twins, &totals, &drops, t_branch, wall_s);
+    write_json(&out.join("summary.json"), &summary)?;
+    write_report(
+        &out.join("report.html"),
+        &format!("airattack: {}", s.name),
+        &s.description,
+        &report_rows(twins, &totals, &drops, wall_s),
+        &report_figures(twins, air_figs),
+        &files,
+    )?;
+    Ok(summary)
+}
+
+/// `timeseries.csv`: both twins on one clock (the no-drop twin's columns NaN without it).
+fn write_twin_timeseries(
+    out: &Path,
+    drop_w: &World,
+    base_w: Option<&World>,
+) -> Result<(), SimError> {
     let mut rows: Vec<Vec<f64>> = Vec::new();
     for (k, p) in drop_w.samples.iter().enumerate() {
         let b = base_w
@@ -112,11 +162,17 @@ pub(crate) fn write_coupled_outputs(
         "cells_put_out",
     ];
     write_csv(&out.join("timeseries.csv"), &header, &rows)?;
-    let drops: Vec<&DropRecord> = drop_w
-        .sorties
-        .iter()
-        .flat_map(|so| so.drops.iter())
-        .collect();
+    Ok(())
+}
+
+/// `burning_cells.png` (the paper's Fig. 27): burning cells of both twins, a line at each drop.
+fn burning_cells_plot(
+    s: &Scenario,
+    out: &Path,
+    drop_w: &World,
+    base_w: Option<&World>,
+    drops: &[&DropRecord],
+) -> Result<(), SimError> {
     let vlines: Vec<VLine> = drops
         .iter()
         .filter_map(|d| {
@@ -146,26 +202,17 @@ pub(crate) fn write_coupled_outputs(
         &series,
         &vlines,
     )?;
-    let gis = write_gis(
-        out,
-        &drop_w.fire,
-        &s.run
-            .as_ref()
-            .map(|r| r.map_times_s.clone())
-            .unwrap_or_default(),
-    )?;
-    let mut files: Vec<(String, String)> = vec![
-        ("summary.json".into(), "key figures".into()),
-        (
-            "timeseries.csv".into(),
-            "burning cells and burnt area with and without drops, water on the grid, cells put out"
-                .into(),
-        ),
-    ];
-    for g in &gis {
-        files.push((g.clone(), "GIS product of the run with drops".into()));
-    }
-    // Aircraft tracks and drop lines.
+    Ok(())
+}
+
+/// Each sortie's track CSV, the tracks and drop lines as GeoJSON and KML, and the track plots;
+/// returns the files written with their descriptions, for the report.
+fn write_tracks(
+    s: &Scenario,
+    out: &Path,
+    drop_w: &World,
+) -> Result<Vec<(String, String)>, SimError> {
+    let mut files = Vec::new();
     let mut features = Vec::new();
     for so in &drop_w.sorties {
         let name = &so.spec.name;
@@ -177,40 +224,7 @@ pub(crate) fn write_coupled_outputs(
                 "{name}: track, attitude, rates, airspeed, wind felt, mass and water every second"
             ),
         ));
-        features.push(Feature {
-            name: format!("{name} track"),
-            coords: so
-                .track
-                .iter()
-                .map(|t| {
-                    let (lat, lon) = lat_lon(&drop_w.fire, t.pos_enu_m.x, t.pos_enu_m.y);
-                    (lon, lat, t.pos_enu_m.z)
-                })
-                .collect(),
-            properties: json!({"kind": "track", "aircraft": name}),
-        });
-        for d in &so.drops {
-            let p0 = (
-                d.centre_m.0 - 100.0 * d.along.0,
-                d.centre_m.1 - 100.0 * d.along.1,
-            );
-            let p1 = (
-                d.centre_m.0 + 100.0 * d.along.0,
-                d.centre_m.1 + 100.0 * d.along.1,
-            );
-            let z = drop_w.fire.fuel.z_m
-                [drop_w.fire.fuel.dims.idx(d.target_cell.0, d.target_cell.1)]
-                as f64;
-            let ll = |p: (f64, f64)| {
-                let (lat, lon) = lat_lon(&drop_w.fire, p.0, p.1);
-                (lon, lat, z)
-            };
-            features.push(Feature {
-                name: format!("{name} drop {}", d.index + 1),
-                coords: vec![ll(p0), ll(p1)],
-                properties: json!({"kind": "drop line", "scheduled_s": d.scheduled_s, "released_s": d.released_s, "released_kg": d.released_kg, "cells_put_out": d.cells_put_out}),
-            });
-        }
+        features.extend(sortie_features(&drop_w.fire, so));
     }
     if !features.is_empty() {
         write_features_geojson(&out.join("tracks.geojson"), &features)?;
@@ -222,15 +236,80 @@ pub(crate) fn write_coupled_outputs(
         files.push(("tracks.kml".into(), "the same for Google Earth".into()));
         track_plots(out, drop_w)?;
     }
-    let air_figs = match &drop_w.air {
-        Some(a) => air_slices(out, a, &drop_w.fire)?,
-        None => Vec::new(),
-    };
-    // Summary.
-    let burnt = drop_w.fire.state.burnt_area_m2(drop_w.fire.fuel.cell_m);
-    let burnt_base = base_w.map(|w| w.fire.state.burnt_area_m2(w.fire.fuel.cell_m));
-    let released: f64 = drops.iter().map(|d| d.released_kg).sum();
-    let sim_s = drop_w.t_s();
+    Ok(files)
+}
+
+/// A sortie's track and its drop lines (200 m along the run, at the target cell's ground
+/// height) as WGS84 features.
+fn sortie_features(fire: &FireWorld, so: &Sortie) -> Vec<Feature> {
+    let name = &so.spec.name;
+    let mut features = vec![Feature {
+        name: format!("{name} track"),
+        coords: so
+            .track
+            .iter()
+            .map(|t| {
+                let (lat, lon) = lat_lon(fire, t.pos_enu_m.x, t.pos_enu_m.y);
+                (lon, lat, t.pos_enu_m.z)
+            })
+            .collect(),
+        properties: json!({"kind": "track", "aircraft": name}),
+    }];
+    for d in &so.drops {
+        let p0 = (
+            d.centre_m.0 - 100.0 * d.along.0,
+            d.centre_m.1 - 100.0 * d.along.1,
+        );
+        let p1 = (
+            d.centre_m.0 + 100.0 * d.along.0,
+            d.centre_m.1 + 100.0 * d.along.1,
+        );
+        let z = fire.fuel.z_m[fire.fuel.dims.idx(d.target_cell.0, d.target_cell.1)] as f64;
+        let ll = |p: (f64, f64)| {
+            let (lat, lon) = lat_lon(fire, p.0, p.1);
+            (lon, lat, z)
+        };
+        features.push(Feature {
+            name: format!("{name} drop {}", d.index + 1),
+            coords: vec![ll(p0), ll(p1)],
+            properties: json!({"kind": "drop line", "scheduled_s": d.scheduled_s, "released_s": d.released_s, "released_kg": d.released_kg, "cells_put_out": d.cells_put_out}),
+        });
+    }
+    features
+}
+
+/// The end-of-run figures the summary and the report share.
+struct Totals {
+    sim_s: f64,
+    burnt_m2: f64,
+    burnt_base_m2: Option<f64>,
+    released_kg: f64,
+}
+
+impl Totals {
+    fn of(drop_w: &World, base_w: Option<&World>, drops: &[&DropRecord]) -> Self {
+        Self {
+            sim_s: drop_w.t_s(),
+            burnt_m2: drop_w.fire.state.burnt_area_m2(drop_w.fire.fuel.cell_m),
+            burnt_base_m2: base_w.map(|w| w.fire.state.burnt_area_m2(w.fire.fuel.cell_m)),
+            released_kg: drops.iter().map(|d| d.released_kg).sum(),
+        }
+    }
+}
+
+/// `summary.json` of a coupled run.
+fn coupled_summary(
+    s: &Scenario,
+    twins: &[Twin],
+    totals: &Totals,
+    drops: &[&DropRecord],
+    t_branch: f64,
+    wall_s: f64,
+) -> serde_json::Value {
+    let drop_w = &twins[0].world;
+    let base_w = twins.get(1).map(|t| &t.world);
+    let a2 = (drop_w.fire.fuel.cell_m as f64).powi(2);
+    let (sim_s, burnt, burnt_base) = (totals.sim_s, totals.burnt_m2, totals.burnt_base_m2);
     let rtf = |wall: f64, t: f64| if wall > 0.0 { t / wall } else { f64::INFINITY };
     let walls: Vec<serde_json::Value> = twins
         .iter()
@@ -240,7 +319,7 @@ pub(crate) fn write_coupled_outputs(
                    "fire_real_time_factor": rtf(w.fire_s, sim_s), "air_real_time_factor": rtf(w.air_s, sim_s), "aircraft_real_time_factor": rtf(w.aircraft_s, sim_s)})
         })
         .collect();
-    let summary = json!({
+    json!({
         "scenario": s.name,
         "kind": "coupled",
         "duration_s": sim_s,
@@ -260,7 +339,7 @@ pub(crate) fn write_coupled_outputs(
         "burnt_area_reduction_fraction": burnt_base.map(|b| if b > 0.0 { (b - burnt) / b } else { 0.0 }),
         "burning_cells_at_end_with_drops": drop_w.fire.state.burning,
         "burning_cells_at_end_without_drops": base_w.map(|w| w.fire.state.burning),
-        "water_released_kg": released,
+        "water_released_kg": totals.released_kg,
         "water_on_grid_kg": drop_w.water_on_grid_kg,
         "water_missed_grid_kg": drop_w.water_missed_kg,
         "water_on_cells_kg": drop_w.fire.state.water_kg_m2.iter().map(|&w| w as f64).sum::<f64>() * a2,
@@ -268,14 +347,22 @@ pub(crate) fn write_coupled_outputs(
         "mission_log": drop_w.sorties.iter().map(|so| json!({"aircraft": so.spec.name, "log": so.log})).collect::<Vec<_>>(),
         "wall_time_s": wall_s,
         "model_wall_time": walls,
-    });
-    write_json(&out.join("summary.json"), &summary)?;
-    // Report.
+    })
+}
+
+/// The report's table: key figures, each drop, each twin's wall times.
+fn report_rows(
+    twins: &[Twin],
+    totals: &Totals,
+    drops: &[&DropRecord],
+    wall_s: f64,
+) -> Vec<(String, String)> {
+    let (burnt, burnt_base) = (totals.burnt_m2, totals.burnt_base_m2);
     let fmt = |v: Option<f64>, d: usize| v.map_or("-".to_string(), |v| format!("{v:.d$}"));
     let mut rows = vec![
         (
             "simulated time (min)".to_string(),
-            fmt(Some(sim_s / 60.0), 1),
+            fmt(Some(totals.sim_s / 60.0), 1),
         ),
         (
             "burnt area with drops (ha)".to_string(),
@@ -300,11 +387,11 @@ pub(crate) fn write_coupled_outputs(
         ),
         (
             "water released (t)".to_string(),
-            fmt(Some(released / 1000.0), 2),
+            fmt(Some(totals.released_kg / 1000.0), 2),
         ),
         ("wall time (s)".to_string(), fmt(Some(wall_s), 1)),
     ];
-    for d in &drops {
+    for d in drops {
         rows.push((
             format!(
                 "{} drop {}: released at (min) / cells put out",
@@ -325,6 +412,12 @@ pub(crate) fn write_coupled_outputs(
             format!("{:.1} / {:.1} / {:.1}", w.fire_s, w.air_s, w.aircraft_s),
         ));
     }
+    rows
+}
+
+/// The report's figures: the burning-cells curve, each twin's maps, the track plots and the
+/// air slices.
+fn report_figures(twins: &[Twin], air_figs: Vec<Figure>) -> Vec<Figure> {
     let mut figures = vec![Figure {
         file: "burning_cells.png".into(),
         caption: "burning cells with and without drops (the paper's Fig. 27)".into(),
@@ -337,7 +430,7 @@ pub(crate) fn write_coupled_outputs(
             });
         }
     }
-    if !drop_w.sorties.is_empty() {
+    if !twins[0].world.sorties.is_empty() {
         figures.push(Figure {
             file: "aircraft_path_3d.png".into(),
             caption: "aircraft paths with their ground projection".into(),
@@ -347,18 +440,8 @@ pub(crate) fn write_coupled_outputs(
             caption: "height above ground and airspeed".into(),
         });
     }
-    for f in air_figs {
-        figures.push(f);
-    }
-    write_report(
-        &out.join("report.html"),
-        &format!("airattack: {}", s.name),
-        &s.description,
-        &rows,
-        &figures,
-        &files,
-    )?;
-    Ok(summary)
+    figures.extend(air_figs);
+    figures
 }
 
 /// An aircraft's track as CSV: time, ENU position and lat/lon, height above ground, attitude,
@@ -478,11 +561,24 @@ fn track_plots(out: &Path, w: &World) -> Result<(), SimError> {
 
 /// Smoke and wind: a horizontal slice of smoke concentration at the aircraft's working height
 /// and a vertical slice of temperature along x through the fire's hottest row.
-fn air_slices(
-    out: &Path,
-    a: &crate::world::air_world::AirWorld,
-    fire: &FireWorld,
-) -> Result<Vec<Figure>, SimError> {
+fn air_slices(out: &Path, a: &AirWorld, fire: &FireWorld) -> Result<Vec<Figure>, SimError> {
+    smoke_wind_map(out, a)?;
+    temperature_slice(out, a, fire)?;
+    Ok(vec![
+        Figure {
+            file: "air_smoke_wind.png".into(),
+            caption: "smoke (visibility) and wind at the aircraft's working height".into(),
+        },
+        Figure {
+            file: "air_temperature_slice.png".into(),
+            caption: "plume temperature in a vertical slice through the hottest row".into(),
+        },
+    ])
+}
+
+/// `air_smoke_wind.png`: visibility in smoke and wind arrows in the layer about 60 m above the
+/// air floor.
+fn smoke_wind_map(out: &Path, a: &AirWorld) -> Result<(), SimError> {
     let d = a.params.dims;
     let c = a.params.cell_m();
     let k = (60.0_f64 / c).floor().min((d.nz - 1) as f64) as usize;
@@ -538,7 +634,14 @@ fn air_slices(
             ([20, 40, 160], "wind (0.03 km per m/s)"),
         ],
     )?;
-    // Vertical slice through the hottest row.
+    Ok(())
+}
+
+/// `air_temperature_slice.png`: temperature above ambient in the x-z slice through the window's
+/// row with the largest heat release.
+fn temperature_slice(out: &Path, a: &AirWorld, fire: &FireWorld) -> Result<(), SimError> {
+    let d = a.params.dims;
+    let c = a.params.cell_m();
     let fd = fire.fuel.dims;
     let w = a.window;
     let (mut best, mut jrow) = (0.0f32, d.ny / 2);
@@ -584,14 +687,5 @@ fn air_slices(
             ([120, 100, 80], "terrain"),
         ],
     )?;
-    Ok(vec![
-        Figure {
-            file: "air_smoke_wind.png".into(),
-            caption: "smoke (visibility) and wind at the aircraft's working height".into(),
-        },
-        Figure {
-            file: "air_temperature_slice.png".into(),
-            caption: "plume temperature in a vertical slice through the hottest row".into(),
-        },
-    ])
+    Ok(())
 }
