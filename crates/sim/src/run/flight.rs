@@ -341,6 +341,13 @@ pub fn run(
     run_named(s, "flight", "[flight]", out, progress)
 }
 
+/// The main run and the optional companion with its label.
+struct Runs {
+    main: Flown,
+    main_label: &'static str,
+    companion: Option<(&'static str, Flown)>,
+}
+
 /// [`run`] with the scenario's name and file for the outputs and error messages.
 pub fn run_named(
     s: &FlightScenario,
@@ -354,7 +361,52 @@ pub fn run_named(
         path: out.to_path_buf(),
         source,
     })?;
-    let has_drop = s.waypoints.iter().any(|w| w.drop) && s.water_kg > 0.0;
+    let runs = fly_runs(s, file, progress)?;
+    let p = s.params();
+    let origin = GeoOrigin {
+        lat_deg: s.origin_lat_deg,
+        lon_deg: s.origin_lon_deg,
+    };
+    write_track(&out.join("track.csv"), &p, &origin, &runs.main.rows)?;
+    if let Some((label, c)) = &runs.companion {
+        write_track(
+            &out.join(format!("track_{}.csv", label.replace(' ', "_"))),
+            &p,
+            &origin,
+            &c.rows,
+        )?;
+    }
+    draw_path_3d(s, name, out, &runs)?;
+    let vl: Vec<VLine> = runs
+        .main
+        .drop_times
+        .iter()
+        .map(|&t| VLine {
+            x: t,
+            label: "drop".into(),
+        })
+        .collect();
+    draw_attitude(name, out, &runs, &vl)?;
+    draw_controls(name, out, &p, &runs.main, &vl)?;
+    let (st_json, comp_json) = draw_control_stats(name, out, &p, &runs)?;
+    draw_height_speed(name, out, &runs.main, &vl)?;
+    let water = match &runs.main.map {
+        Some(map) => water_footprint(name, out, map, &runs.main.rows)?,
+        None => serde_json::Value::Null,
+    };
+    progress(1.0);
+    let summary = flight_summary(s, name, &origin, &runs, st_json, comp_json, water);
+    write_json(&out.join("summary.json"), &summary)?;
+    Ok(summary)
+}
+
+/// Fly the main run and, when the scenario asks for one, its companion (in the mean wind or
+/// without the drop), sharing the progress between them.
+fn fly_runs(
+    s: &FlightScenario,
+    file: &str,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Runs, SimError> {
     let share = if s.compare.is_some() { 0.45 } else { 0.9 };
     let main = fly(s, s.wind.to_wind(), true, file, progress, (0.0, share))?;
     let companion = match s.compare {
@@ -375,26 +427,21 @@ pub fn run_named(
         )),
         None => None,
     };
-    let p = s.params();
-    let origin = GeoOrigin {
-        lat_deg: s.origin_lat_deg,
-        lon_deg: s.origin_lon_deg,
-    };
-    write_track(&out.join("track.csv"), &p, &origin, &main.rows)?;
-    if let Some((label, c)) = &companion {
-        write_track(
-            &out.join(format!("track_{}.csv", label.replace(' ', "_"))),
-            &p,
-            &origin,
-            &c.rows,
-        )?;
-    }
     let main_label = match s.compare {
         Some(Compare::ConstantWind) => "time-varying wind",
         Some(Compare::NoDrop) => "with drop",
         None => "flight",
     };
-    // 3-D path with its ground projection (Figs. 11-14, 17, 21).
+    Ok(Runs {
+        main,
+        main_label,
+        companion,
+    })
+}
+
+/// `path_3d.png`: the 3-D path with its ground projection (Figs. 11-14, 17, 21), the companion
+/// first so that the main run is drawn on top.
+fn draw_path_3d(s: &FlightScenario, name: &str, out: &Path, runs: &Runs) -> Result<(), SimError> {
     let ground_z = s
         .ground()
         .height_at(s.start.pos_enu_m[0], s.start.pos_enu_m[1]);
@@ -403,12 +450,11 @@ pub fn run_named(
         color,
         points: rows.iter().map(|(t, _)| t.pos_enu_m.to_array()).collect(),
     };
-    // The companion first, so the main run is drawn on top.
     let mut tracks = Vec::new();
-    if let Some((label, c)) = &companion {
+    if let Some((label, c)) = &runs.companion {
         tracks.push(track(&c.rows, label, BLUE));
     }
-    tracks.push(track(&main.rows, main_label, RED));
+    tracks.push(track(&runs.main.rows, runs.main_label, RED));
     let wps: Vec<[f64; 3]> = s.waypoints.iter().map(|w| w.pos_enu_m).collect();
     path_3d(
         &out.join("path_3d.png"),
@@ -417,22 +463,19 @@ pub fn run_named(
         &wps,
         ground_z,
     )?;
-    // Attitude (Figs. 15-16, 18, 22).
-    let vl: Vec<VLine> = main
-        .drop_times
-        .iter()
-        .map(|&t| VLine {
-            x: t,
-            label: "drop".into(),
-        })
-        .collect();
+    Ok(())
+}
+
+/// `attitude.png` (roll and pitch of both runs, Figs. 15-16, 18, 22) and `heading.png`.
+fn draw_attitude(name: &str, out: &Path, runs: &Runs, vl: &[VLine]) -> Result<(), SimError> {
+    let main = &runs.main;
     let mut att = vec![
         series(&main.rows, "roll", RED, |t| t.euler.roll_rad.to_degrees()),
         series(&main.rows, "pitch", BLUE, |t| {
             t.euler.pitch_rad.to_degrees()
         }),
     ];
-    if let Some((label, c)) = &companion {
+    if let Some((label, c)) = &runs.companion {
         att.push(series(
             &c.rows,
             &format!("roll ({label})"),
@@ -452,7 +495,7 @@ pub fn run_named(
         "t (s)",
         "deg",
         &att,
-        &vl,
+        vl,
     )?;
     let head = vec![series(&main.rows, "heading", GREEN, |t| {
         t.euler.heading_rad.to_degrees()
@@ -463,11 +506,21 @@ pub fn run_named(
         "t (s)",
         "deg",
         &head,
-        &vl,
+        vl,
     )?;
-    // Controls (Figs. 19, 23), in percent of travel.
+    Ok(())
+}
+
+/// `controls.png`: the main run's controls in percent of their travel (Figs. 19, 23).
+fn draw_controls(
+    name: &str,
+    out: &Path,
+    p: &Params,
+    main: &Flown,
+    vl: &[VLine],
+) -> Result<(), SimError> {
     let t0c = &main.rows[0].0.controls;
-    let ccols = control_columns(&p, t0c);
+    let ccols = control_columns(p, t0c);
     let palette = [RED, BLUE, GREEN, [200, 140, 0], [130, 60, 170], GREY];
     let mut cs = Vec::new();
     for (k, (cname, lo, hi, _)) in ccols.iter().enumerate() {
@@ -479,7 +532,7 @@ pub fn run_named(
                 .map(|(t, _)| {
                     (
                         t.t_s,
-                        100.0 * (control_columns(&p, &t.controls)[k].3 - lo) / (hi - lo),
+                        100.0 * (control_columns(p, &t.controls)[k].3 - lo) / (hi - lo),
                     )
                 })
                 .collect(),
@@ -492,19 +545,29 @@ pub fn run_named(
         "t (s)",
         "percent of travel",
         &cs,
-        &vl,
+        vl,
     )?;
-    // Control statistics (Figs. 20, 24).
-    let (names, st, st_json) = stats_of(&p, &main.rows);
-    let mut runs = vec![StatRun {
-        label: main_label.to_string(),
+    Ok(())
+}
+
+/// `control_stats.png` (Figs. 20, 24); returns the statistics of the main run and of the
+/// companion (null without one) for the summary.
+fn draw_control_stats(
+    name: &str,
+    out: &Path,
+    p: &Params,
+    runs: &Runs,
+) -> Result<(Vec<serde_json::Value>, serde_json::Value), SimError> {
+    let (names, st, st_json) = stats_of(p, &runs.main.rows);
+    let mut stat_runs = vec![StatRun {
+        label: runs.main_label.to_string(),
         color: RED,
         stats: st,
     }];
     let mut comp_json = serde_json::Value::Null;
-    if let Some((label, c)) = &companion {
-        let (_, st2, j2) = stats_of(&p, &c.rows);
-        runs.push(StatRun {
+    if let Some((label, c)) = &runs.companion {
+        let (_, st2, j2) = stats_of(p, &c.rows);
+        stat_runs.push(StatRun {
             label: label.to_string(),
             color: BLUE,
             stats: st2,
@@ -515,9 +578,13 @@ pub fn run_named(
         &out.join("control_stats.png"),
         &format!("{name}: control statistics"),
         &names,
-        &runs,
+        &stat_runs,
     )?;
-    // Height and speed.
+    Ok((st_json, comp_json))
+}
+
+/// `height_speed.png`: the main run's height above ground and airspeed.
+fn draw_height_speed(name: &str, out: &Path, main: &Flown, vl: &[VLine]) -> Result<(), SimError> {
     let mut hs = vec![series(&main.rows, "height above ground (m)", RED, |t| {
         t.agl_m
     })];
@@ -530,68 +597,86 @@ pub fn run_named(
         "t (s)",
         "m, m/s",
         &hs,
-        &vl,
+        vl,
     )?;
-    // Water footprint.
-    let mut water = serde_json::Value::Null;
-    if let Some(map) = &main.map {
-        let g = map.grid;
-        let max = map.depth_kgpm2.iter().cloned().fold(0.0, f64::max);
-        let mut img = Rgb::new(g.nx, g.ny, [245, 245, 240]);
-        for j in 0..g.ny {
-            for i in 0..g.nx {
-                img.set(
-                    i,
-                    g.ny - 1 - j,
-                    depth_color(map.depth_kgpm2[i + g.nx * j], max),
-                );
-            }
+    Ok(())
+}
+
+/// `water.png`, the water on the ground with the track over it; returns the footprint's
+/// figures (depth, area, length and width at 1 GPC) for the summary.
+fn water_footprint(
+    name: &str,
+    out: &Path,
+    map: &DepthMap,
+    rows: &[(Telemetry, usize)],
+) -> Result<serde_json::Value, SimError> {
+    let g = map.grid;
+    let max = map.depth_kgpm2.iter().cloned().fold(0.0, f64::max);
+    let mut img = Rgb::new(g.nx, g.ny, [245, 245, 240]);
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            img.set(
+                i,
+                g.ny - 1 - j,
+                depth_color(map.depth_kgpm2[i + g.nx * j], max),
+            );
         }
-        let km = |x: f64, y: f64| {
-            (
-                (x - g.sw_corner_enu_m[0]) / 1000.0,
-                (y - g.sw_corner_enu_m[1]) / 1000.0,
-            )
-        };
-        let line: Vec<(f64, f64)> = main
-            .rows
-            .iter()
-            .map(|(t, _)| km(t.pos_enu_m.x, t.pos_enu_m.y))
-            .collect();
-        let ext = (
-            g.nx as f64 * g.cell_m / 1000.0,
-            g.ny as f64 * g.cell_m / 1000.0,
-        );
-        let legend = format!("max {max:.2} L/m^2");
-        map_png(
-            &out.join("water.png"),
-            &format!("{name}: water on the ground"),
-            &img,
-            ext,
-            &[(line, RED)],
-            &[],
-            &[([8, 48, 150], legend.as_str())],
-        )?;
-        let dir = main
-            .rows
-            .iter()
-            .find(|(t, _)| t.released_kg > 0.0)
-            .map(|(t, _)| t.vel_enu_mps)
-            .unwrap_or(DVec3::Y);
-        let (len, wid) = map.extent(GPC_KGPM2, dir);
-        let covered: usize = map.depth_kgpm2.iter().filter(|&&v| v >= GPC_KGPM2).count();
-        water = serde_json::json!({
-            "released_kg": main.rows.last().map(|r| r.0.released_kg).unwrap_or(0.0),
-            "on_grid_kg": map.on_grid_kg,
-            "missed_kg": map.missed_kg,
-            "max_depth_l_m2": max,
-            "area_at_1gpc_m2": covered as f64 * g.cell_m * g.cell_m,
-            "length_at_1gpc_m": len,
-            "width_at_1gpc_m": wid,
-            "grid": {"sw_corner_enu_m": g.sw_corner_enu_m, "cell_m": g.cell_m, "nx": g.nx, "ny": g.ny},
-        });
     }
-    progress(1.0);
+    let km = |x: f64, y: f64| {
+        (
+            (x - g.sw_corner_enu_m[0]) / 1000.0,
+            (y - g.sw_corner_enu_m[1]) / 1000.0,
+        )
+    };
+    let line: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|(t, _)| km(t.pos_enu_m.x, t.pos_enu_m.y))
+        .collect();
+    let ext = (
+        g.nx as f64 * g.cell_m / 1000.0,
+        g.ny as f64 * g.cell_m / 1000.0,
+    );
+    let legend = format!("max {max:.2} L/m^2");
+    map_png(
+        &out.join("water.png"),
+        &format!("{name}: water on the ground"),
+        &img,
+        ext,
+        &[(line, RED)],
+        &[],
+        &[([8, 48, 150], legend.as_str())],
+    )?;
+    let dir = rows
+        .iter()
+        .find(|(t, _)| t.released_kg > 0.0)
+        .map(|(t, _)| t.vel_enu_mps)
+        .unwrap_or(DVec3::Y);
+    let (len, wid) = map.extent(GPC_KGPM2, dir);
+    let covered: usize = map.depth_kgpm2.iter().filter(|&&v| v >= GPC_KGPM2).count();
+    Ok(serde_json::json!({
+        "released_kg": rows.last().map(|r| r.0.released_kg).unwrap_or(0.0),
+        "on_grid_kg": map.on_grid_kg,
+        "missed_kg": map.missed_kg,
+        "max_depth_l_m2": max,
+        "area_at_1gpc_m2": covered as f64 * g.cell_m * g.cell_m,
+        "length_at_1gpc_m": len,
+        "width_at_1gpc_m": wid,
+        "grid": {"sw_corner_enu_m": g.sw_corner_enu_m, "cell_m": g.cell_m, "nx": g.nx, "ny": g.ny},
+    }))
+}
+
+/// `summary.json` of a flight run.
+fn flight_summary(
+    s: &FlightScenario,
+    name: &str,
+    origin: &GeoOrigin,
+    runs: &Runs,
+    st_json: Vec<serde_json::Value>,
+    comp_json: serde_json::Value,
+    water: serde_json::Value,
+) -> serde_json::Value {
+    let (main, companion) = (&runs.main, &runs.companion);
+    let has_drop = s.waypoints.iter().any(|w| w.drop) && s.water_kg > 0.0;
     let last = &main.rows.last().expect("at least the initial row").0;
     let (lat, lon) = origin.to_lat_lon(last.pos_enu_m.x, last.pos_enu_m.y);
     let max_abs = |f: &dyn Fn(&Telemetry) -> f64| {
@@ -600,7 +685,7 @@ pub fn run_named(
             .map(|(t, _)| f(t).abs())
             .fold(0.0, f64::max)
     };
-    let summary = serde_json::json!({
+    serde_json::json!({
         "scenario": name,
         "kind": "flight",
         "airframe": s.airframe,
@@ -622,7 +707,5 @@ pub fn run_named(
         "water": water,
         "has_drop": has_drop,
         "outputs": ["summary.json", "track.csv", "path_3d.png", "attitude.png", "heading.png", "controls.png", "control_stats.png", "height_speed.png"],
-    });
-    write_json(&out.join("summary.json"), &summary)?;
-    Ok(summary)
+    })
 }
