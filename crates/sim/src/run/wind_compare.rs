@@ -197,6 +197,29 @@ pub fn run_wind_comparison(
     )
 }
 
+/// The two twins' labels, in the order of the outputs.
+const TWIN_LABELS: [&str; 2] = ["time_varying_wind", "constant_wind"];
+/// Each twin's colour in the paths map and the plots.
+const TWIN_COLOURS: [[u8; 3]; 2] = [[30, 80, 220], [230, 120, 20]];
+
+/// What the per-aircraft outputs add to the report and the paths map.
+#[derive(Default)]
+struct Collected {
+    files: Vec<(String, String)>,
+    figures: Vec<Figure>,
+    rows: Vec<(String, String)>,
+    lines: Vec<Polyline>,
+    markers: Vec<Marker>,
+}
+
+/// One aircraft's plotted series over both twins.
+#[derive(Default)]
+struct AircraftSeries {
+    attitude: Vec<Series>,
+    height: Vec<Series>,
+    controls: Vec<Series>,
+}
+
 fn write_outputs(
     s: &Scenario,
     out: &Path,
@@ -205,143 +228,222 @@ fn write_outputs(
     t_branch: f64,
     wall_s: f64,
 ) -> Result<serde_json::Value, SimError> {
-    let twins = [("time_varying_wind", coupled), ("constant_wind", constant)];
-    let colours = [[30, 80, 220], [230, 120, 20]];
-    let mut files: Vec<(String, String)> = vec![("summary.json".into(), "key figures".into())];
-    let mut figures = Vec::new();
-    let mut rows = vec![
-        (
-            "simulated time (min)".to_string(),
-            format!("{:.1}", coupled.t_s() / 60.0),
-        ),
-        ("wall time (s)".to_string(), format!("{wall_s:.1}")),
-    ];
+    let twins = [coupled, constant];
+    let mut acc = Collected {
+        files: vec![("summary.json".into(), "key figures".into())],
+        rows: vec![
+            (
+                "simulated time (min)".to_string(),
+                format!("{:.1}", coupled.t_s() / 60.0),
+            ),
+            ("wall time (s)".to_string(), format!("{wall_s:.1}")),
+        ],
+        ..Collected::default()
+    };
     let mut aircraft_json = Vec::new();
+    for n in 0..coupled.sorties.len() {
+        aircraft_json.push(aircraft_outputs(out, &twins, n, t_branch, &mut acc)?);
+    }
+    draw_paths(s, out, coupled, &acc.lines, &acc.markers)?;
+    acc.figures.insert(
+        0,
+        Figure {
+            file: "paths.png".into(),
+            caption: "paths over the fire (time-varying wind run) in both winds".into(),
+        },
+    );
+    write_twin_burning(out, coupled, constant)?;
+    acc.files
+        .push(("timeseries.csv".into(), "burning cells of both runs".into()));
+    let summary = comparison_summary(s, &twins, aircraft_json, t_branch, wall_s);
+    write_json(&out.join("summary.json"), &summary)?;
+    acc.files.push(("report.html".into(), "this page".into()));
+    write_report(
+        &out.join("report.html"),
+        &format!("airattack: {}", s.name),
+        &s.description,
+        &acc.rows,
+        &acc.figures,
+        &acc.files,
+    )?;
+    Ok(summary)
+}
+
+/// Aircraft `n` in both twins: its track CSVs, statistics rows, path and drop markers, and its
+/// attitude, height and control plots; returns its part of the summary.
+fn aircraft_outputs(
+    out: &Path,
+    twins: &[&World; 2],
+    n: usize,
+    t_branch: f64,
+    acc: &mut Collected,
+) -> Result<serde_json::Value, SimError> {
+    let so = &twins[0].sorties[n];
+    let other: &Sortie = &twins[1].sorties[n];
+    let name = &so.spec.name;
+    let mut per_twin = Vec::new();
+    let mut plotted = AircraftSeries::default();
+    for (k, (label, w)) in TWIN_LABELS.iter().zip(twins).enumerate() {
+        per_twin.push(twin_aircraft(
+            out,
+            (label, TWIN_COLOURS[k]),
+            w,
+            n,
+            t_branch,
+            acc,
+            &mut plotted,
+        )?);
+    }
+    let sep = track_separation_m(&so.track, &other.track);
+    acc.rows.push((
+        format!("{name}: largest distance between the two paths (m)"),
+        format!("{sep:.1}"),
+    ));
+    for (fname, title, ser) in [
+        (
+            format!("attitude_{name}.png"),
+            format!("{name}: roll and pitch in both winds (Figs. 18, 22)"),
+            &plotted.attitude,
+        ),
+        (
+            format!("height_speed_{name}.png"),
+            format!("{name}: height above ground and airspeed in both winds"),
+            &plotted.height,
+        ),
+        (
+            format!("controls_{name}.png"),
+            format!("{name}: controls in both winds (Figs. 19, 23)"),
+            &plotted.controls,
+        ),
+    ] {
+        line_plot(&out.join(&fname), &title, "time (min)", "", ser, &[])?;
+        acc.figures.push(Figure {
+            file: fname,
+            caption: title,
+        });
+    }
+    Ok(json!({
+        "aircraft": name,
+        "airframe": so.spec.airframe,
+        "largest_path_separation_m": sep,
+        "twins": per_twin,
+    }))
+}
+
+/// One aircraft in one twin: the track CSV, the airborne path and drops for the map, the
+/// series for the plots, the control statistics and the wind felt from `t_branch` on (report
+/// rows); returns the twin's part of the aircraft's summary.
+fn twin_aircraft(
+    out: &Path,
+    (label, c): (&str, [u8; 3]),
+    w: &World,
+    n: usize,
+    t_branch: f64,
+    acc: &mut Collected,
+    plotted: &mut AircraftSeries,
+) -> Result<serde_json::Value, SimError> {
+    let so = &w.sorties[n];
+    let name = &so.spec.name;
+    let f = format!("track_{name}_{label}.csv");
+    write_track_csv(&out.join(&f), &w.fire, so)?;
+    acc.files.push((
+        f,
+        format!("{name}, {}: track every second", label.replace('_', " ")),
+    ));
+    let flying: Vec<&Telemetry> = so.track.iter().filter(|t| t.agl_m > 2.0).collect();
+    acc.lines.push((
+        flying
+            .iter()
+            .map(|t| km((t.pos_enu_m.x, t.pos_enu_m.y)))
+            .collect(),
+        c,
+    ));
+    for dr in &so.drops {
+        acc.markers.push(Marker {
+            x_km: dr.centre_m.0 / 1000.0,
+            y_km: dr.centre_m.1 / 1000.0,
+            color: c,
+            label: format!("{name} {}", dr.index + 1),
+        });
+    }
+    twin_series(label, c, &flying, plotted);
+    let stats = control_stats(&so.track, t_branch);
+    for st in &stats {
+        acc.rows.push((
+            format!(
+                "{name}, {}: {} mean / std / min / max",
+                label.replace('_', " "),
+                st.control
+            ),
+            format!(
+                "{:.2} / {:.2} / {:.2} / {:.2}",
+                st.mean, st.std, st.min, st.max
+            ),
+        ));
+    }
+    let (wm, wx, wup) = wind_felt(&so.track, t_branch);
+    acc.rows.push((
+        format!(
+            "{name}, {}: wind felt mean / max / max updraft (m/s)",
+            label.replace('_', " ")
+        ),
+        format!("{wm:.2} / {wx:.2} / {wup:.2}"),
+    ));
+    Ok(json!({
+        "wind": label,
+        "control_statistics": stats,
+        "wind_felt_mean_mps": wm,
+        "wind_felt_max_mps": wx,
+        "updraft_felt_max_mps": wup,
+        "drops": so.drops,
+        "mission_log": so.log,
+    }))
+}
+
+/// Roll and pitch, height and airspeed, and every control of one twin's airborne samples, in
+/// the twin's colour and its shades.
+fn twin_series(label: &str, c: [u8; 3], flying: &[&Telemetry], plotted: &mut AircraftSeries) {
+    let shade = |f: f64| c.map(|x| (x as f64 * f) as u8);
+    let ser = |lab: &str, f: &dyn Fn(&Telemetry) -> f64, col: [u8; 3]| Series {
+        label: format!("{lab}, {}", label.replace('_', " ")),
+        points: flying.iter().map(|t| (t.t_s / 60.0, f(t))).collect(),
+        color: col,
+    };
+    plotted
+        .attitude
+        .push(ser("roll (deg)", &|t| t.euler.roll_rad.to_degrees(), c));
+    plotted.attitude.push(ser(
+        "pitch (deg)",
+        &|t| t.euler.pitch_rad.to_degrees(),
+        shade(0.55),
+    ));
+    plotted.height.push(ser("height AGL (m)", &|t| t.agl_m, c));
+    plotted
+        .height
+        .push(ser("airspeed (m/s)", &|t| t.airspeed_mps, shade(0.55)));
+    if let Some(first) = flying.first() {
+        let names = control_values(first);
+        for (q, (cname, _)) in names.iter().enumerate() {
+            let f = 1.0 - 0.18 * q as f64;
+            plotted
+                .controls
+                .push(ser(cname, &|t| control_values(t)[q].1, shade(f)));
+        }
+    }
+}
+
+/// `paths.png`: both twins' paths and drops over the time-varying-wind run's fire (Figs. 17,
+/// 21).
+fn draw_paths(
+    s: &Scenario,
+    out: &Path,
+    coupled: &World,
+    lines: &[Polyline],
+    markers: &[Marker],
+) -> Result<(), SimError> {
     let d = coupled.fire.fuel.dims;
     let a = coupled.fire.fuel.cell_m as f64;
     let extent = (d.nx as f64 * a / 1000.0, d.ny as f64 * a / 1000.0);
-    let mut lines: Vec<Polyline> = Vec::new();
-    let mut markers: Vec<Marker> = Vec::new();
-    for (n, so) in coupled.sorties.iter().enumerate() {
-        let name = &so.spec.name;
-        let other: &Sortie = &constant.sorties[n];
-        let mut per_twin = Vec::new();
-        let mut attitude = Vec::new();
-        let mut height = Vec::new();
-        let mut control_series: Vec<Series> = Vec::new();
-        for (k, (label, w)) in twins.iter().enumerate() {
-            let so = &w.sorties[n];
-            let f = format!("track_{name}_{label}.csv");
-            write_track_csv(&out.join(&f), &w.fire, so)?;
-            files.push((
-                f,
-                format!("{name}, {}: track every second", label.replace('_', " ")),
-            ));
-            let c = colours[k];
-            let flying: Vec<&Telemetry> = so.track.iter().filter(|t| t.agl_m > 2.0).collect();
-            lines.push((
-                flying
-                    .iter()
-                    .map(|t| km((t.pos_enu_m.x, t.pos_enu_m.y)))
-                    .collect(),
-                c,
-            ));
-            for dr in &so.drops {
-                markers.push(Marker {
-                    x_km: dr.centre_m.0 / 1000.0,
-                    y_km: dr.centre_m.1 / 1000.0,
-                    color: c,
-                    label: format!("{name} {}", dr.index + 1),
-                });
-            }
-            let shade = |f: f64| c.map(|x| (x as f64 * f) as u8);
-            let ser = |lab: &str, f: &dyn Fn(&Telemetry) -> f64, col: [u8; 3]| Series {
-                label: format!("{lab}, {}", label.replace('_', " ")),
-                points: flying.iter().map(|t| (t.t_s / 60.0, f(t))).collect(),
-                color: col,
-            };
-            attitude.push(ser("roll (deg)", &|t| t.euler.roll_rad.to_degrees(), c));
-            attitude.push(ser(
-                "pitch (deg)",
-                &|t| t.euler.pitch_rad.to_degrees(),
-                shade(0.55),
-            ));
-            height.push(ser("height AGL (m)", &|t| t.agl_m, c));
-            height.push(ser("airspeed (m/s)", &|t| t.airspeed_mps, shade(0.55)));
-            if let Some(first) = flying.first() {
-                let names = control_values(first);
-                for (q, (cname, _)) in names.iter().enumerate() {
-                    let f = 1.0 - 0.18 * q as f64;
-                    control_series.push(ser(cname, &|t| control_values(t)[q].1, shade(f)));
-                }
-            }
-            let stats = control_stats(&so.track, t_branch);
-            for st in &stats {
-                rows.push((
-                    format!(
-                        "{name}, {}: {} mean / std / min / max",
-                        label.replace('_', " "),
-                        st.control
-                    ),
-                    format!(
-                        "{:.2} / {:.2} / {:.2} / {:.2}",
-                        st.mean, st.std, st.min, st.max
-                    ),
-                ));
-            }
-            let (wm, wx, wup) = wind_felt(&so.track, t_branch);
-            rows.push((
-                format!(
-                    "{name}, {}: wind felt mean / max / max updraft (m/s)",
-                    label.replace('_', " ")
-                ),
-                format!("{wm:.2} / {wx:.2} / {wup:.2}"),
-            ));
-            per_twin.push(json!({
-                "wind": label,
-                "control_statistics": stats,
-                "wind_felt_mean_mps": wm,
-                "wind_felt_max_mps": wx,
-                "updraft_felt_max_mps": wup,
-                "drops": so.drops,
-                "mission_log": so.log,
-            }));
-        }
-        let sep = track_separation_m(&so.track, &other.track);
-        rows.push((
-            format!("{name}: largest distance between the two paths (m)"),
-            format!("{sep:.1}"),
-        ));
-        aircraft_json.push(json!({
-            "aircraft": name,
-            "airframe": so.spec.airframe,
-            "largest_path_separation_m": sep,
-            "twins": per_twin,
-        }));
-        for (fname, title, ser) in [
-            (
-                format!("attitude_{name}.png"),
-                format!("{name}: roll and pitch in both winds (Figs. 18, 22)"),
-                &attitude,
-            ),
-            (
-                format!("height_speed_{name}.png"),
-                format!("{name}: height above ground and airspeed in both winds"),
-                &height,
-            ),
-            (
-                format!("controls_{name}.png"),
-                format!("{name}: controls in both winds (Figs. 19, 23)"),
-                &control_series,
-            ),
-        ] {
-            line_plot(&out.join(&fname), &title, "time (min)", "", ser, &[])?;
-            figures.push(Figure {
-                file: fname,
-                caption: title,
-            });
-        }
-    }
     map_png(
         &out.join("paths.png"),
         &format!(
@@ -350,23 +452,20 @@ fn write_outputs(
         ),
         &coupled.fire.map_image(),
         extent,
-        &lines,
-        &markers,
+        lines,
+        markers,
         &[
-            (colours[0], "time-varying wind (air model)"),
-            (colours[1], "constant boundary wind"),
+            (TWIN_COLOURS[0], "time-varying wind (air model)"),
+            (TWIN_COLOURS[1], "constant boundary wind"),
             ([200, 30, 20], "burning"),
             ([30, 30, 30], "burnt"),
         ],
     )?;
-    figures.insert(
-        0,
-        Figure {
-            file: "paths.png".into(),
-            caption: "paths over the fire (time-varying wind run) in both winds".into(),
-        },
-    );
-    // Burning cells of both runs.
+    Ok(())
+}
+
+/// `timeseries.csv`: burning cells of both runs.
+fn write_twin_burning(out: &Path, coupled: &World, constant: &World) -> Result<(), SimError> {
     let series: Vec<(f64, f64, f64)> = coupled
         .samples
         .iter()
@@ -385,31 +484,30 @@ fn write_outputs(
             .map(|r| vec![r.0, r.1, r.2])
             .collect::<Vec<_>>(),
     )?;
-    files.push(("timeseries.csv".into(), "burning cells of both runs".into()));
-    let sim_s = coupled.t_s();
-    let summary = json!({
+    Ok(())
+}
+
+/// `summary.json` of the comparison.
+fn comparison_summary(
+    s: &Scenario,
+    twins: &[&World; 2],
+    aircraft_json: Vec<serde_json::Value>,
+    t_branch: f64,
+    wall_s: f64,
+) -> serde_json::Value {
+    let [coupled, constant] = *twins;
+    json!({
         "scenario": s.name,
         "kind": "wind_comparison",
         "twins_part_at_s": t_branch,
         "statistics_from_s": t_branch,
-        "duration_s": sim_s,
-        "cells": d.cells(),
+        "duration_s": coupled.t_s(),
+        "cells": coupled.fire.fuel.dims.cells(),
         "air_window": coupled.air.as_ref().map(|a| a.window),
         "burnt_area_m2_time_varying_wind": coupled.fire.state.burnt_area_m2(coupled.fire.fuel.cell_m),
         "burnt_area_m2_constant_wind": constant.fire.state.burnt_area_m2(constant.fire.fuel.cell_m),
         "aircraft": aircraft_json,
         "wall_time_s": wall_s,
-        "model_wall_time": twins.iter().map(|(l, w)| json!({"twin": l, "fire_wall_s": w.wall.fire_s, "air_wall_s": w.wall.air_s, "aircraft_wall_s": w.wall.aircraft_s})).collect::<Vec<_>>(),
-    });
-    write_json(&out.join("summary.json"), &summary)?;
-    files.push(("report.html".into(), "this page".into()));
-    write_report(
-        &out.join("report.html"),
-        &format!("airattack: {}", s.name),
-        &s.description,
-        &rows,
-        &figures,
-        &files,
-    )?;
-    Ok(summary)
+        "model_wall_time": TWIN_LABELS.iter().zip(twins).map(|(l, w)| json!({"twin": l, "fire_wall_s": w.wall.fire_s, "air_wall_s": w.wall.air_s, "aircraft_wall_s": w.wall.aircraft_s})).collect::<Vec<_>>(),
+    })
 }
