@@ -6,8 +6,10 @@ use crate::error::SimError;
 use crate::output::gis::write_arrival;
 use crate::output::gis::write_gis;
 use crate::output::gis::MAP_LEGEND;
+use crate::scenario::RunSpec;
 use crate::scenario::Scenario;
 use crate::world::fire_world::build_fire;
+use crate::world::fire_world::FireWorld;
 use airattack_io::plot::{line_plot, map_png, Series};
 use airattack_io::report::{write_report, Figure};
 use airattack_io::table::{write_csv, write_json};
@@ -28,9 +30,45 @@ pub fn run_fire(
         .run
         .clone()
         .ok_or_else(|| SimError::config(file, "run", "(missing)", "required for a fire run"))?;
+    let mut rec = run_to_end(s, file, out, &mut w, &r, progress)?;
+    let head_ros = head_ros_from_reach(&rec.reach, rec.edge_t);
+    let gis = write_fire_products(s, out, &w, &r, &mut rec)?;
+    let wall_s = wall.elapsed().as_secs_f64();
+    let summary = fire_summary(s, &w, &rec, head_ros, gis, wall_s);
+    write_json(&out.join("summary.json"), &summary)?;
+    write_fire_report(s, out, &w, &rec, &summary, head_ros, wall_s)?;
+    Ok(summary)
+}
+
+/// What a fire run records on its way: the time series, the reach from the first ignition,
+/// when the fire first touched the domain edge, the maps drawn, and the model's wall time.
+struct FireRecord {
+    /// Per series time: t, burning, burnt-out, burnt area (m^2), ignited cells, heat release (MW).
+    rows: Vec<[f64; 6]>,
+    /// (t, reach from the first ignition, m).
+    reach: Vec<(f64, f64)>,
+    edge_t: f64,
+    map_files: Vec<String>,
+    model_wall_s: f64,
+}
+
+/// The map extent in km.
+fn extent_km(w: &FireWorld) -> (f64, f64) {
     let d = w.fuel.dims;
     let a = w.fuel.cell_m as f64;
-    let extent_km = (d.nx as f64 * a / 1000.0, d.ny as f64 * a / 1000.0);
+    (d.nx as f64 * a / 1000.0, d.ny as f64 * a / 1000.0)
+}
+
+/// Step the fire to the end of the run, recording a series row every `series_dt_s` (and at the
+/// end) and drawing each map when its time comes.
+fn run_to_end(
+    s: &Scenario,
+    file: &str,
+    out: &Path,
+    w: &mut FireWorld,
+    r: &RunSpec,
+    progress: &mut dyn FnMut(f64),
+) -> Result<FireRecord, SimError> {
     let first = s
         .ignition
         .first()
@@ -38,30 +76,23 @@ pub fn run_fire(
         .unwrap_or((0.0, 0.0));
     let mut maps: Vec<f64> = r.map_times_s.clone();
     maps.sort_by(f64::total_cmp);
-    let mut map_files = Vec::new();
-    let mut rows: Vec<[f64; 6]> = Vec::new();
-    let mut reach: Vec<(f64, f64)> = Vec::new();
-    let mut edge_t = f64::INFINITY;
+    let mut rec = FireRecord {
+        rows: Vec::new(),
+        reach: Vec::new(),
+        edge_t: f64::INFINITY,
+        map_files: Vec::new(),
+        model_wall_s: 0.0,
+    };
     let mut next_series = 0.0;
-    let mut model_wall = 0.0;
     let n_steps = (r.duration_s / r.fire_dt_s).ceil() as usize;
     w.light_due(0.0, file)?;
     for n in 0..=n_steps {
         let t = w.state.t_s;
         if t + 1e-9 >= next_series || n == n_steps {
-            let burnt = w.state.ever_ignited as f64;
-            let hrr: f64 = w.state.hrr_w_m2.iter().map(|&q| q as f64).sum::<f64>() * a * a;
-            rows.push([
-                t,
-                w.state.burning as f64,
-                w.state.burnt_out as f64,
-                burnt * a * a,
-                w.state.ever_ignited as f64,
-                hrr / 1e6,
-            ]);
-            reach.push((t, w.reach_m(first)));
-            if edge_t.is_infinite() && w.touches_edge() {
-                edge_t = t;
+            rec.rows.push(series_row(w));
+            rec.reach.push((t, w.reach_m(first)));
+            if rec.edge_t.is_infinite() && w.touches_edge() {
+                rec.edge_t = t;
             }
             next_series += r.series_dt_s;
         }
@@ -69,16 +100,8 @@ pub fn run_fire(
             let m = maps.remove(0);
             let name = format!("fire_map_t{:05}s.png", m.round() as i64);
             let title = format!("{}: fire at t = {:.0} min", s.name, t / 60.0);
-            map_png(
-                &out.join(&name),
-                &title,
-                &w.map_image(),
-                extent_km,
-                &[],
-                &[],
-                &MAP_LEGEND,
-            )?;
-            map_files.push(name);
+            draw_fire_map(out, &name, &title, w)?;
+            rec.map_files.push(name);
         }
         if n == n_steps {
             break;
@@ -89,12 +112,52 @@ pub fn run_fire(
         }
         let tm = Instant::now();
         w.light_due(t + dt, file)?;
-        crate::world::fire_world::apply(&mut w, s, file, t)?;
+        crate::world::fire_world::apply(w, s, file, t)?;
         w.step(dt, None)?;
-        model_wall += tm.elapsed().as_secs_f64();
+        rec.model_wall_s += tm.elapsed().as_secs_f64();
         progress((w.state.t_s / r.duration_s).min(1.0));
     }
-    let head_ros = head_ros_from_reach(&reach, edge_t);
+    Ok(rec)
+}
+
+/// One row of the time series at the fire's current time.
+fn series_row(w: &FireWorld) -> [f64; 6] {
+    let a = w.fuel.cell_m as f64;
+    let burnt = w.state.ever_ignited as f64;
+    let hrr: f64 = w.state.hrr_w_m2.iter().map(|&q| q as f64).sum::<f64>() * a * a;
+    [
+        w.state.t_s,
+        w.state.burning as f64,
+        w.state.burnt_out as f64,
+        burnt * a * a,
+        w.state.ever_ignited as f64,
+        hrr / 1e6,
+    ]
+}
+
+/// A fire map PNG with the map legend.
+fn draw_fire_map(out: &Path, name: &str, title: &str, w: &FireWorld) -> Result<(), SimError> {
+    map_png(
+        &out.join(name),
+        title,
+        &w.map_image(),
+        extent_km(w),
+        &[],
+        &[],
+        &MAP_LEGEND,
+    )?;
+    Ok(())
+}
+
+/// The end-of-run products: the time series, the arrival-time raster, the GIS layers (their
+/// names returned), the burning-cells curve and the final map (added to `rec.map_files`).
+fn write_fire_products(
+    s: &Scenario,
+    out: &Path,
+    w: &FireWorld,
+    r: &RunSpec,
+    rec: &mut FireRecord,
+) -> Result<Vec<String>, SimError> {
     write_csv(
         &out.join("timeseries.csv"),
         &[
@@ -105,13 +168,13 @@ pub fn run_fire(
             "ignited_cells",
             "heat_release_mw",
         ],
-        &rows,
+        &rec.rows,
     )?;
-    write_arrival(out, &w)?;
-    let gis = write_gis(out, &w, &r.map_times_s)?;
+    write_arrival(out, w)?;
+    let gis = write_gis(out, w, &r.map_times_s)?;
     let curve = Series {
         label: "burning cells".into(),
-        points: rows.iter().map(|r| (r[0] / 60.0, r[1])).collect(),
+        points: rec.rows.iter().map(|r| (r[0] / 60.0, r[1])).collect(),
         color: [200, 30, 20],
     };
     line_plot(
@@ -122,23 +185,28 @@ pub fn run_fire(
         &[curve],
         &[],
     )?;
-    map_png(
-        &out.join("fire_map_final.png"),
-        &format!("{}: fire at t = {:.0} min", s.name, w.state.t_s / 60.0),
-        &w.map_image(),
-        extent_km,
-        &[],
-        &[],
-        &MAP_LEGEND,
-    )?;
-    map_files.push("fire_map_final.png".into());
-    let wall_s = wall.elapsed().as_secs_f64();
-    let summary = json!({
+    let title = format!("{}: fire at t = {:.0} min", s.name, w.state.t_s / 60.0);
+    draw_fire_map(out, "fire_map_final.png", &title, w)?;
+    rec.map_files.push("fire_map_final.png".into());
+    Ok(gis)
+}
+
+/// `summary.json` of a fire run.
+fn fire_summary(
+    s: &Scenario,
+    w: &FireWorld,
+    rec: &FireRecord,
+    head_ros: Option<f64>,
+    gis: Vec<String>,
+    wall_s: f64,
+) -> serde_json::Value {
+    let (edge_t, model_wall) = (rec.edge_t, rec.model_wall_s);
+    json!({
         "scenario": s.name,
         "kind": "fire",
         "duration_s": w.state.t_s,
-        "cells": d.cells(),
-        "cell_m": a,
+        "cells": w.fuel.dims.cells(),
+        "cell_m": w.fuel.cell_m as f64,
         "burnt_area_m2": w.state.burnt_area_m2(w.fuel.cell_m),
         "burnt_area_ha": w.state.burnt_area_m2(w.fuel.cell_m) / 1e4,
         "burning_cells": w.state.burning,
@@ -155,12 +223,24 @@ pub fn run_fire(
             "timeseries": "timeseries.csv",
             "arrival_time": "arrival_time_s.asc",
             "burning_cells_plot": "burning_cells.png",
-            "maps": map_files,
+            "maps": rec.map_files,
             "report": "report.html",
             "gis": gis,
         },
-    });
-    write_json(&out.join("summary.json"), &summary)?;
+    })
+}
+
+/// `report.html` of a fire run: key figures, the maps and the burning-cells curve.
+fn write_fire_report(
+    s: &Scenario,
+    out: &Path,
+    w: &FireWorld,
+    rec: &FireRecord,
+    summary: &serde_json::Value,
+    head_ros: Option<f64>,
+    wall_s: f64,
+) -> Result<(), SimError> {
+    let edge_t = rec.edge_t;
     let fmt = |v: Option<f64>, d: usize| v.map_or("-".to_string(), |v| format!("{v:.d$}"));
     let rows = vec![
         (
@@ -193,7 +273,8 @@ pub fn run_fire(
             fmt(summary["fire_real_time_factor"].as_f64(), 0),
         ),
     ];
-    let mut figures: Vec<Figure> = map_files
+    let mut figures: Vec<Figure> = rec
+        .map_files
         .iter()
         .map(|f| Figure {
             file: f.clone(),
@@ -224,7 +305,7 @@ pub fn run_fire(
         &figures,
         &files,
     )?;
-    Ok(summary)
+    Ok(())
 }
 
 /// Head rate of spread (m/s): least-squares slope of the fire's reach from the first ignition
