@@ -11,6 +11,7 @@ use crate::scenario::air::BandProfile;
 use airattack_air::{
     self as air, sampler::visibility_m, Inputs, Params, Scratch, Species, State, NS,
 };
+use airattack_core::Dims3;
 use airattack_io::air_plots::{slice_png, Arrows, Colours, Slice};
 use airattack_io::write_atomic;
 use serde::Serialize;
@@ -98,31 +99,15 @@ pub fn run(
     let every = s
         .timeseries_every_s
         .map_or(10, |e| ((e / s.dt_s).round() as usize).max(1));
-    let mut outputs: Vec<usize> = s
-        .output_times_s
-        .iter()
-        .map(|t| (t / s.dt_s).round() as usize)
-        .filter(|&n| n >= 1)
-        .collect();
-    outputs.push(steps);
-    outputs.sort_unstable();
-    outputs.dedup();
+    let outputs = output_steps(s, steps);
     let mut rows = vec![row(&st, &p, 0.0, &air::StepReport::default(), s.dt_s)];
-    let mut carbon_in = 0.0;
-    let mut inflow = [0.0f64; NS];
-    let (mut heat_in, mut max_div, mut iters) = (0.0f64, 0.0f64, 0usize);
+    let mut books = Books::default();
     let mut pictures = Vec::new();
     for n in 1..=steps {
         prescribe(s, &mut inp, st.time_s, s.dt_s);
         let rep = air::step(&mut st, &p, &inp, &mut scratch, s.dt_s)
             .map_err(|e| SimError::Model(e.to_string()))?;
-        carbon_in += rep.heat.fuel_carbon_mol;
-        for (a, b) in inflow.iter_mut().zip(rep.boundary_inflow_mol) {
-            *a += b;
-        }
-        heat_in += rep.heat.relaxation_j + rep.heat.flux_j + rep.heat.gas_combustion_j;
-        max_div = max_div.max(rep.projection.final_divergence);
-        iters += rep.projection.iterations;
+        books.add(&rep);
         if n % every == 0 || n == steps {
             rows.push(row(&st, &p, st.time_s, &rep, s.dt_s));
         }
@@ -141,7 +126,8 @@ pub fn run(
             .map(|s| s.elements()[0] * g[s.index()])
             .sum()
     };
-    let budget = carbon(&fin.gas_mol) - carbon(&initial.gas_mol) - carbon_in - carbon(&inflow);
+    let budget =
+        carbon(&fin.gas_mol) - carbon(&initial.gas_mol) - books.carbon_in - carbon(&books.inflow);
     let summary = serde_json::json!({
         "kind": "air",
         "grid": { "nx": s.nx, "ny": s.ny, "nz": s.nz, "cell_m": s.cell_m },
@@ -157,16 +143,54 @@ pub fn run(
             .iter()
             .map(|sp| (sp.name().to_string(), serde_json::json!(fin.gas_mol[sp.index()])))
             .collect::<serde_json::Map<_, _>>(),
-        "fuel_carbon_burnt_mol": carbon_in,
+        "fuel_carbon_burnt_mol": books.carbon_in,
         "carbon_budget_residual_mol": budget,
-        "heat_added_j": heat_in,
-        "projection": { "max_divergence": max_div, "mean_pcg_iterations": iters as f64 / steps as f64 },
+        "heat_added_j": books.heat_in,
+        "projection": { "max_divergence": books.max_div, "mean_pcg_iterations": books.iters as f64 / steps as f64 },
         "outputs": pictures,
     });
     let text =
         serde_json::to_string_pretty(&summary).map_err(|e| SimError::Model(e.to_string()))?;
     write_atomic(&out.join("summary.json"), text.as_bytes())?;
     Ok(summary)
+}
+
+/// The steps after which the pictures are drawn: the scenario's output times and the last step,
+/// sorted, once each.
+fn output_steps(s: &AirScenario, steps: usize) -> Vec<usize> {
+    let mut outputs: Vec<usize> = s
+        .output_times_s
+        .iter()
+        .map(|t| (t / s.dt_s).round() as usize)
+        .filter(|&n| n >= 1)
+        .collect();
+    outputs.push(steps);
+    outputs.sort_unstable();
+    outputs.dedup();
+    outputs
+}
+
+/// Running totals over the steps: the carbon the fire put in and the inflow brought, the heat
+/// added, the projection's largest divergence and its iterations.
+#[derive(Default)]
+struct Books {
+    carbon_in: f64,
+    inflow: [f64; NS],
+    heat_in: f64,
+    max_div: f64,
+    iters: usize,
+}
+
+impl Books {
+    fn add(&mut self, rep: &air::StepReport) {
+        self.carbon_in += rep.heat.fuel_carbon_mol;
+        for (a, b) in self.inflow.iter_mut().zip(rep.boundary_inflow_mol) {
+            *a += b;
+        }
+        self.heat_in += rep.heat.relaxation_j + rep.heat.flux_j + rep.heat.gas_combustion_j;
+        self.max_div = self.max_div.max(rep.projection.final_divergence);
+        self.iters += rep.projection.iterations;
+    }
 }
 
 fn row(st: &State, p: &Params, t: f64, rep: &air::StepReport, dt: f64) -> Row {
@@ -227,12 +251,38 @@ fn write_timeseries(out: &Path, rows: &[Row]) -> Result<(), SimError> {
 /// Draw the slice pictures of the current state; returns the file names.
 fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<String>, SimError> {
     let d = p.dims;
-    let a = p.cell_m();
     let j = s
         .slice_y_m
-        .map_or(d.ny / 2, |y| ((y / a) as usize).min(d.ny - 1));
-    let (nx, nz) = (d.nx, d.nz);
-    let take = |f: &dyn Fn(usize, usize) -> f32| -> Vec<f32> {
+        .map_or(d.ny / 2, |y| ((y / p.cell_m()) as usize).min(d.ny - 1));
+    let mut pics = SlicePictures {
+        out,
+        d,
+        j,
+        cell_m: p.cell_m(),
+        tag: format!("t{:06.0}s", st.time_s),
+        files: Vec::new(),
+    };
+    draw_wind_and_temperature(&mut pics, st, p)?;
+    draw_smoke_and_visibility(&mut pics, st, p)?;
+    draw_gases(&mut pics, st)?;
+    Ok(pics.files)
+}
+
+/// The x-z slice at row `j` being drawn at one output time, and the files written so far.
+struct SlicePictures<'a> {
+    out: &'a Path,
+    d: Dims3,
+    j: usize,
+    cell_m: f64,
+    /// The output time in file names, `t000040s`.
+    tag: String,
+    files: Vec<String>,
+}
+
+impl SlicePictures<'_> {
+    /// A field's values over the slice, bottom layer first, x fastest.
+    fn take(&self, f: &dyn Fn(usize, usize) -> f32) -> Vec<f32> {
+        let (nx, nz) = (self.d.nx, self.d.nz);
         let mut v = Vec::with_capacity(nx * nz);
         for k in 0..nz {
             for i in 0..nx {
@@ -240,41 +290,52 @@ fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<Strin
             }
         }
         v
-    };
-    let t = st.time_s;
-    let tag = format!("t{:06.0}s", t);
-    let mut files = Vec::new();
-    let mut put = |name: String,
-                   title: String,
-                   unit: &str,
-                   vals: &[f32],
-                   colours,
-                   range,
-                   arrows|
-     -> Result<(), SimError> {
-        let path = out.join(&name);
+    }
+
+    /// Write one slice picture `{stem}_{tag}.png` and remember its name.
+    #[allow(clippy::too_many_arguments)] // reason: slice_png's own arguments, passed through
+    fn put(
+        &mut self,
+        stem: &str,
+        title: String,
+        unit: &str,
+        vals: &[f32],
+        colours: Colours,
+        range: Option<(f32, f32)>,
+        arrows: Option<Arrows>,
+    ) -> Result<(), SimError> {
+        let name = format!("{stem}_{}.png", self.tag);
         slice_png(
-            &path,
+            &self.out.join(&name),
             &title,
             unit,
             &Slice {
-                nx,
-                nz,
-                cell_m: a,
+                nx: self.d.nx,
+                nz: self.d.nz,
+                cell_m: self.cell_m,
                 values: vals,
             },
             colours,
             range,
             arrows,
         )?;
-        files.push(name);
+        self.files.push(name);
         Ok(())
-    };
-    let uc = take(&|i, k| {
+    }
+}
+
+/// Wind speed with arrows, and temperature with the same arrows.
+fn draw_wind_and_temperature(
+    pics: &mut SlicePictures,
+    st: &State,
+    p: &Params,
+) -> Result<(), SimError> {
+    let (d, j, t) = (pics.d, pics.j, st.time_s);
+    let uc = pics.take(&|i, k| {
         let c = d.idx(i, j, k);
         0.5 * (st.u[c] + st.u[c + 1])
     });
-    let wc = take(&|i, k| {
+    let wc = pics.take(&|i, k| {
         let c = d.idx(i, j, k);
         0.5 * (st.w[c] + st.w[c + d.sz()])
     });
@@ -284,8 +345,8 @@ fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<Strin
         .map(|(u, w)| (u * u + w * w).sqrt())
         .collect();
     let arrows = Arrows { u: &uc, w: &wc };
-    put(
-        format!("velocity_{tag}.png"),
+    pics.put(
+        "velocity",
         format!("Wind speed and direction, t = {t:.0} s"),
         "m/s",
         &speed,
@@ -293,18 +354,26 @@ fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<Strin
         None,
         Some(arrows),
     )?;
-    let temp = take(&|i, k| st.temperature_k(p, d.idx(i, j, k), k + 1));
-    put(
-        format!("temperature_{tag}.png"),
+    let temp = pics.take(&|i, k| st.temperature_k(p, d.idx(i, j, k), k + 1));
+    pics.put(
+        "temperature",
         format!("Air temperature, t = {t:.0} s"),
         "K",
         &temp,
         Colours::Heat,
         None,
         Some(arrows),
-    )?;
-    let gas = |sp: Species| take(&|i, k| st.gas[sp.index()][d.idx(i, j, k)]);
-    let smoke_conc = take(&|i, k| {
+    )
+}
+
+/// Smoke mass concentration, and the visibility through it (capped at 5 km).
+fn draw_smoke_and_visibility(
+    pics: &mut SlicePictures,
+    st: &State,
+    p: &Params,
+) -> Result<(), SimError> {
+    let (d, j, t) = (pics.d, pics.j, st.time_s);
+    let smoke_conc = pics.take(&|i, k| {
         let c = d.idx(i, j, k);
         let g: [f64; NS] = std::array::from_fn(|q| st.gas[q][c] as f64);
         let (_, sm, _) = air::sampler::composition_values(
@@ -314,8 +383,8 @@ fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<Strin
         );
         sm as f32
     });
-    put(
-        format!("smoke_{tag}.png"),
+    pics.put(
+        "smoke",
         format!("Smoke mass concentration, t = {t:.0} s"),
         "kg/m^3",
         &smoke_conc,
@@ -328,22 +397,27 @@ fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<Strin
         .map(|&m| visibility_m(m as f64) as f32)
         .map(|v| v.min(5000.0))
         .collect();
-    put(
-        format!("visibility_{tag}.png"),
+    pics.put(
+        "visibility",
         format!("Visibility (capped at 5 km), t = {t:.0} s"),
         "m",
         &vis,
         Colours::Visibility,
         Some((0.0, 5000.0)),
         None,
-    )?;
+    )
+}
+
+/// Every gas but smoke, in mol per cell.
+fn draw_gases(pics: &mut SlicePictures, st: &State) -> Result<(), SimError> {
+    let (d, j, t) = (pics.d, pics.j, st.time_s);
     for sp in Species::ALL {
         if sp == Species::Smoke {
             continue;
         }
-        let v = gas(sp);
-        put(
-            format!("{}_{tag}.png", sp.name()),
+        let v = pics.take(&|i, k| st.gas[sp.index()][d.idx(i, j, k)]);
+        pics.put(
+            sp.name(),
             format!("{} per cell, t = {t:.0} s", sp.name().to_uppercase()),
             "mol",
             &v,
@@ -352,7 +426,7 @@ fn draw(s: &AirScenario, st: &State, p: &Params, out: &Path) -> Result<Vec<Strin
             None,
         )?;
     }
-    Ok(files)
+    Ok(())
 }
 
 #[cfg(test)]
