@@ -1,5 +1,10 @@
 //! The command line as a user meets it: runs, listings, validation and bad input.
 
+// The PNG and shared-data helpers of the sim crate's tests.
+#[path = "../../sim/tests/common/mod.rs"]
+mod common;
+
+use common::{is_burning, Picture, BURNT};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -95,6 +100,38 @@ fn a_run_writes_summary_series_raster_maps_and_plot() {
     assert_eq!((g.geo.ncols, g.geo.nrows), (40, 30));
     let burnt = g.values.iter().filter(|v| v.is_some()).count() as f64 * 400.0;
     assert_eq!(burnt, summary["burnt_area_m2"].as_f64().unwrap());
+    // The pictures show the fire: the curve in the fire's red, and the maps with burning and
+    // burnt cells, more burnt at the end than at 10 min. A cell is about 23 x 26 pixels (the
+    // 40 x 30 grid over the plotting area), so the map's burnt pixels follow the burnt-out
+    // cells of the summary.
+    let curve = Picture::read(&out.join("burning_cells.png")).count_exact([200, 30, 20]);
+    assert!(
+        curve > 250,
+        "burning_cells.png: {curve} pixels of the curve's red"
+    );
+    let fire = |f: &str| {
+        let p = Picture::read(&out.join(f));
+        let n = (p.count_on_map(is_burning), p.count_on_map(|c| c == BURNT));
+        println!("{f}: burning and burnt pixels {n:?}");
+        n
+    };
+    let (burning_10, burnt_10) = fire("fire_map_t00600s.png");
+    let (burning, burnt) = fire("fire_map_final.png");
+    assert!(
+        burning_10 > 500 && burning > 500,
+        "burning cells on both maps"
+    );
+    assert!(
+        burnt > burnt_10 && burnt_10 > 0,
+        "burnt pixels grow: {burnt_10} at 10 min, {burnt} at the end"
+    );
+    let cells = summary["burnt_out_cells"].as_f64().unwrap();
+    let per_cell = burnt as f64 / cells;
+    println!("{per_cell:.0} burnt pixels per burnt-out cell");
+    assert!(
+        (560.0..=620.0).contains(&per_cell),
+        "the map's burnt pixels are the burnt-out cells at about 600 pixels each: {per_cell}"
+    );
     // No temporary files are left behind by the atomic writer.
     assert!(std::fs::read_dir(&out).unwrap().all(|e| !e
         .unwrap()

@@ -2,10 +2,29 @@
 //! short run of each aircraft writes its outputs, and bad input is refused with an error that
 //! names the file, the field, the value and what is allowed.
 
+mod common;
+
 use airattack_sim::run::flight as aircraft_run;
 use airattack_sim::scenario::builtin_list;
 use airattack_sim::scenario::flight::FlightScenario;
 use airattack_sim::{Scenario, SimError};
+use common::Picture;
+
+/// The flight plots' colours (run/flight.rs): the main run red, the companion blue, their pale
+/// roll and pitch, and the controls' palette after red and blue.
+const RED: [u8; 3] = [200, 30, 30];
+const BLUE: [u8; 3] = [30, 70, 200];
+const GREEN: [u8; 3] = [20, 140, 60];
+const PALE_RED: [u8; 3] = [240, 150, 150];
+const PALE_BLUE: [u8; 3] = [150, 170, 240];
+
+/// Pixels of exactly `c` in `out/f`, printed; a plotted line or bar has hundreds, a legend
+/// sample under 200.
+fn pixels(out: &std::path::Path, f: &str, c: [u8; 3]) -> usize {
+    let n = Picture::read(&out.join(f)).count_exact(c);
+    println!("{f}: {n} pixels of {c:?}");
+    n
+}
 
 fn flight_of(name: &str) -> FlightScenario {
     let s = Scenario::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -92,6 +111,46 @@ fn a_helicopter_drop_run_writes_track_plots_footprint_and_summary() {
         assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
     }
     assert!(track.lines().count() > 700);
+    // The pictures show both runs: the path (the companion's blue one lies under it until the
+    // drop), roll and pitch of the run with its drop (red, blue) and of the no-drop companion
+    // (pale), four helicopter controls, both runs' statistics bars, and the water on the
+    // ground under the red track.
+    let mut thin = Vec::new();
+    for (f, c) in [
+        ("path_3d.png", RED),
+        ("attitude.png", RED),
+        ("attitude.png", BLUE),
+        ("attitude.png", PALE_RED),
+        ("attitude.png", PALE_BLUE),
+        ("heading.png", GREEN),
+        ("controls.png", RED),
+        ("controls.png", BLUE),
+        ("controls.png", GREEN),
+        ("controls.png", [200, 140, 0]),
+        ("control_stats.png", RED),
+        ("control_stats.png", BLUE),
+        ("height_speed.png", RED),
+        ("height_speed.png", BLUE),
+        ("water.png", RED),
+    ] {
+        let n = pixels(&out, f, c);
+        if n <= 250 {
+            thin.push(format!("{f}: {n} pixels of {c:?}"));
+        }
+    }
+    assert!(
+        thin.is_empty(),
+        "a drawn series has hundreds of pixels: {thin:?}"
+    );
+    let water = Picture::read(&out.join("water.png"));
+    // depth_color: pale blue (200, 225, 245) at the least depth to navy (8, 48, 150) at the most.
+    let wet = water.count_on_map(|[r, g, b]| b >= 150 && r < 200 && g < 226 && b > r + 40);
+    let deep = water.count_on_map(|[r, g, b]| r < 60 && g < 90 && (150..=175).contains(&b));
+    println!("water.png: {wet} wet pixels, {deep} of them deep");
+    assert!(
+        wet > 2000 && deep > 50 && deep < wet,
+        "water.png shows a footprint with a deep core: {wet} wet, {deep} deep pixels"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }
 
@@ -101,7 +160,15 @@ fn an_airtanker_take_off_run_leaves_the_ground_and_climbs() {
     assert_eq!(s["controls_within_limits"], true);
     let agl = s["final"]["agl_m"].as_f64().unwrap();
     assert!(agl > 50.0, "airborne and climbing after 60 s: {agl} m");
-    assert!(out.join("path_3d.png").is_file());
+    // One run, no companion: the red path and no blue one.
+    let (red, blue) = (
+        pixels(&out, "path_3d.png", RED),
+        pixels(&out, "path_3d.png", BLUE),
+    );
+    assert!(
+        red > 250 && blue == 0,
+        "path_3d.png: {red} red (the run), {blue} blue (no companion) pixels"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }
 

@@ -1,8 +1,11 @@
 //! The coupled framework without the air model (fast): missions, water bookkeeping, twins,
 //! determinism and bad input. (Runs with the air model are exercised by `coupled-quick`.)
 
+mod common;
+
 use airattack_sim::coupler::World;
 use airattack_sim::Scenario;
+use common::{is_burning, Picture, BURNT};
 
 const BASE: &str = r#"
 name = "t"
@@ -94,6 +97,91 @@ fn drops_happen_near_their_times_and_conserve_water_from_tank_to_ground() {
         "{:?}",
         so.log
     );
+}
+
+/// A wet cell on the fire map (`FireWorld::map_image`): the cell's colour halved, blue raised by
+/// 140 (blue 140-200; the aircraft track's 230 is apart, but its anti-aliased edges over green
+/// fuel match too, so maps are compared twin against twin).
+fn is_wet([r, g, b]: [u8; 3]) -> bool {
+    (140..200).contains(&b) && b > r + 40 && b > g + 40
+}
+
+/// The whole coupled run through `airattack_sim::run`: its files, and pictures that show what
+/// the summary says: the twins' burning-cell curves, the fire (burning, burnt, wet cells) under
+/// the track on both twins' maps and water only on the drop twin's, the track plots.
+#[test]
+fn a_coupled_run_writes_maps_that_show_the_fire_the_track_and_the_water() {
+    let text = BASE.replacen("[run]\n", "[run]\nmap_times_s = [1500.0]\n", 1);
+    let s = Scenario::from_toml(&text, "t.toml").unwrap();
+    let out = std::env::temp_dir().join(format!("aa-coupled-run-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let summary = airattack_sim::run(&s, "t.toml", &out, &mut |_| {}).unwrap();
+    assert_eq!(summary["kind"], "coupled");
+    for f in [
+        "summary.json",
+        "timeseries.csv",
+        "report.html",
+        "track_h.csv",
+        "tracks.geojson",
+        "tracks.kml",
+        "fire_map_drops_t01500s.png",
+        "fire_map_no_drops_t01500s.png",
+        "fire_map_drops_final.png",
+        "fire_map_no_drops_final.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let curves = Picture::read(&out.join("burning_cells.png"));
+    let (drops, none) = (
+        curves.count_exact([200, 30, 20]),
+        curves.count_exact([60, 60, 60]),
+    );
+    assert!(
+        drops > 250 && none > 250,
+        "burning_cells.png: with drops {drops}, without {none} pixels"
+    );
+    let track = [40, 90, 230];
+    let count = |f: &str| {
+        let p = Picture::read(&out.join(f));
+        let n = (
+            p.count_on_map(is_burning),
+            p.count_on_map(|c| c == BURNT),
+            p.count_on_map(is_wet),
+            p.count_on_map(|c| c == track),
+        );
+        println!("{f}: burning, burnt, wet, track pixels {n:?}");
+        n
+    };
+    let (burning, burnt, wet, on_track) = count("fire_map_drops_final.png");
+    assert!(
+        burning > 500 && burnt > 500,
+        "the fire on the drop twin's map"
+    );
+    assert!(on_track > 250, "the track over the map: {on_track} pixels");
+    let (burning_0, burnt_0, wet_0, on_track_0) = count("fire_map_no_drops_final.png");
+    assert!(
+        burning_0 > 500 && on_track_0 > 250,
+        "fire and track on the no-drop map"
+    );
+    assert!(
+        burnt <= burnt_0,
+        "the drops burn no more: {burnt} against {burnt_0}"
+    );
+    // Measured: 2727 against 1346 (the track's edges); the two loads wet about ten cells of
+    // about 130 pixels each.
+    assert!(
+        wet > wet_0 + 800,
+        "the drops' water on the map: {wet} bluish pixels against {wet_0} without drops"
+    );
+    let plots = Picture::read(&out.join("aircraft_height_speed.png"));
+    for c in [track, [20, 45, 115]] {
+        let n = plots.count_exact(c);
+        assert!(n > 250, "aircraft_height_speed.png: {n} pixels of {c:?}");
+    }
+    let path = Picture::read(&out.join("aircraft_path_3d.png"));
+    let n = path.count_on_map(|c| c == track);
+    assert!(n > 250, "aircraft_path_3d.png: {n} track pixels");
+    std::fs::remove_dir_all(&out).unwrap();
 }
 
 #[test]

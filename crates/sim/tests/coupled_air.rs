@@ -1,6 +1,8 @@
 //! The coupled framework with the air model: the air window against the whole domain, the
 //! aircraft's force as the air's momentum, and a helicopter over a plume.
 
+mod common;
+
 use airattack_aircraft::flight::Flight;
 use airattack_aircraft::ground::Ground;
 use airattack_aircraft::model::{Controls, Params as AcParams};
@@ -10,6 +12,7 @@ use airattack_aircraft::wind::Wind;
 use airattack_sim::coupler::World;
 use airattack_sim::exchange::{air_to_aircraft, aircraft_to_air};
 use airattack_sim::Scenario;
+use common::{is_burning, Picture, BURNT};
 use glam::DVec3;
 
 /// A small coupled fire (no aircraft) on flat ground; `window` is the `[atmosphere.window]`
@@ -368,6 +371,41 @@ fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
     ] {
         assert!(out.join(f).is_file(), "{f} written");
     }
+    // The pictures: both twins' paths (blue: time-varying wind, orange: constant wind) over the
+    // fire's burning and burnt cells, and both twins' series in each plot, the roll in the
+    // twin's colour, the pitch in its shade 0.55.
+    let (tv, cw) = ([30, 80, 220], [230, 120, 20]);
+    let paths = Picture::read(&out.join("paths.png"));
+    let on_map = |c: [u8; 3]| paths.count_on_map(|p| p == c);
+    let (burning, burnt) = (paths.count_on_map(is_burning), on_map(BURNT));
+    println!(
+        "paths.png: {} time-varying, {} constant-wind path pixels, {burning} burning, {burnt} burnt",
+        on_map(tv),
+        on_map(cw)
+    );
+    assert!(on_map(tv) > 250 && on_map(cw) > 250, "both paths drawn");
+    assert!(burning > 500 && burnt > 500, "the fire on the map");
+    // The constant-wind twin's series are drawn over the time-varying twin's, which show where
+    // the two part (and in the legend, about 40 pixels): hundreds of pixels for the one on top,
+    // over a hundred for the one beneath.
+    let shade = |c: [u8; 3]| c.map(|x| (x as f64 * 0.55) as u8);
+    let mut thin = Vec::new();
+    for (f, colours) in [
+        ("attitude_h.png", vec![tv, cw, shade(tv), shade(cw)]),
+        ("height_speed_h.png", vec![tv, cw, shade(tv), shade(cw)]),
+        ("controls_h.png", vec![tv, cw]),
+    ] {
+        let p = Picture::read(&out.join(f));
+        for c in colours {
+            let n = p.count_exact(c);
+            println!("{f}: {n} pixels of {c:?}");
+            let least = if c == tv || c == shade(tv) { 100 } else { 250 };
+            if n <= least {
+                thin.push(format!("{f}: {n} pixels of {c:?}"));
+            }
+        }
+    }
+    assert!(thin.is_empty(), "series too thin to be drawn: {thin:?}");
     let twins = summary["aircraft"][0]["twins"].as_array().unwrap();
     let (coupled, constant) = (&twins[0], &twins[1]);
     assert_eq!(coupled["wind"], "time_varying_wind");

@@ -1,5 +1,7 @@
 //! The built-in `tubbs-2017` scenario on the real LANDFIRE landscape of ../shared/data/tubbs-2017
-//! (skipped with a note when the folder is absent).
+//! (skipped with a loud note when the folder is absent; a failure naming it when `CI` is set).
+
+mod common;
 
 use airattack_io::geotiff::read_geotiff;
 use airattack_io::proj::MapCrs;
@@ -15,13 +17,9 @@ fn repo_root() -> PathBuf {
 }
 
 /// The built-in scenario with relative paths resolved against the repository root (as when run
-/// from there), or None when the data is absent.
+/// from there), or None when the data is absent (outside CI; in CI its absence fails).
 fn tubbs() -> Option<Scenario> {
-    let data = repo_root().join("../shared/data/tubbs-2017");
-    if !data.join("fbfm40b.tif").exists() {
-        println!("note: {} absent; Tubbs test skipped", data.display());
-        return None;
-    }
+    common::shared_data("tubbs-2017", "fbfm40b.tif")?;
     let mut s = Scenario::load("tubbs-2017").expect("built-in tubbs-2017 parses");
     s.base_dir = repo_root();
     Some(s)
