@@ -87,9 +87,10 @@ fn air_window_matches_the_whole_domain() {
     );
     println!("burnt area: window {ba} m^2, whole domain {bb} m^2");
     assert!(bb > 20.0 * 400.0, "the fire spread: {bb} m^2");
+    // 54000 against 55200 m^2 measured (2.2 %).
     assert!(
-        (ba - bb).abs() <= 0.05 * bb,
-        "burnt area within 5 %: {ba} against {bb}"
+        (ba - bb).abs() <= 0.03 * bb,
+        "burnt area within 3 %: {ba} against {bb}"
     );
     // The fuel-bed wind within the window agrees with the whole domain's: RMS over the
     // window's cells, and the largest difference.
@@ -117,8 +118,11 @@ fn air_window_matches_the_whole_domain() {
         wa.window
     );
     // The plume's eddies are not reproduced eddy for eddy once the boundary moves (largest
-    // differences sit inside the plume); 1 m/s RMS is a quarter of the 4 m/s inflow.
-    assert!(rms < 1.0, "fuel-bed wind rms difference {rms} m/s");
+    // differences sit inside the plume); 0.47 m/s RMS measured, an eighth of the 4 m/s inflow.
+    assert!(
+        rms < 0.6,
+        "fuel-bed wind rms difference {rms} m/s, 0.47 measured"
+    );
 }
 
 /// Momentum of the air's departure from rest: sum of rho_amb u a^3 over the interior faces.
@@ -256,9 +260,10 @@ fn aircraft_force_appears_as_the_airs_momentum() {
             "{label}: after a whole air step the air keeps {:.3} of F dt",
             gain / want
         );
+        // 0.752 measured.
         assert!(
-            (0.6..=1.0).contains(&(gain / want)),
-            "{label}: the air keeps {} of F dt",
+            (0.7..=0.8).contains(&(gain / want)),
+            "{label}: the air keeps {} of F dt, 0.752 measured",
             gain / want
         );
     }
@@ -286,7 +291,11 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
         "updraft over the fire {up:.2} m/s, beside it {:.3} m/s",
         beside.wind_enu_mps(hold, 0.0).z
     );
-    assert!(up > 1.0, "the plume rises over the fire: {up} m/s");
+    // 3.40 m/s measured.
+    assert!(
+        (2.5..=4.5).contains(&up),
+        "the plume rises over the fire: {up} m/s, 3.40 measured"
+    );
 
     // Height above the hold (peak, at the end) and collective at the end.
     let fly = |wind: Wind| -> (f64, f64, f64) {
@@ -323,19 +332,22 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
         coll_calm.to_degrees(),
         coll.to_degrees()
     );
+    // Measured: a 0.136 m peak (under 1 mm in calm air), back to under 1 mm after 90 s.
     assert!(
-        peak > 0.05 && peak > 20.0 * peak_calm.max(1e-4),
-        "the plume lifts it: {peak} m against {peak_calm} m in calm air"
+        (0.08..=0.25).contains(&peak) && peak > 20.0 * peak_calm.max(1e-4),
+        "the plume lifts it: {peak} m (0.136 measured) against {peak_calm} m in calm air"
     );
     assert!(
-        last.abs() < 0.5 * peak,
+        last.abs() < 0.1 * peak,
         "the autopilot brings it back: {last} m after a {peak} m rise"
     );
     // The updraft raises every blade's angle of attack: the autopilot answers with less
     // collective pitch.
+    // 8.86 against 9.27 deg measured: 0.41 deg less.
+    let less = (coll_calm - coll).to_degrees();
     assert!(
-        coll < coll_calm - 0.2f64.to_radians(),
-        "collective lowered in the updraft: {} against {} deg",
+        (0.25..=0.6).contains(&less),
+        "collective lowered in the updraft by {less} deg (0.41 measured): {} against {} deg",
         coll.to_degrees(),
         coll_calm.to_degrees()
     );
@@ -433,9 +445,11 @@ fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
         up(constant).abs() < 1e-9,
         "the boundary wind has no vertical part"
     );
+    // 2.05 m/s measured.
     assert!(
-        up(coupled) > 0.05,
-        "the coupled flight feels vertical air motion"
+        (1.5..=2.8).contains(&up(coupled)),
+        "the coupled flight feels the plume's updraft: {} m/s, 2.05 measured",
+        up(coupled)
     );
     let _ = std::fs::remove_dir_all(&out);
 }

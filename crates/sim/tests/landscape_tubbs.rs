@@ -104,7 +104,13 @@ fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
     let summary = airattack_sim::run::fire::run_fire(&s, FILE, &out, &mut |_| {}).unwrap();
     println!("run in {:.1} s: {summary}", t.elapsed().as_secs_f64());
     let burnt_ha = summary["burnt_area_ha"].as_f64().unwrap();
-    assert!(burnt_ha > 10.0, "{burnt_ha} ha");
+    // 413.6 ha measured (40 min of the LANDFIRE fuels under the scenario's wind); the bound
+    // leaves room for small model changes, not for a fire that failed to spread or ran away.
+    // (Issue 13's wind-path fix changes surface-fuel spread: re-measure after it.)
+    assert!(
+        (300.0..=530.0).contains(&burnt_ha),
+        "burnt area after 40 min {burnt_ha} ha, 413.6 ha measured"
+    );
     assert_eq!(summary["nodata_fraction"].as_f64(), Some(0.0), "{summary}");
     let l = load(s.landscape.as_ref().unwrap(), &s, FILE).unwrap();
     let d = l.fuel.dims;
