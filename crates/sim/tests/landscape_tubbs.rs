@@ -1,5 +1,7 @@
 //! The built-in `tubbs-2017` scenario on the real LANDFIRE landscape of ../shared/data/tubbs-2017
-//! (skipped with a note when the folder is absent).
+//! (skipped with a loud note when the folder is absent; a failure naming it when `CI` is set).
+
+mod common;
 
 use airattack_io::geotiff::read_geotiff;
 use airattack_io::proj::MapCrs;
@@ -15,13 +17,9 @@ fn repo_root() -> PathBuf {
 }
 
 /// The built-in scenario with relative paths resolved against the repository root (as when run
-/// from there), or None when the data is absent.
+/// from there), or None when the data is absent (outside CI; in CI its absence fails).
 fn tubbs() -> Option<Scenario> {
-    let data = repo_root().join("../shared/data/tubbs-2017");
-    if !data.join("fbfm40b.tif").exists() {
-        println!("note: {} absent; Tubbs test skipped", data.display());
-        return None;
-    }
+    common::shared_data("tubbs-2017", "fbfm40b.tif")?;
     let mut s = Scenario::load("tubbs-2017").expect("built-in tubbs-2017 parses");
     s.base_dir = repo_root();
     Some(s)
@@ -106,7 +104,13 @@ fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
     let summary = airattack_sim::run::fire::run_fire(&s, FILE, &out, &mut |_| {}).unwrap();
     println!("run in {:.1} s: {summary}", t.elapsed().as_secs_f64());
     let burnt_ha = summary["burnt_area_ha"].as_f64().unwrap();
-    assert!(burnt_ha > 10.0, "{burnt_ha} ha");
+    // 413.6 ha measured (40 min of the LANDFIRE fuels under the scenario's wind); the bound
+    // leaves room for small model changes, not for a fire that failed to spread or ran away.
+    // (Issue 13's wind-path fix changes surface-fuel spread: re-measure after it.)
+    assert!(
+        (300.0..=530.0).contains(&burnt_ha),
+        "burnt area after 40 min {burnt_ha} ha, 413.6 ha measured"
+    );
     assert_eq!(summary["nodata_fraction"].as_f64(), Some(0.0), "{summary}");
     let l = load(s.landscape.as_ref().unwrap(), &s, FILE).unwrap();
     let d = l.fuel.dims;
