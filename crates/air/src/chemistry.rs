@@ -127,7 +127,7 @@ pub fn wood_atoms_per_carbon() -> [f64; 4] {
 }
 
 /// Mol of carbon in one kilogram of dry wood (39.13 mol/kg).
-pub fn wood_carbon_mol_per_kg() -> f64 {
+pub fn wood_carbon_mol_kg() -> f64 {
     WOOD_MASS_FRACTIONS[0] / ATOM_MASS_KG_MOL[0]
 }
 
@@ -364,7 +364,7 @@ mod tests {
         let mass: f64 = (0..4)
             .map(|k| w[k] * ATOM_MASS_KG_MOL[[0, 1, 2, 3][k]])
             .sum();
-        assert!((wood_carbon_mol_per_kg() * mass - 1.0).abs() < 1e-12);
+        assert!((wood_carbon_mol_kg() * mass - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //! up through horizontal planes in a steady state (a validation case checks this).
 
 use crate::atmosphere::CP_AIR;
-use crate::chemistry::{wood_carbon_mol_per_kg, Chemistry, NS};
+use crate::chemistry::{wood_carbon_mol_kg, Chemistry, NS};
 use crate::grid::layers_mut;
 use crate::inputs::Inputs;
 use crate::params::Params;
@@ -65,7 +65,7 @@ pub fn fire(
             let exner = p.ambient.exner[pk] as f64;
             let t_fire = inp.fire_temperature_k[g] as f64;
             if fuel > 0.0 {
-                let carbon = fuel * h2 * wood_carbon_mol_per_kg();
+                let carbon = fuel * h2 * wood_carbon_mol_kg();
                 let mut amounts: [f64; NS] = std::array::from_fn(|k| gas[k][c] as f64);
                 chem.burn_wood(&mut amounts, carbon, t_fire);
                 // The flames burn what they can of the CO and CH4 they make at their own

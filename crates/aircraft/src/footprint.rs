@@ -20,8 +20,6 @@ use crate::error::{check_positive, check_range, AircraftError};
 use crate::ground::Ground;
 use crate::wind::Wind;
 
-/// One US coverage level (1 gal per 100 ft^2), kg/m^2.
-pub const GPC_KGPM2: f64 = 0.4075;
 
 /// A regular grid of cells (the fire grid): cell (i, j) covers
 /// [x0 + i a, x0 + (i + 1) a] x [y0 + j a, y0 + (j + 1) a]; its index is i + nx j.
@@ -328,6 +326,7 @@ impl DepthMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use airattack_core::units::KG_M2_PER_GPC;
 
     #[test]
     fn phi_is_the_normal_cdf_at_tabulated_points() {
@@ -449,7 +448,7 @@ mod tests {
             map.add(&d);
             t += dt;
         }
-        let (len, wid) = map.extent(GPC_KGPM2, DVec3::X);
+        let (len, wid) = map.extent(KG_M2_PER_GPC, DVec3::X);
         eprintln!("MAFFS footprint {len} x {wid} m");
         assert!((340.0..460.0).contains(&len), "length {len}");
         assert!((18.0..30.0).contains(&wid), "width {wid}");

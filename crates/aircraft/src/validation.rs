@@ -10,7 +10,7 @@ use crate::atmosphere::isa;
 use crate::body::{body_derivative, rk4, BodyState, Loads, MassProps};
 use crate::fixed_wing::{FwControls, FwParams};
 use crate::flight::Flight;
-use crate::footprint::{DepthMap, GridSpec, SprayModel, GPC_KGPM2};
+use crate::footprint::{DepthMap, GridSpec, SprayModel};
 use crate::frames::{enu_of_heading, Euler};
 use crate::ground::Ground;
 use crate::model::{step, telemetry, Airframe, Controls, Inputs, Params, State};
@@ -18,6 +18,7 @@ use crate::plan::{Plan, Waypoint};
 use crate::rotor::{hover_performance, InflowModel, RotorParams, SwashInputs};
 use crate::trim::{trim_fixed_wing, trim_helicopter, TrimTarget};
 use crate::wind::Wind;
+use airattack_core::units::KG_M2_PER_GPC;
 
 const KT: f64 = 0.514_444;
 const SLUG_FT2: f64 = 1.355_817_9;
@@ -1081,7 +1082,7 @@ fn maffs() -> CaseOutcome {
     let Some((_, map)) = &f.spray else {
         unreachable!()
     };
-    let (len, wid) = map.extent(GPC_KGPM2, DVec3::Y);
+    let (len, wid) = map.extent(KG_M2_PER_GPC, DVec3::Y);
     let _ = FwControls::default();
     CaseOutcome {
         checks: vec![

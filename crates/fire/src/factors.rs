@@ -28,11 +28,11 @@ pub fn crossing_time_eq14(a_m: f64, q_ig_j_m2: f64, phi_ft: f64, p_f_w: f64) -> 
 
 /// Wind factor K_w = exp(k_w V cos(theta_w)) (paper eq 16).
 ///
-/// `k_w_s_per_m`: wind constant, s/m; `v_mps`: wind speed at the fuel bed, m/s; `cos_theta`:
+/// `k_w_s_m`: wind constant, s/m; `v_mps`: wind speed at the fuel bed, m/s; `cos_theta`:
 /// cosine of the angle between the wind's horizontal projection and the spread direction.
 #[inline]
-pub fn k_wind(k_w_s_per_m: f32, v_mps: f32, cos_theta: f32) -> f32 {
-    (k_w_s_per_m * v_mps * cos_theta).exp()
+pub fn k_wind(k_w_s_m: f32, v_mps: f32, cos_theta: f32) -> f32 {
+    (k_w_s_m * v_mps * cos_theta).exp()
 }
 
 /// Slope factor K_t = exp(+-k_t tan(|theta|)^1.2) (paper eq 17): `+` upslope (tan > 0),

@@ -26,7 +26,7 @@ fn prescribe(s: &AirScenario, inp: &mut Inputs, t: f64, dt: f64) {
     }
     let a = s.cell_m;
     let fuel_rate = match (f.carbon_mol_s_per_cell, f.fuel_kg_m2_s) {
-        (Some(c), _) => c / (air::chemistry::wood_carbon_mol_per_kg() * a * a),
+        (Some(c), _) => c / (air::chemistry::wood_carbon_mol_kg() * a * a),
         (None, Some(q)) => q,
         (None, None) => 0.0,
     };

@@ -13,7 +13,7 @@ use crate::scenario::flight::model_err;
 use crate::scenario::flight::Compare;
 use crate::scenario::flight::FlightScenario;
 use airattack_aircraft::flight::Flight;
-use airattack_aircraft::footprint::{DepthMap, SprayModel, GPC_KGPM2};
+use airattack_aircraft::footprint::{DepthMap, SprayModel};
 use airattack_aircraft::glam::DVec3;
 use airattack_aircraft::ground::Ground;
 use airattack_aircraft::model::{Airframe, Controls, Params, Report, State, Telemetry};
@@ -21,6 +21,7 @@ use airattack_aircraft::plan::Plan;
 use airattack_aircraft::trim::{trim_fixed_wing, trim_helicopter, TrimTarget};
 use airattack_aircraft::wind::Wind;
 use airattack_core::geo::GeoOrigin;
+use airattack_core::units::KG_M2_PER_GPC;
 use airattack_io::aircraft_plots::{
     control_stats, depth_color, path_3d, ControlStat, StatRun, Track3d,
 };
@@ -651,8 +652,12 @@ fn water_footprint(
         .find(|(t, _)| t.released_kg > 0.0)
         .map(|(t, _)| t.vel_enu_mps)
         .unwrap_or(DVec3::Y);
-    let (len, wid) = map.extent(GPC_KGPM2, dir);
-    let covered: usize = map.depth_kgpm2.iter().filter(|&&v| v >= GPC_KGPM2).count();
+    let (len, wid) = map.extent(KG_M2_PER_GPC, dir);
+    let covered: usize = map
+        .depth_kgpm2
+        .iter()
+        .filter(|&&v| v >= KG_M2_PER_GPC)
+        .count();
     Ok(serde_json::json!({
         "released_kg": rows.last().map(|r| r.0.released_kg).unwrap_or(0.0),
         "on_grid_kg": map.on_grid_kg,
