@@ -20,7 +20,6 @@ use crate::error::{check_positive, check_range, AircraftError};
 use crate::ground::Ground;
 use crate::wind::Wind;
 
-
 /// A regular grid of cells (the fire grid): cell (i, j) covers
 /// [x0 + i a, x0 + (i + 1) a] x [y0 + j a, y0 + (j + 1) a]; its index is i + nx j.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -400,13 +400,77 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
         (Some(a), Some(b), Some(c), Some(e)) => Some([a, b, c, e]),
         _ => None,
     };
-    let dims = Dims2::new(d.nx, d.ny);
     let n = d.nx * d.ny;
-    // Per-cell samples.
+    let samples = sample_cells(&pts, dem, fuel, canopy_layers);
+    let (code_counts, classes) = fuel_classes(spec, &samples.codes, file, || {
+        (format!("landscape.{}", fuel.field), rel_of(&fuel.field))
+    })?;
+    if samples.heights.iter().all(Option::is_none) {
+        return Err(SimError::config(
+            file,
+            "landscape.dem",
+            rel_of("dem"),
+            "elevation data over the domain (every cell is nodata)",
+        ));
+    }
+    let built = build_bed(d, &samples, &classes, &spec.moistures());
+    let (nodata, nonburn, crown) = (built.nodata, built.nonburn, built.crown);
+    let nf = n as f64;
+    let src = match &spec.lcp {
+        Some(l) => format!("landscape {l}"),
+        None => format!(
+            "landscape rasters {}",
+            layers
+                .iter()
+                .map(|l| rel_of(&l.field))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    notes.insert(0, format!("{src}; CRS {}", crs.describe()));
+    notes.push(format!(
+        "landscape: {:.2} % of the domain is nodata (non-burnable); {:.1} % cannot burn in all; {:.1} % has canopy fuel; {} fuel codes ({:?} table)",
+        100.0 * nodata as f64 / nf,
+        100.0 * nonburn as f64 / nf,
+        100.0 * crown as f64 / nf,
+        code_counts.len(),
+        spec.fuel_codes
+    ));
+    Ok(Landscape {
+        fuel: built.fuel,
+        loads: built.loads,
+        codes: samples.codes,
+        nodata_fraction: nodata as f64 / nf,
+        non_burnable_fraction: nonburn as f64 / nf,
+        crown_fraction: crown as f64 / nf,
+        code_counts,
+        crs,
+        notes,
+        wind_law: built.wind_law,
+        classes,
+    })
+}
+
+/// What the layers say at each domain cell (south row first): elevation (bilinear, m), fuel code
+/// and canopy (nearest); None where a layer has no data.
+struct Samples {
+    heights: Vec<Option<f64>>,
+    codes: Vec<Option<i32>>,
+    canopies: Vec<Option<Canopy>>,
+}
+
+/// Sample the layers at the cell centres `pts` (in the layers' CRS).
+fn sample_cells(
+    pts: &[(f64, f64)],
+    dem: &Layer,
+    fuel: &Layer,
+    canopy_layers: Option<[&Layer; 4]>,
+) -> Samples {
+    let n = pts.len();
     let mut heights: Vec<Option<f64>> = Vec::with_capacity(n);
     let mut codes: Vec<Option<i32>> = Vec::with_capacity(n);
     let mut canopies: Vec<Option<Canopy>> = Vec::with_capacity(n);
-    for &(x, y) in &pts {
+    for &(x, y) in pts {
         heights.push(dem.raster.bilinear(dem.band, x, y).map(|v| v * dem.scale));
         codes.push(
             fuel.raster
@@ -432,7 +496,21 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
             }
         });
     }
-    // Every code must be defined by the table or an override.
+    Samples {
+        heights,
+        codes,
+        canopies,
+    }
+}
+
+/// The fuel class of every code in the domain, from the table or an override, with the codes'
+/// cell counts; the error (at `field()`: field, file) lists the undefined codes.
+fn fuel_classes(
+    spec: &LandscapeSpec,
+    codes: &[Option<i32>],
+    file: &str,
+    field: impl Fn() -> (String, String),
+) -> Result<(BTreeMap<i32, usize>, BTreeMap<i32, FuelClass>), SimError> {
     let mut code_counts: BTreeMap<i32, usize> = BTreeMap::new();
     for c in codes.iter().flatten() {
         *code_counts.entry(*c).or_default() += 1;
@@ -465,10 +543,11 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
             .iter()
             .map(|c| format!("{c} ({} cells)", code_counts[c]))
             .collect();
+        let (name, rel) = field();
         return Err(SimError::config(
             file,
-            &format!("landscape.{}", fuel.field),
-            rel_of(&fuel.field),
+            &name,
+            rel,
             format!(
                 "fuel codes of the {:?} table (or landscape.fuel_codes = \"anderson13\", or [landscape.fuel_override.CODE] tables); undefined codes in the domain: {}",
                 spec.fuel_codes,
@@ -476,23 +555,38 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
             ),
         ));
     }
-    // Terrain: cells without elevation take the nearest cell's (they cannot burn anyway).
-    let valid_h: Vec<f64> = heights.iter().flatten().copied().collect();
-    if valid_h.is_empty() {
-        return Err(SimError::config(
-            file,
-            "landscape.dem",
-            rel_of("dem"),
-            "elevation data over the domain (every cell is nodata)",
-        ));
-    }
+    Ok((code_counts, classes))
+}
+
+/// The fuel bed, loads and wind laws of a landscape, with its nodata, non-burnable and
+/// canopy-fuel cell counts.
+struct BuiltBed {
+    fuel: FuelBed,
+    loads: Vec<CellLoads>,
+    wind_law: Vec<BedWind>,
+    nodata: usize,
+    nonburn: usize,
+    crown: usize,
+}
+
+/// Build the fuel bed from the samples: terrain (cells without elevation take the nearest
+/// cell's; they cannot burn anyway), each cell's bed from its fuel model and canopy at the
+/// moistures `w`, and the surface beds' wind adjustment (Rothermel's coefficients come from the
+/// fit, [`Landscape::calibrate_surface`]).
+fn build_bed(
+    d: &Domain,
+    samples: &Samples,
+    classes: &BTreeMap<i32, FuelClass>,
+    w: &Moistures,
+) -> BuiltBed {
+    let dims = Dims2::new(d.nx, d.ny);
+    let (heights, codes, canopies) = (&samples.heights, &samples.codes, &samples.canopies);
     let filled = fill_nearest(&heights, d.nx, d.ny);
     let z: Vec<f32> = filled.iter().map(|&h| h as f32).collect();
     let terrain = Terrain::from_rows(dims, d.cell_m, &z);
     let mut bed = FuelBed::uniform(&terrain, CellFuel::NONE);
     let mut loads = vec![CellLoads::default(); dims.len()];
     let mut wind_law = vec![BedWind::Crown; dims.len()];
-    let w = spec.moistures();
     let (mut nodata, mut nonburn, mut crown) = (0usize, 0usize, 0usize);
     for j in 0..d.ny {
         for i in 0..d.nx {
@@ -546,40 +640,14 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
             }
         }
     }
-    let nf = n as f64;
-    let src = match &spec.lcp {
-        Some(l) => format!("landscape {l}"),
-        None => format!(
-            "landscape rasters {}",
-            layers
-                .iter()
-                .map(|l| rel_of(&l.field))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    };
-    notes.insert(0, format!("{src}; CRS {}", crs.describe()));
-    notes.push(format!(
-        "landscape: {:.2} % of the domain is nodata (non-burnable); {:.1} % cannot burn in all; {:.1} % has canopy fuel; {} fuel codes ({:?} table)",
-        100.0 * nodata as f64 / nf,
-        100.0 * nonburn as f64 / nf,
-        100.0 * crown as f64 / nf,
-        code_counts.len(),
-        spec.fuel_codes
-    ));
-    Ok(Landscape {
+    BuiltBed {
         fuel: bed,
         loads,
-        codes,
-        nodata_fraction: nodata as f64 / nf,
-        non_burnable_fraction: nonburn as f64 / nf,
-        crown_fraction: crown as f64 / nf,
-        code_counts,
-        crs,
-        notes,
         wind_law,
-        classes,
-    })
+        nodata,
+        nonburn,
+        crown,
+    }
 }
 
 /// Fill `None` cells of an `nx x ny` grid (south row first) with the value of the nearest
