@@ -16,7 +16,11 @@ fn main() {
             case.reference
         );
         for c in &out.checks {
-            let tol = c.tol.map_or("report".to_string(), |t| format!("+-{t:.3e}"));
+            let tol = match (c.band, c.tol) {
+                (Some([lo, hi]), _) => format!("[{lo:.3e}, {hi:.3e}]"),
+                (None, Some(t)) => format!("+-{t:.3e}"),
+                (None, None) => "report".to_string(),
+            };
             println!(
                 "  {:<60} want {:>12.6e} got {:>12.6e} {:<12} {:?}",
                 c.quantity,

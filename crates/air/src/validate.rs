@@ -94,8 +94,10 @@ fn run(
 /// reference (named in `quantity`) is further from the model than the model's own variation:
 /// the band guards the model's result against change either way, the note says how it stands
 /// against the reference. Printed as want = the band's centre, tolerance = its half-width.
-fn band(quantity: impl Into<String>, got: f64, lo: f64, hi: f64) -> Check {
-    Check::abs(quantity, 0.5 * (lo + hi), got, 0.5 * (hi - lo))
+/// A row judged by the band `[lo, hi]` around what the model achieves, shown beside its
+/// reference `want`.
+fn band(quantity: impl Into<String>, want: f64, got: f64, lo: f64, hi: f64) -> Check {
+    Check::within(quantity, want, got, lo, hi)
 }
 
 fn failed(name: &str, e: String) -> CaseOutcome {
@@ -701,12 +703,14 @@ fn briggs() -> CaseOutcome {
         };
         checks.push(band(
             format!("rise at x = {x} m: model / Briggs ({want:.1} m), band around the model's"),
+            1.0,
             got / want,
             lo,
             hi,
         ));
         checks.push(band(
             format!("rise at x = {x} m (m), the same band"),
+            want,
             got,
             lo * want,
             hi * want,
@@ -948,6 +952,7 @@ fn strong_fire() -> CaseOutcome {
         // Bounded by physics: the air is heated toward the fire's 1398 K, never past it.
         checks.push(band(
             format!("{label}: largest air temperature, between ambient and the fire's (K)"),
+            1398.15,
             tmax,
             p.config().atmosphere.temperature_k(0.0),
             1398.15,
@@ -1047,6 +1052,7 @@ fn heskestad() -> CaseOutcome {
             ),
             band(
                 "centreline w at z = 3 m: model / Heskestad, band around the model's",
+                1.0,
                 u0 / u_ref,
                 0.66,
                 0.76,
@@ -1054,6 +1060,7 @@ fn heskestad() -> CaseOutcome {
             Check::rel("centreline dT at z = 3 m (K)", dt_ref, dt0, 0.05),
             band(
                 "centreline w at z = 3 m (m/s), the same band",
+                u_ref,
                 u0,
                 0.66 * u_ref,
                 0.76 * u_ref,

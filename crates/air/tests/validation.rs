@@ -19,15 +19,13 @@ fn run_case(name: &str) {
         .iter()
         .filter(|c| c.verdict() == Verdict::Fail)
         .map(|c| {
-            let tol = c.tol.unwrap_or(f64::NAN);
+            let [lo, hi] = c.band.unwrap_or_else(|| {
+                let tol = c.tol.unwrap_or(f64::NAN);
+                [c.want - tol, c.want + tol]
+            });
             format!(
-                "{name}: {}: got {:.6e}, outside {:.6e} +- {:.3e} ([{:.6e}, {:.6e}])",
-                c.quantity,
-                c.got,
-                c.want,
-                tol,
-                c.want - tol,
-                c.want + tol
+                "{name}: {}: got {:.6e}, outside [{lo:.6e}, {hi:.6e}] (reference {:.6e})",
+                c.quantity, c.got, c.want
             )
         })
         .collect();

@@ -198,9 +198,11 @@ fn validate(filter: Option<&str>, json: bool) -> ExitCode {
         if !json {
             println!("{}  [{}]", c.name, c.reference);
             for k in &o.checks {
-                let tol = k
-                    .tol
-                    .map_or("reported".to_string(), |t| format!("+-{}", fmt(t)));
+                let tol = match (k.band, k.tol) {
+                    (Some([lo, hi]), _) => format!("in [{}, {}]", fmt(lo), fmt(hi)),
+                    (None, Some(t)) => format!("+-{}", fmt(t)),
+                    (None, None) => "reported".to_string(),
+                };
                 let v = match k.verdict() {
                     Verdict::Pass => "PASS",
                     Verdict::Fail => "FAIL",
@@ -219,7 +221,7 @@ fn validate(filter: Option<&str>, json: bool) -> ExitCode {
             }
         }
         report.push(serde_json::json!({"case": c.name, "reference": c.reference, "checks": o.checks.iter().map(|k| serde_json::json!({
-            "quantity": k.quantity, "want": k.want, "got": k.got, "tol": k.tol, "verdict": k.verdict(),
+            "quantity": k.quantity, "want": k.want, "got": k.got, "tol": k.tol, "band": k.band, "verdict": k.verdict(),
         })).collect::<Vec<_>>(), "note": o.note}));
     }
     let total: usize = report

@@ -2,7 +2,9 @@
 //! `airattack validate` runs them and prints case, reference, result, tolerance and verdict.
 //!
 //! A check compares `got` with `want` by a two-sided tolerance, `(got - want).abs() <= tol`
-//! (VALIDATION.md). A check without a tolerance is reported, not judged: the measured value is
+//! (VALIDATION.md), or holds `got` within a band `[lo, hi]` that need not be centred on the
+//! reference (where the model sits a known distance from an empirical correlation and the band
+//! is drawn around what it achieves). A check without a tolerance is reported, not judged: the measured value is
 //! shown beside its reference so a reader sees how far an empirical correlation is from the model.
 
 use serde::Serialize;
@@ -16,8 +18,11 @@ pub struct Check {
     pub want: f64,
     /// Model value.
     pub got: f64,
-    /// Two-sided absolute tolerance; None for a reported-only row.
+    /// Two-sided absolute tolerance; None for a reported-only row (or a banded one).
     pub tol: Option<f64>,
+    /// The band `[lo, hi]` that `got` must lie in, when the row is judged by a band.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub band: Option<[f64; 2]>,
 }
 
 impl Check {
@@ -28,6 +33,7 @@ impl Check {
             want,
             got,
             tol: Some(tol),
+            band: None,
         }
     }
 
@@ -38,6 +44,20 @@ impl Check {
             want,
             got,
             tol: Some(rel * want.abs()),
+            band: None,
+        }
+    }
+
+    /// A judged check whose value must lie in `[lo, hi]`, shown beside its reference `want`
+    /// (a band not centred on the reference).
+    pub fn within(quantity: impl Into<String>, want: f64, got: f64, lo: f64, hi: f64) -> Self {
+        debug_assert!(lo <= hi, "band [{lo}, {hi}]");
+        Self {
+            quantity: quantity.into(),
+            want,
+            got,
+            tol: None,
+            band: Some([lo, hi]),
         }
     }
 
@@ -48,11 +68,19 @@ impl Check {
             want,
             got,
             tol: None,
+            band: None,
         }
     }
 
     /// The verdict of this row.
     pub fn verdict(&self) -> Verdict {
+        if let Some([lo, hi]) = self.band {
+            return if self.got.is_finite() && self.got >= lo && self.got <= hi {
+                Verdict::Pass
+            } else {
+                Verdict::Fail
+            };
+        }
         match self.tol {
             None => Verdict::Reported,
             Some(t) if self.got.is_finite() && (self.got - self.want).abs() <= t => Verdict::Pass,

@@ -136,7 +136,11 @@ fn every_fire_validation_check_is_within_its_tolerance() {
             if c.verdict() == Verdict::Fail {
                 failed.push(format!(
                     "{}: {} want {} got {} tol {:?}",
-                    case.name, c.quantity, c.want, c.got, c.tol
+                    case.name,
+                    c.quantity,
+                    c.want,
+                    c.got,
+                    (c.tol, c.band)
                 ));
             }
         }
