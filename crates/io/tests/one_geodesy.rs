@@ -4,22 +4,11 @@
 //! map.
 
 use airattack_core::geo::GeoOrigin;
-use airattack_io::proj::{Ellipsoid, MapCrs, Projection};
+use airattack_io::proj::MapCrs;
 
 /// The domain plane as `FireWorld::plane_crs` declares it.
 fn plane(c: &GeoOrigin) -> MapCrs {
-    MapCrs {
-        projection: Projection::TransverseMercator {
-            lat0_deg: c.lat_deg,
-            lon0_deg: c.lon_deg,
-            k0: 1.0,
-            false_easting: 0.0,
-            false_northing: 0.0,
-        },
-        ellipsoid: Ellipsoid::WGS84,
-        unit_m: 1.0,
-        name: "domain plane".into(),
-    }
+    MapCrs::domain_plane(c.lat_deg, c.lon_deg)
 }
 
 #[test]

@@ -1,22 +1,13 @@
 //! The coupled framework (paper section 4, Figs. 5-8): fire, air and aircraft on one clock.
 //!
-//! [`Schedule`](crate::schedule::Schedule) is the one place that sets the order and the rate of every model: the base tick
-//! is the aircraft step; the fire and the air step every `fire_every` and `air_every` ticks.
-//! Within a tick the order is aircraft, then fire, then air, so each model reads what the others
-//! produced up to the end of their last step. The exchanges of DESIGN.md 4.4 are plain one-way
-//! functions in [`crate::exchange`]:
+//! [`World::tick`] sets the order: aircraft, then the fire when due, then the air when due, so
+//! each model reads what the others produced up to the end of their last step;
+//! [`Schedule`] sets the rates (the base tick is the aircraft step; the fire and the air step
+//! every `fire_every` and `air_every` ticks). The exchanges of DESIGN.md 4.4 are the one-way
+//! functions of [`crate::exchange`]; what each aircraft does is [`crate::mission`]'s.
 //!
-//! | from -> to | function | what |
-//! |---|---|---|
-//! | fire -> air | [`fire_to_air`](crate::exchange::fire_to_air) | burning cells' temperature and the fuel they consumed since the last air step |
-//! | air -> fire | [`air_to_fire`](crate::exchange::air_to_fire) | wind of the lowest fluid layer above each cell, as the fuel-bed wind |
-//! | air -> aircraft | [`air_to_aircraft`](crate::exchange::air_to_aircraft) | a local snapshot of wind and density around the aircraft |
-//! | aircraft -> air | [`aircraft_to_air`](crate::exchange::aircraft_to_air) | the reaction of the aircraft's aerodynamic force (drag and lift: rotor downwash), eq 29 |
-//! | aircraft -> fire | [`aircraft_to_fire`](crate::exchange::aircraft_to_fire) | the drop footprint as water on cells |
-//!
-//! Aircraft fly sorties ([`Sortie`](crate::mission::Sortie)): at each scheduled drop time they get a plan built by a
-//! [`DropStrategy`](crate::scenario::coupled::DropStrategy) from the fire state (approach, drop line, exit), and helicopters fly back to
-//! their water source to refill between drops.
+//! A [`Twin`] is a world with its label and the maps it drew: a coupled run parts into the drop
+//! twin and the no-drop (or constant-wind) twin before the first drop.
 
 use crate::error::SimError;
 use crate::exchange::air_to_aircraft;
@@ -168,7 +159,7 @@ pub struct World {
     /// The prescribed 10-m wind (ENU, m/s) for aircraft when there is no air model.
     prescribed_wind: DVec3,
     file: String,
-    /// The scenario, kept when it has a `[weather]` stream to apply (`weather::apply` reads it).
+    /// The scenario, kept when it has a `[weather]` stream to apply (`world::fire_world::apply` reads it).
     weather: Option<Arc<Scenario>>,
 }
 
@@ -416,8 +407,11 @@ impl World {
 }
 
 /// One twin being run, with its outputs gathered on the way.
-pub(crate) struct Twin {
-    pub(crate) label: &'static str,
-    pub(crate) world: World,
-    pub(crate) maps: Vec<String>,
+pub struct Twin {
+    /// "drops", "no_drops", "time_varying_wind", ...: names its files.
+    pub label: &'static str,
+    /// The world it runs.
+    pub world: World,
+    /// Map files drawn so far.
+    pub maps: Vec<String>,
 }

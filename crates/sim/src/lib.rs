@@ -11,7 +11,7 @@
 //! | [`exchange`] | the one-way exchanges between the models |
 //! | [`mission`] | what each aircraft does: sorties, drop planning |
 //! | [`schedule`], [`coupler`] | the rates; the coupled world and its tick |
-//! | [`run`], [`output`] | the drivers of each kind of run, and what they write |
+//! | [`mod@run`], [`output`] | the drivers of each kind of run, and what they write |
 
 pub mod coupler;
 pub mod error;

@@ -1,4 +1,4 @@
-//! Air-only runs through `air_run::run`: a small 2-D scenario writes its summary, time series and
+//! Air-only runs through `run::air::run`: a small 2-D scenario writes its summary, time series and
 //! pictures that show its plume, and the built-in paper 5.1 scenario parses and passes its
 //! checks. (The full paper 5.1 run is `cargo run --release -p airattack-sim --example
 //! paper_5_1_air2d`.)

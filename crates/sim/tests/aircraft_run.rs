@@ -1,4 +1,4 @@
-//! Flight-only runs through `aircraft_run`: the built-in flight scenarios parse and check, a
+//! Flight-only runs through `run::flight`: the built-in flight scenarios parse and check, a
 //! short run of each aircraft writes its outputs, and bad input is refused with an error that
 //! names the file, the field, the value and what is allowed.
 

@@ -422,6 +422,24 @@ thread_local! {
 const TRANSFORMS_KEPT: usize = 8;
 
 impl MapCrs {
+    /// The domain's plane: the transverse Mercator about (`lat0_deg`, `lon0_deg`), scale 1,
+    /// WGS84, metres, no false origin (so the centre is (0, 0)): the one geodesy of tracks,
+    /// rasters and perimeters (`airattack_core::geo::GeoOrigin` is the same map).
+    pub fn domain_plane(lat0_deg: f64, lon0_deg: f64) -> Self {
+        MapCrs {
+            projection: Projection::TransverseMercator {
+                lat0_deg,
+                lon0_deg,
+                k0: 1.0,
+                false_easting: 0.0,
+                false_northing: 0.0,
+            },
+            ellipsoid: Ellipsoid::WGS84,
+            unit_m: 1.0,
+            name: "domain plane".into(),
+        }
+    }
+
     /// The PROJ definition of the projected (or geographic) CRS, without a datum: the
     /// ellipsoid's axes only, false origin in metres and the linear unit as `+to_meter`.
     pub fn proj_string(&self) -> String {

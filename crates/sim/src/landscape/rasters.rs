@@ -2,25 +2,14 @@
 
 use crate::error::SimError;
 use crate::scenario::{Domain, Scenario};
-use airattack_io::proj::{Ellipsoid, MapCrs, Projection};
+use airattack_io::proj::MapCrs;
 use airattack_io::raster_in::{read_raster, InputRaster};
 use std::path::{Path, PathBuf};
 
 /// The CRS of the domain's plane: transverse Mercator about the domain centre, scale 1, WGS84
-/// (what `fire_run::write_gis` declares in its GeoTIFFs).
+/// (what `output::gis::write_gis` declares in its GeoTIFFs).
 pub fn domain_crs(d: &Domain) -> MapCrs {
-    MapCrs {
-        projection: Projection::TransverseMercator {
-            lat0_deg: d.center_lat_deg,
-            lon0_deg: d.center_lon_deg,
-            k0: 1.0,
-            false_easting: 0.0,
-            false_northing: 0.0,
-        },
-        ellipsoid: Ellipsoid::WGS84,
-        unit_m: 1.0,
-        name: "domain plane".into(),
-    }
+    MapCrs::domain_plane(d.center_lat_deg, d.center_lon_deg)
 }
 
 /// A point in a raster CRS -> domain coordinates (m east and north of the domain's south-west

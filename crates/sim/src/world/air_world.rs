@@ -13,7 +13,7 @@ use airattack_air as air;
 use airattack_core::Terrain;
 use glam::DVec3;
 
-/// The air model with its buffers, over its window of the fire grid ([`air_window`]).
+/// The air model with its buffers, over its window of the fire grid ([`crate::world::window`]).
 #[derive(Clone)]
 pub struct AirWorld {
     /// Parameters.

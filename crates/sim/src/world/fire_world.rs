@@ -71,7 +71,7 @@ pub struct FireWorld {
     pub centre: GeoOrigin,
     /// Ignitions not yet lit: (x, y, t, index in the scenario).
     pending: Vec<(f64, f64, f64, usize)>,
-    /// The scenario's weather stream, loaded by `weather::apply` on its first call.
+    /// The scenario's weather stream, loaded by [`apply`] on its first call.
     pub weather: Option<crate::landscape::weather::WeatherDriver>,
     /// A landscape's fuel loads by moisture class (padded), for the weather stream.
     pub landscape_loads: Option<Vec<crate::fuel_models::CellLoads>>,
@@ -237,19 +237,7 @@ impl FireWorld {
     /// The CRS of the domain's plane (transverse Mercator about the domain centre, scale 1,
     /// WGS84): the CRS of the GeoTIFFs written and of the landscape read in.
     pub fn plane_crs(&self) -> airattack_io::proj::MapCrs {
-        use airattack_io::proj::{Ellipsoid, MapCrs, Projection};
-        MapCrs {
-            projection: Projection::TransverseMercator {
-                lat0_deg: self.centre.lat_deg,
-                lon0_deg: self.centre.lon_deg,
-                k0: 1.0,
-                false_easting: 0.0,
-                false_northing: 0.0,
-            },
-            ellipsoid: Ellipsoid::WGS84,
-            unit_m: 1.0,
-            name: "domain plane".into(),
-        }
+        airattack_io::proj::MapCrs::domain_plane(self.centre.lat_deg, self.centre.lon_deg)
     }
 
     /// Georeferencing of the fire grid in the local plane about the domain centre (m).
