@@ -38,6 +38,17 @@ pub enum BedWind {
 }
 
 impl BedWind {
+    /// The fuel-bed wind vector (u east, v north, m/s) under the 10-m wind (`u10_mps`,
+    /// `v10_mps`): the 10-m wind's direction at the speed [`BedWind::bed_speed_mps`] gives,
+    /// scaled as `u10 x (V / |U10|)` (the order of operations every run has used, so coupled
+    /// results keep their bits).
+    pub fn bed_vector_mps(&self, p: &Params, u10_mps: f32, v10_mps: f32) -> (f32, f32) {
+        let u10 = (u10_mps * u10_mps + v10_mps * v10_mps).sqrt();
+        let bed = self.bed_speed_mps(u10, p.k_w_s_m, p.wind_adjustment);
+        let f = if u10 > 0.0 { bed / u10 } else { 0.0 };
+        (u10_mps * f, v10_mps * f)
+    }
+
     /// Fuel-bed wind speed V for eq 16 at 10-m wind speed `u10_mps`, with the fire model's wind
     /// constant `k_w_s_m` and (for the crown bed) its `wind_adjustment`, m/s.
     pub fn bed_speed_mps(&self, u10_mps: f32, k_w_s_m: f32, wind_adjustment: f32) -> f32 {
@@ -94,14 +105,7 @@ impl CellWind {
     /// The wind of a cell with law `law` under the 10-m wind (u10, v10), m/s.
     pub fn new(p: &Params, law: BedWind, u10_mps: f32, v10_mps: f32) -> Self {
         let u10 = (u10_mps * u10_mps + v10_mps * v10_mps).sqrt();
-        let (u, v) = match law {
-            BedWind::Crown => (p.wind_adjustment * u10_mps, p.wind_adjustment * v10_mps),
-            BedWind::Rothermel { .. } => {
-                let bed = law.bed_speed_mps(u10, p.k_w_s_m, p.wind_adjustment);
-                let f = if u10 > 0.0 { bed / u10 } else { 0.0 };
-                (u10_mps * f, v10_mps * f)
-            }
-        };
+        let (u, v) = law.bed_vector_mps(p, u10_mps, v10_mps);
         let speed = (u * u + v * v).sqrt();
         let head = k_wind(p.k_w_s_m, speed, 1.0);
         let ecc = eccentricity(alexander_lb(u10 as f64 * 3.6)) as f32;

@@ -337,9 +337,19 @@ impl Sortie {
                 if t + lead_time(&self.spec, (pos.x, pos.y), probe) < t_drop {
                     return Ok(());
                 }
+                // The mean fuel-bed wind's direction (each cell's own law).
+                let bed: Vec<(f32, f32)> = (0..fire.fuel.dims.len())
+                    .map(|k| {
+                        fire.fuel.wind_law[k].bed_vector_mps(
+                            &fire.params,
+                            fire.wind_u10_mps[k],
+                            fire.wind_v10_mps[k],
+                        )
+                    })
+                    .collect();
                 let wind = (
-                    fire.wind_u10_mps.iter().sum::<f32>() as f64,
-                    fire.wind_v10_mps.iter().sum::<f32>() as f64,
+                    bed.iter().map(|w| w.0).sum::<f32>() as f64,
+                    bed.iter().map(|w| w.1).sum::<f32>() as f64,
                 );
                 let inputs = fire::Inputs {
                     fuel: &fire.fuel,
