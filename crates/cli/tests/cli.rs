@@ -16,9 +16,11 @@ fn airattack(args: &[&str]) -> Output {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("aa-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = tempfile::Builder::new()
+        .prefix(&format!("aa-cli-{name}-"))
+        .tempdir()
+        .expect("a temporary folder")
+        .keep();
     d
 }
 

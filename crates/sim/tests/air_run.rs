@@ -32,8 +32,8 @@ fn small() -> AirScenario {
 
 #[test]
 fn small_air_run_writes_summary_timeseries_and_pictures() {
-    let dir = std::env::temp_dir().join(format!("aa-air-run-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let dir = tmp.path().join("out");
     let mut last = 0.0;
     let summary = air_run::run(&small(), &dir, &mut |f| last = f).expect("runs");
     assert_eq!(last, 1.0);

@@ -58,7 +58,11 @@ fn every_built_in_flight_scenario_parses_and_checks() {
 fn short_run(name: &str, secs: f64) -> (serde_json::Value, std::path::PathBuf) {
     let mut f = flight_of(name);
     f.duration_s = secs;
-    let out = std::env::temp_dir().join(format!("aa-flight-{name}-{}", std::process::id()));
+    let out = tempfile::Builder::new()
+        .prefix(&format!("aa-flight-{name}-"))
+        .tempdir()
+        .expect("a temporary folder")
+        .keep();
     let mut calls = 0;
     let summary = aircraft_run::run_named(&f, name, name, &out, &mut |x| {
         assert!((0.0..=1.0).contains(&x));

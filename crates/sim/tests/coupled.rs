@@ -113,8 +113,8 @@ fn is_wet([r, g, b]: [u8; 3]) -> bool {
 fn a_coupled_run_writes_maps_that_show_the_fire_the_track_and_the_water() {
     let text = BASE.replacen("[run]\n", "[run]\nmap_times_s = [1500.0]\n", 1);
     let s = Scenario::from_toml(&text, "t.toml").unwrap();
-    let out = std::env::temp_dir().join(format!("aa-coupled-run-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let out = tmp.path().join("out");
     let summary = airattack_sim::run(&s, "t.toml", &out, &mut |_| {}).unwrap();
     assert_eq!(summary["kind"], "coupled");
     for f in [

@@ -367,7 +367,8 @@ fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
              drop_speed_mps = 10.0\ncruise_agl_m = 60.0\n[run]\ntwin = \"constant_wind\"\n",
         );
     let s = Scenario::from_toml(&text, "t.toml").unwrap();
-    let out = std::env::temp_dir().join(format!("airattack-windcmp-{}", std::process::id()));
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let out = tmp.path().join("out");
     let summary = airattack_sim::run(&s, "t.toml", &out, &mut |_| {}).unwrap();
     assert_eq!(summary["kind"], "wind_comparison");
     for f in [
@@ -458,7 +459,8 @@ fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
 /// fire cells outside the air's window take the stream's wind.
 #[test]
 fn weather_stream_turns_the_air_inflow_in_a_coupled_run() {
-    let d = std::env::temp_dir().join(format!("airattack-cwx-{}", std::process::id()));
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let d = tmp.path().to_path_buf();
     std::fs::create_dir_all(&d).unwrap();
     std::fs::write(
         d.join("wx.csv"),

@@ -28,7 +28,8 @@ fn scenario(dir: &std::path::Path, wind: &str) -> Scenario {
 
 #[test]
 fn a_prescribed_wind_field_drives_the_fire_like_the_same_uniform_wind() {
-    let dir = std::env::temp_dir().join(format!("aa-wind-{}", std::process::id()));
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let dir = tmp.path().to_path_buf();
     std::fs::create_dir_all(&dir).unwrap();
     let geo = GridGeo {
         ncols: 30,
@@ -96,7 +97,8 @@ fn geokey(dir: &[u16], dbl: &[f64], key: u16) -> Option<(u16, f64)> {
 fn gis_outputs_read_back_independently_and_perimeters_sit_on_the_rasters() {
     use airattack_io::tiff::decoder::{Decoder, DecodingResult};
     use airattack_io::tiff::tags::Tag;
-    let dir = std::env::temp_dir().join(format!("aa-gis-out-{}", std::process::id()));
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let dir = tmp.path().to_path_buf();
     std::fs::create_dir_all(&dir).unwrap();
     let (nx, ny, a) = (400usize, 400usize, 50.0f64);
     let (lat0, lon0) = (38.5, -122.7);

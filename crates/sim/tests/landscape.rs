@@ -28,8 +28,11 @@ const LAT: f64 = 38.5;
 const LON: f64 = -122.7;
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("aa-land-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    let d = tempfile::Builder::new()
+        .prefix(&format!("aa-land-{name}-"))
+        .tempdir()
+        .expect("a temporary folder")
+        .keep();
     d
 }
 

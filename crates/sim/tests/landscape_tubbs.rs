@@ -99,7 +99,8 @@ fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
     let r = s.run.as_mut().unwrap();
     r.duration_s = 4200.0;
     r.map_times_s = vec![];
-    let out = std::env::temp_dir().join(format!("aa-tubbs-{}", std::process::id()));
+    let tmp = tempfile::tempdir().expect("a temporary folder");
+    let out = tmp.path().join("out");
     let t = Instant::now();
     let summary = airattack_sim::run::fire::run_fire(&s, FILE, &out, &mut |_| {}).unwrap();
     println!("run in {:.1} s: {summary}", t.elapsed().as_secs_f64());
