@@ -503,6 +503,9 @@ fn sample_cells(
     }
 }
 
+/// Cells per fuel code, and the fuel class of each code.
+type CodeClasses = (BTreeMap<i32, usize>, BTreeMap<i32, FuelClass>);
+
 /// The fuel class of every code in the domain, from the table or an override, with the codes'
 /// cell counts; the error (at `field()`: field, file) lists the undefined codes.
 fn fuel_classes(
@@ -510,7 +513,7 @@ fn fuel_classes(
     codes: &[Option<i32>],
     file: &str,
     field: impl Fn() -> (String, String),
-) -> Result<(BTreeMap<i32, usize>, BTreeMap<i32, FuelClass>), SimError> {
+) -> Result<CodeClasses, SimError> {
     let mut code_counts: BTreeMap<i32, usize> = BTreeMap::new();
     for c in codes.iter().flatten() {
         *code_counts.entry(*c).or_default() += 1;
@@ -581,7 +584,7 @@ fn build_bed(
 ) -> BuiltBed {
     let dims = Dims2::new(d.nx, d.ny);
     let (heights, codes, canopies) = (&samples.heights, &samples.codes, &samples.canopies);
-    let filled = fill_nearest(&heights, d.nx, d.ny);
+    let filled = fill_nearest(heights, d.nx, d.ny);
     let z: Vec<f32> = filled.iter().map(|&h| h as f32).collect();
     let terrain = Terrain::from_rows(dims, d.cell_m, &z);
     let mut bed = FuelBed::uniform(&terrain, CellFuel::NONE);
@@ -599,7 +602,7 @@ fn build_bed(
             match &classes[&code] {
                 FuelClass::NonBurnable(_) => nonburn += 1,
                 FuelClass::Burnable(m) => {
-                    let b = cell_bed(m, &canopy, &w);
+                    let b = cell_bed(m, &canopy, w);
                     if b.load_kg_m2 <= 0.0 || b.thickness_m <= 0.0 {
                         nonburn += 1;
                         continue;
