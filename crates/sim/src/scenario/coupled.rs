@@ -41,13 +41,15 @@ fn default_inflow_profile() -> air::InflowProfile {
     air::AirConfig::default().inflow_profile
 }
 
-/// Airframes a scenario can field.
+/// Airframes a scenario can field, in `[[aircraft]]` and in `[flight]` alike.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AirframeKind {
-    /// UH-60A-class helicopter with a 3.4 t belly tank.
+    /// UH-60A-class helicopter with a 3.4 t belly tank (about 10 t with the water).
     Helicopter,
-    /// C-130H-class four-turboprop airtanker with a 12 t tank.
+    /// C-130H-class four-turboprop airtanker with a 12 t MAFFS-class tank (40 t dry);
+    /// `fixed_wing` is accepted as another name.
+    #[serde(alias = "fixed_wing")]
     Airtanker,
 }
 
@@ -164,4 +166,28 @@ pub enum DropStrategy {
     /// The right flank (seen looking downwind): the burning cell farthest to the right of the
     /// wind axis through the first ignition.
     Flank,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Deserialize)]
+    struct One {
+        airframe: AirframeKind,
+    }
+
+    #[test]
+    fn one_airframe_name_set_serves_flight_and_coupled_tables() {
+        let parse =
+            |s: &str| toml::from_str::<One>(&format!("airframe = \"{s}\"")).map(|o| o.airframe);
+        assert_eq!(parse("helicopter").unwrap(), AirframeKind::Helicopter);
+        assert_eq!(parse("airtanker").unwrap(), AirframeKind::Airtanker);
+        assert_eq!(parse("fixed_wing").unwrap(), AirframeKind::Airtanker);
+        let err = parse("blimp").unwrap_err().to_string();
+        assert!(
+            err.contains("helicopter") && err.contains("airtanker"),
+            "{err}"
+        );
+    }
 }

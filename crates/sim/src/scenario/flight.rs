@@ -2,6 +2,7 @@
 //! and terrain, the waypoint plan and the comparisons drawn (paper 5.2-5.3).
 
 use crate::error::{check_range, SimError};
+use crate::scenario::coupled::AirframeKind;
 use airattack_aircraft::footprint::GridSpec;
 use airattack_aircraft::glam::DVec3;
 use airattack_aircraft::ground::Ground;
@@ -12,16 +13,6 @@ use airattack_aircraft::AircraftError;
 use airattack_core::terrain::{Terrain, TerrainShape};
 use airattack_core::Dims2;
 use serde::{Deserialize, Serialize};
-
-/// Which aircraft flies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum AirframeKind {
-    /// UH-60A-class helicopter with a belly tank (about 10 t with 3.4 t of water).
-    Helicopter,
-    /// C-130H-class four-turboprop airtanker with a 12 t MAFFS-class tank (40 t dry).
-    FixedWing,
-}
 
 /// Where and how the flight starts.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -266,7 +257,7 @@ impl FlightScenario {
         if let Some(m) = self.dry_mass_kg {
             let (lo, hi) = match self.airframe {
                 AirframeKind::Helicopter => (3000.0, 9000.0),
-                AirframeKind::FixedWing => (25_000.0, 60_000.0),
+                AirframeKind::Airtanker => (25_000.0, 60_000.0),
             };
             check_range(file, "flight.dry_mass_kg", m, lo, hi)?;
         }
@@ -358,7 +349,7 @@ impl FlightScenario {
     pub(crate) fn params(&self) -> Params {
         let mut p = match self.airframe {
             AirframeKind::Helicopter => Params::helicopter(),
-            AirframeKind::FixedWing => Params::airtanker(),
+            AirframeKind::Airtanker => Params::airtanker(),
         };
         if let Some(m) = self.dry_mass_kg {
             // Scale the inertias with the mass (same shape, same density).
