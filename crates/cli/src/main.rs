@@ -107,6 +107,12 @@ fn run(scenario: Option<String>, out: Option<PathBuf>, threads: Option<usize>) -
             eprintln!("error: --threads {n}: a positive number of threads");
             return ExitCode::from(2);
         }
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        if n > cores {
+            eprintln!(
+                "warning: --threads {n} on {cores} cores: threads beyond the cores only wait on each other (the results are the same; the run is slower)"
+            );
+        }
     }
     let name = scenario.unwrap_or_else(|| DEFAULT_SCENARIO.to_string());
     let s = match Scenario::load(&name) {

@@ -62,6 +62,10 @@ pub fn write_ascii_grid(
     write_atomic(path, s.as_bytes())
 }
 
+/// The most cells a side an ESRI ASCII grid may declare: 10^6 (a 10^6 x 10^6 grid of values would
+/// be terabytes of text, far past any scenario; the bound keeps the header's product in range).
+pub const MAX_CELLS_PER_SIDE: usize = 1_000_000;
+
 /// Read an ESRI ASCII grid (corner-registered header; `xllcenter`/`yllcenter` are accepted
 /// and converted to corners).
 pub fn read_ascii_grid(path: &Path) -> Result<AsciiGrid, IoError> {
@@ -69,7 +73,7 @@ pub fn read_ascii_grid(path: &Path) -> Result<AsciiGrid, IoError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let bad = |message: String| IoError::Encode {
+    let bad = |message: String| IoError::Parse {
         path: path.to_path_buf(),
         message,
     };
@@ -87,9 +91,18 @@ pub fn read_ascii_grid(path: &Path) -> Result<AsciiGrid, IoError> {
             .next()
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| bad(format!("header `{key}` has no number")))?;
+        let count = |v: f64| -> Result<usize, IoError> {
+            if v.is_finite() && v.fract() == 0.0 && (1.0..=MAX_CELLS_PER_SIDE as f64).contains(&v) {
+                Ok(v as usize)
+            } else {
+                Err(bad(format!(
+                    "header `{key} {v}`: a whole number of cells from 1 to {MAX_CELLS_PER_SIDE}"
+                )))
+            }
+        };
         match key.as_str() {
-            "ncols" => ncols = Some(v as usize),
-            "nrows" => nrows = Some(v as usize),
+            "ncols" => ncols = Some(count(v)?),
+            "nrows" => nrows = Some(count(v)?),
             "xllcorner" => xll = v,
             "yllcorner" => yll = v,
             "xllcenter" => (xll, centre) = (v, true),
@@ -100,14 +113,26 @@ pub fn read_ascii_grid(path: &Path) -> Result<AsciiGrid, IoError> {
         }
     }
     let (ncols, nrows, cell) = match (ncols, nrows, cell) {
-        (Some(a), Some(b), Some(c)) if a > 0 && b > 0 && c > 0.0 => (a, b, c),
-        _ => return Err(bad("header needs positive ncols, nrows and cellsize".into())),
+        (Some(a), Some(b), Some(c)) if a > 0 && b > 0 && c > 0.0 && c.is_finite() => (a, b, c),
+        _ => {
+            return Err(bad(
+                "header needs ncols, nrows and a finite positive cellsize".into(),
+            ))
+        }
     };
+    if !(xll.is_finite() && yll.is_finite()) {
+        return Err(bad(format!(
+            "header corner ({xll}, {yll}): finite coordinates"
+        )));
+    }
     if centre {
         xll -= cell / 2.0;
         yll -= cell / 2.0;
     }
-    let mut north_first = Vec::with_capacity(ncols * nrows);
+    // The header cannot make us allocate: the values are counted against it, and the file's own
+    // length bounds how many there can be (a value takes at least two bytes with its space).
+    let cells = ncols * nrows; // at most MAX_CELLS_PER_SIDE^2, no overflow
+    let mut north_first = Vec::with_capacity(cells.min(text.len() / 2 + 1));
     for t in tokens {
         let v: f64 = t
             .parse()
@@ -139,6 +164,51 @@ pub fn read_ascii_grid(path: &Path) -> Result<AsciiGrid, IoError> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    fn read_text(text: &str) -> Result<AsciiGrid, IoError> {
+        let dir = tempfile::tempdir().expect("a temporary folder");
+        let p = dir.path().join("g.asc");
+        std::fs::write(&p, text).expect("written");
+        read_ascii_grid(&p)
+    }
+
+    #[test]
+    fn headers_that_would_overflow_or_allocate_are_refused_before_reading_values() {
+        for (h, needle) in [
+            ("ncols 1e19\nnrows 1e19\n", "ncols 10000000000000000000"),
+            ("ncols 100000000\nnrows 100000000\n", "ncols 100000000"),
+            ("ncols 2.5\nnrows 2\n", "ncols 2.5"),
+            ("ncols -3\nnrows 2\n", "ncols -3"),
+            ("ncols NaN\nnrows 2\n", "ncols NaN"),
+        ] {
+            let text = format!("{h}xllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3 4\n");
+            let e = read_text(&text).expect_err(h).to_string();
+            assert!(e.contains(needle) && e.contains("whole number"), "{h}: {e}");
+        }
+        // A header within bounds but with too few values is a count mismatch, not an abort.
+        let e =
+            read_text("ncols 1000000\nnrows 1000000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n")
+                .expect_err("two values")
+                .to_string();
+        assert!(e.contains("2 values for 1000000 x 1000000 cells"), "{e}");
+    }
+
+    #[test]
+    fn non_finite_cell_size_or_corner_is_refused() {
+        for bad in ["cellsize inf", "cellsize NaN", "cellsize 0"] {
+            let text = format!("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\n{bad}\n5\n");
+            assert!(read_text(&text).is_err(), "{bad}");
+        }
+        let e = read_text("ncols 1\nnrows 1\nxllcorner inf\nyllcorner 0\ncellsize 1\n5\n")
+            .expect_err("inf corner")
+            .to_string();
+        assert!(
+            e.contains("finite coordinates") && e.contains("cannot read"),
+            "{e}"
+        );
+    }
+
     use super::*;
 
     #[test]

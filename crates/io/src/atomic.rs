@@ -22,6 +22,15 @@ pub enum IoError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A file's content is not what its format allows (a header value out of range, a value
+    /// that is not a number, a truncated file).
+    #[error("cannot read {path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, with the value and what is allowed.
+        message: String,
+    },
     /// The content could not be encoded (a plot, an image, a table).
     #[error("cannot encode {path}: {message}")]
     Encode {

@@ -244,7 +244,7 @@ fn as_f64s(v: Value) -> Vec<f64> {
 /// Read a GeoTIFF: every page (or every sample of a multi-sample page) as a band, with the
 /// pixel scale, tie point, nodata and GeoKeys. Errors name the file and what is wrong.
 pub fn read_geotiff(path: &Path) -> Result<GeoRaster, IoError> {
-    let bad = |message: String| IoError::Encode {
+    let bad = |message: String| IoError::Parse {
         path: path.to_path_buf(),
         message,
     };

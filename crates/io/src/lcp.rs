@@ -154,7 +154,7 @@ pub fn read_lcp(path: &Path) -> Result<Lcp, IoError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let bad = |message: String| IoError::Encode {
+    let bad = |message: String| IoError::Parse {
         path: path.to_path_buf(),
         message,
     };

@@ -39,7 +39,7 @@ pub struct InputRaster {
 }
 
 fn bad(path: &Path, message: String) -> IoError {
-    IoError::Encode {
+    IoError::Parse {
         path: path.to_path_buf(),
         message,
     }
@@ -181,7 +181,7 @@ pub fn read_raster(path: &Path) -> Result<InputRaster, IoError> {
         "tif" | "tiff" => {
             check_tiff_structure(path)?;
             let r = read_geotiff(path).map_err(|e| match e {
-                IoError::Encode { path, message } => IoError::Encode {
+                IoError::Parse { path, message } => IoError::Parse {
                     path,
                     message: format!("{message} (corrupt or truncated file?)"),
                 },

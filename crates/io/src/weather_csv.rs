@@ -219,7 +219,7 @@ pub fn read_weather_csv(path: &Path) -> Result<WeatherSeries, IoError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let bad = |message: String| IoError::Encode {
+    let bad = |message: String| IoError::Parse {
         path: path.to_path_buf(),
         message,
     };

@@ -324,7 +324,35 @@ impl Scenario {
 
     /// Check every number against its allowed range.
     pub fn check(&self, file: &str) -> Result<(), SimError> {
+        check_file_name(file, "name", &self.name)?;
+        let mut seen = std::collections::BTreeSet::new();
+        for (n, a) in self.aircraft.iter().enumerate() {
+            check_file_name(file, &format!("aircraft[{n}].name"), &a.name)?;
+            if !seen.insert(a.name.as_str()) {
+                return Err(SimError::config(
+                    file,
+                    &format!("aircraft[{n}].name"),
+                    &a.name,
+                    "a name no other aircraft has (each names its own track files)",
+                ));
+            }
+        }
         let has_fire = self.fuel.is_some() || self.landscape.is_some() || !self.ignition.is_empty();
+        if has_fire {
+            for (table, present) in [
+                ("air", self.air.is_some()),
+                ("flight", self.flight.is_some()),
+            ] {
+                if present {
+                    return Err(SimError::config(
+                        file,
+                        table,
+                        format!("[{table}] beside [fuel]/[landscape]/[[ignition]]"),
+                        format!("one kind of run per file: a fire run (with [atmosphere] and [[aircraft]] for a coupled one) or an air-only [air] or a flight-only [flight], not both (the [{table}] table would be ignored)"),
+                    ));
+                }
+            }
+        }
         if !has_fire {
             if self.air.is_none() && self.flight.is_none() {
                 return Err(SimError::config(
@@ -558,8 +586,44 @@ pub fn builtin_text(name: &str) -> Option<&'static str> {
 }
 
 /// Check the coupled tables of a scenario.
+/// The most characters a scenario or aircraft name may have: it names folders and files.
+pub const MAX_NAME_CHARS: usize = 64;
+
+/// A name that becomes part of a file or folder name: 1 to [`MAX_NAME_CHARS`] characters of
+/// letters, digits, `-`, `_` and `.`, not starting with `.` (so never a path, an absolute folder,
+/// `..` or a hidden file).
+pub fn check_file_name(file: &str, field: &str, name: &str) -> Result<(), SimError> {
+    let ok = !name.is_empty()
+        && name.chars().count() <= MAX_NAME_CHARS
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if ok {
+        return Ok(());
+    }
+    let shown: String = name.chars().take(80).collect();
+    Err(SimError::config(
+        file,
+        field,
+        format!("{shown:?}"),
+        format!("1 to {MAX_NAME_CHARS} letters, digits, '-', '_' or '.', not starting with '.' (it names output files)"),
+    ))
+}
+
 pub(crate) fn check_coupled(s: &Scenario, file: &str) -> Result<(), SimError> {
     if s.atmosphere.is_none() && s.aircraft.is_empty() {
+        if s.run
+            .as_ref()
+            .is_some_and(|r| r.twin == TwinKind::ConstantWind)
+        {
+            return Err(SimError::config(
+                file,
+                "run.twin",
+                "constant_wind",
+                "a scenario with [atmosphere] and [[aircraft]] (it flies the aircraft in the constant boundary wind beside the air model's)",
+            ));
+        }
         return Ok(());
     }
     let r = s.run.as_ref().ok_or_else(|| {
