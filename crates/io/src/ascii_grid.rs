@@ -209,8 +209,6 @@ mod tests {
         );
     }
 
-    use super::*;
-
     #[test]
     fn ascii_grid_round_trips_values_nodata_and_georeferencing() {
         let tmp_dir = tempfile::tempdir().unwrap();
