@@ -656,6 +656,29 @@ fn gridded_weather_interpolates_in_time_and_refuses_mismatched_band_counts() {
         e.contains("weather.wd") && e.contains("wd2.tif") && e.contains("3") && e.contains("2"),
         "{e}"
     );
+    // Values the CSV path refuses are refused on the grids too (issue 18): a negative or a
+    // 10^6 mph wind, a negative dead moisture.
+    for (name, vals, field, needle) in [
+        ("ws_neg.tif", [10.0f32, -20.0, 20.0], "weather.ws", "-20"),
+        ("ws_big.tif", [10.0, 1.0e6, 20.0], "weather.ws", "1000000"),
+        ("m1_neg.tif", [12.0, -6.0, 8.0], "weather.m1", "-6"),
+    ] {
+        write_geotiff(&d.join(name), &g, &local(), Some(-9999.0), &bands(&vals)).unwrap();
+        let table = if name.starts_with("ws") {
+            format!("[weather]\nws = \"{name}\"\nwd = \"wd.tif\"")
+        } else {
+            format!("[weather]\nws = \"ws.tif\"\nwd = \"wd.tif\"\nm1 = \"{name}\"")
+        };
+        let s = scenario(&d, RASTERS, &table).unwrap();
+        let e = build_fire(&s, "synthetic.toml")
+            .err()
+            .unwrap_or_else(|| panic!("{name} accepted"))
+            .to_string();
+        assert!(
+            e.contains(field) && e.contains(name) && e.contains(needle) && e.contains("band 2"),
+            "{name}: {e}"
+        );
+    }
 }
 
 #[test]
@@ -773,4 +796,26 @@ fn surface_beds_spread_at_rothermel_head_rates() {
             );
         }
     }
+}
+
+#[test]
+fn canopy_values_no_fire_layer_can_hold_are_refused_with_the_file_and_cell() {
+    let d = dir("badcanopy");
+    landscape_files(&d);
+    let g = domain_geo();
+    let canopy = |v: f32| move |i: usize, _j: usize| if i >= 14 { v } else { 0.0 };
+    raster(&d, "cc500.tif", &g, &local(), Some(-9999.0), canopy(500.0));
+    let s = scenario(&d, &RASTERS.replace("cc.tif", "cc500.tif"), "").unwrap();
+    let e = build_fire(&s, "synthetic.toml")
+        .err()
+        .expect("a canopy cover of 500 %")
+        .to_string();
+    assert!(
+        e.contains("landscape.cc")
+            && e.contains("cc500.tif")
+            && e.contains("500")
+            && e.contains("column 14"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -402,6 +402,7 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
     };
     let n = d.nx * d.ny;
     let samples = sample_cells(&pts, dem, fuel, canopy_layers);
+    check_canopy(&samples, d, file, rel_of)?;
     let (code_counts, classes) = fuel_classes(spec, &samples.codes, file, || {
         (format!("landscape.{}", fuel.field), rel_of(&fuel.field))
     })?;
@@ -505,6 +506,76 @@ fn sample_cells(
 
 /// Cells per fuel code, and the fuel class of each code.
 type CodeClasses = (BTreeMap<i32, usize>, BTreeMap<i32, FuelClass>);
+
+/// Canopy values a fire-behaviour layer can hold (LANDFIRE's ranges, with room): cover 0-100 %,
+/// canopy height 0-100 m, base height 0-100 m and not above the height, bulk density
+/// 0-2 kg/m^3. The error names the layer's file, the cell and the value.
+fn check_canopy(
+    samples: &Samples,
+    d: &Domain,
+    file: &str,
+    rel_of: impl Fn(&str) -> String,
+) -> Result<(), SimError> {
+    for (c, canopy) in samples.canopies.iter().enumerate() {
+        let Some(k) = canopy else { continue };
+        let at = format!(
+            "domain cell column {}, row {} from the south",
+            c % d.nx,
+            c / d.nx
+        );
+        for (field, v, lo, hi, what) in [
+            (
+                "cc",
+                k.cover_pct,
+                0.0,
+                100.0,
+                "a canopy cover of 0 to 100 %",
+            ),
+            (
+                "ch",
+                k.height_m,
+                0.0,
+                100.0,
+                "a canopy height of 0 to 100 m",
+            ),
+            (
+                "cbh",
+                k.base_m,
+                0.0,
+                100.0,
+                "a canopy base height of 0 to 100 m",
+            ),
+            (
+                "cbd",
+                k.bulk_density_kg_m3,
+                0.0,
+                2.0,
+                "a canopy bulk density of 0 to 2 kg/m^3",
+            ),
+        ] {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(SimError::config(
+                    file,
+                    &format!("landscape.{field}"),
+                    rel_of(field),
+                    format!("{what} (after the layer's unit scale): {v} at {at}"),
+                ));
+            }
+        }
+        if k.base_m > k.height_m && k.height_m > 0.0 {
+            return Err(SimError::config(
+                file,
+                "landscape.cbh",
+                rel_of("cbh"),
+                format!(
+                    "a canopy base no higher than the canopy ({} m): {} m at {at}",
+                    k.height_m, k.base_m
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
 
 /// The fuel class of every code in the domain, from the table or an override, with the codes'
 /// cell counts; the error (at `field()`: field, file) lists the undefined codes.

@@ -290,10 +290,47 @@ impl WeatherDriver {
             }
             weights.push(w.map(|(k, wt)| (k as u32, wt)));
         }
-        // No nodata where the domain samples the weather.
-        for (_, field, rel, r, _) in &rasters {
+        // No nodata, and values the CSV path would accept, where the domain samples the
+        // weather: the 10-m wind 0-60 m/s, its direction -360-360 degrees, dead moisture
+        // 0.5-300 %.
+        let factor = spec.wind_speed_unit.to_10m_mps();
+        for (name, field, rel, r, _) in &rasters {
+            let (scale, lo, hi, what, unit) = match *name {
+                "ws" => (
+                    factor,
+                    0.0,
+                    60.0,
+                    "a 10-m wind of 0 to 60 m/s",
+                    spec.wind_speed_unit.name(),
+                ),
+                "wd" => (
+                    1.0,
+                    -360.0,
+                    360.0,
+                    "a direction of -360 to 360 degrees",
+                    "degrees",
+                ),
+                _ => (1.0, 0.5, 300.0, "a dead fuel moisture of 0.5 to 300 %", "%"),
+            };
             for (b, band) in r.bands.iter().enumerate() {
                 for (k, &val) in band.iter().enumerate() {
+                    let v = val * scale;
+                    if used[k]
+                        && !(val.is_nan() || Some(val) == r.nodata)
+                        && !(lo..=hi).contains(&v)
+                    {
+                        return Err(SimError::config(
+                            file,
+                            field,
+                            rel,
+                            format!(
+                                "{what}: band {} has {val} ({unit}) at column {}, row {} from the north",
+                                b + 1,
+                                k % g.ncols,
+                                g.nrows - 1 - k / g.ncols
+                            ),
+                        ));
+                    }
                     if used[k] && (val.is_nan() || Some(val) == r.nodata) {
                         return Err(SimError::config(
                             file,
@@ -314,7 +351,6 @@ impl WeatherDriver {
         let times: Vec<f64> = (0..nb)
             .map(|k| spec.band0_t_s + k as f64 * spec.band_dt_s)
             .collect();
-        let factor = spec.wind_speed_unit.to_10m_mps();
         let ws = &rasters[0].3;
         let wd = &rasters[1].3;
         let mut u10 = Vec::with_capacity(nb);
