@@ -241,6 +241,11 @@ fn as_f64s(v: Value) -> Vec<f64> {
     }
 }
 
+/// The most bytes one page of a GeoTIFF may decode to (1 GiB: a 16 000 x 16 000 float32 layer;
+/// a landscape clipped to its domain is far smaller). A header cannot make the reader allocate
+/// more.
+pub const READ_LIMIT_BYTES: usize = 1 << 30;
+
 /// Read a GeoTIFF: every page (or every sample of a multi-sample page) as a band, with the
 /// pixel scale, tie point, nodata and GeoKeys. Errors name the file and what is wrong.
 pub fn read_geotiff(path: &Path) -> Result<GeoRaster, IoError> {
@@ -252,8 +257,15 @@ pub fn read_geotiff(path: &Path) -> Result<GeoRaster, IoError> {
         path: path.to_path_buf(),
         source,
     })?;
+    let limits = {
+        let mut l = tiff::decoder::Limits::default();
+        l.decoding_buffer_size = READ_LIMIT_BYTES;
+        l.intermediate_buffer_size = READ_LIMIT_BYTES;
+        l
+    };
     let mut dec = Decoder::new(std::io::BufReader::new(file))
-        .map_err(|e| bad(format!("not a readable TIFF: {e}")))?;
+        .map_err(|e| bad(format!("not a readable TIFF: {e}")))?
+        .with_limits(limits);
     let (w, h) = dec.dimensions().map_err(|e| bad(e.to_string()))?;
     let scale = dec
         .find_tag(Tag::ModelPixelScaleTag)
@@ -264,9 +276,14 @@ pub fn read_geotiff(path: &Path) -> Result<GeoRaster, IoError> {
         .map_err(|e| bad(e.to_string()))?
         .map(as_f64s);
     let (Some(scale), Some(tie)) = (scale, tie) else {
-        return Err(bad(
-            "no ModelPixelScale/ModelTiepoint tags: not georeferenced".into(),
-        ));
+        let transform = dec
+            .find_tag(Tag::ModelTransformationTag)
+            .map_err(|e| bad(e.to_string()))?;
+        return Err(bad(if transform.is_some() {
+            "a rotated or sheared GeoTIFF (a ModelTransformation matrix): only north-up rasters are read; warp it north-up first (gdalwarp in.tif out.tif)".into()
+        } else {
+            "no ModelPixelScale/ModelTiepoint tags: not georeferenced".into()
+        }));
     };
     if scale.len() < 2
         || tie.len() < 6
@@ -342,8 +359,13 @@ pub fn read_geotiff(path: &Path) -> Result<GeoRaster, IoError> {
             .map_err(|e| bad(e.to_string()))?
             .unwrap_or(1) as usize;
         let data = values_f64(
-            dec.read_image()
-                .map_err(|e| bad(format!("cannot decode the image data: {e}")))?,
+            dec.read_image().map_err(|e| match e {
+                tiff::TiffError::LimitsExceeded => bad(format!(
+                    "the image's {ncols} x {nrows} x {spp} samples need more than the reader's {} MiB; clip it to the domain first (gdal_translate -projwin)",
+                    READ_LIMIT_BYTES >> 20
+                )),
+                e => bad(format!("cannot decode the image data: {e}")),
+            })?,
         )
         .map_err(bad)?;
         if data.len() != ncols * nrows * spp {

@@ -172,6 +172,12 @@ pub fn read_raster(path: &Path) -> Result<InputRaster, IoError> {
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
+    if path.is_dir() {
+        return Err(bad(
+            path,
+            "a folder, not a raster file: name the file in it (.tif, .tiff, .asc or .lcp)".into(),
+        ));
+    }
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -180,11 +186,18 @@ pub fn read_raster(path: &Path) -> Result<InputRaster, IoError> {
     match ext.as_str() {
         "tif" | "tiff" => {
             check_tiff_structure(path)?;
+            // Only a decoding failure hints at a damaged file; a rotated raster or one past the
+            // reader's size limit is said as such.
             let r = read_geotiff(path).map_err(|e| match e {
-                IoError::Parse { path, message } => IoError::Parse {
-                    path,
-                    message: format!("{message} (corrupt or truncated file?)"),
-                },
+                IoError::Parse { path, message }
+                    if message.starts_with("cannot decode")
+                        || message.starts_with("not a readable") =>
+                {
+                    IoError::Parse {
+                        path,
+                        message: format!("{message} (corrupt or truncated file?)"),
+                    }
+                }
                 other => other,
             })?;
             let crs = if r.keys.is_empty() {

@@ -243,3 +243,55 @@ fn tiled_lzw_and_float_predictor_geotiffs_read_like_gdal() {
     assert!((ws.at(0, 0, 5).unwrap() - 35.525433).abs() < 1e-5);
     assert!((ws.at(24, 7, 0).unwrap() - 25.581854).abs() < 1e-5);
 }
+
+#[test]
+fn a_folder_given_as_a_raster_is_named_as_a_folder() {
+    let d = tmp();
+    let e = read_raster(d.path()).expect_err("a folder").to_string();
+    assert!(
+        e.contains("a folder, not a raster file") && e.contains(".tif"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_rotated_geotiff_is_refused_as_rotated_not_as_ungeoreferenced() {
+    use airattack_io::tiff::encoder::{colortype::Gray32Float, TiffEncoder};
+    use airattack_io::tiff::tags::Tag;
+    let d = tmp();
+    let p = d.path().join("rotated.tif");
+    {
+        let file = std::fs::File::create(&p).expect("created");
+        let mut enc = TiffEncoder::new(file).expect("encoder");
+        let mut img = enc.new_image::<Gray32Float>(2, 2).expect("image");
+        // A 30-degree rotation with 10-m cells: the affine matrix GDAL writes for a rotated grid.
+        let (c, s) = (10.0 * 0.866_025_403_8, 10.0 * 0.5);
+        let m: [f64; 16] = [
+            c,
+            -s,
+            0.0,
+            500_000.0,
+            s,
+            c,
+            0.0,
+            4_000_000.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+        ];
+        img.encoder()
+            .write_tag(Tag::ModelTransformationTag, &m[..])
+            .expect("tag");
+        img.write_data(&[1.0f32, 2.0, 3.0, 4.0]).expect("data");
+    }
+    let e = read_raster(&p).expect_err("rotated").to_string();
+    assert!(
+        e.contains("rotated or sheared") && e.contains("rotated.tif") && e.contains("cannot read"),
+        "{e}"
+    );
+}
