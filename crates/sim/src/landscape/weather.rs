@@ -314,36 +314,28 @@ impl WeatherDriver {
             };
             for (b, band) in r.bands.iter().enumerate() {
                 for (k, &val) in band.iter().enumerate() {
-                    let v = val * scale;
-                    if used[k]
-                        && !(val.is_nan() || Some(val) == r.nodata)
-                        && !(lo..=hi).contains(&v)
-                    {
-                        return Err(SimError::config(
-                            file,
-                            field,
-                            rel,
-                            format!(
-                                "{what}: band {} has {val} ({unit}) at column {}, row {} from the north",
-                                b + 1,
-                                k % g.ncols,
-                                g.nrows - 1 - k / g.ncols
-                            ),
-                        ));
+                    if !used[k] {
+                        continue;
                     }
-                    if used[k] && (val.is_nan() || Some(val) == r.nodata) {
-                        return Err(SimError::config(
-                            file,
-                            field,
-                            rel,
-                            format!(
-                                "values over the whole domain: band {} has nodata at column {}, row {} from the north",
-                                b + 1,
-                                k % g.ncols,
-                                g.nrows - 1 - k / g.ncols
-                            ),
-                        ));
-                    }
+                    let at = || {
+                        format!(
+                            "column {}, row {} from the north",
+                            k % g.ncols,
+                            g.nrows - 1 - k / g.ncols
+                        )
+                    };
+                    let problem = if val.is_nan() || Some(val) == r.nodata {
+                        format!(
+                            "values over the whole domain: band {} has nodata at {}",
+                            b + 1,
+                            at()
+                        )
+                    } else if !(lo..=hi).contains(&(val * scale)) {
+                        format!("{what}: band {} has {val} ({unit}) at {}", b + 1, at())
+                    } else {
+                        continue;
+                    };
+                    return Err(SimError::config(file, field, rel, problem));
                 }
             }
         }

@@ -338,7 +338,7 @@ impl Sortie {
                     return Ok(());
                 }
                 // The mean fuel-bed wind's direction (each cell's own law).
-                let bed: Vec<(f32, f32)> = (0..fire.fuel.dims.len())
+                let (su, sv) = (0..fire.fuel.dims.len())
                     .map(|k| {
                         fire.fuel.wind_law[k].bed_vector_mps(
                             &fire.params,
@@ -346,11 +346,8 @@ impl Sortie {
                             fire.wind_v10_mps[k],
                         )
                     })
-                    .collect();
-                let wind = (
-                    bed.iter().map(|w| w.0).sum::<f32>() as f64,
-                    bed.iter().map(|w| w.1).sum::<f32>() as f64,
-                );
+                    .fold((0.0f32, 0.0f32), |(su, sv), (u, v)| (su + u, sv + v));
+                let wind = (su as f64, sv as f64);
                 let inputs = fire::Inputs {
                     fuel: &fire.fuel,
                     wind_u10_mps: &fire.wind_u10_mps,

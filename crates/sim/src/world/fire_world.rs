@@ -37,6 +37,7 @@ pub fn apply(w: &mut FireWorld, s: &Scenario, file: &str, t_s: f64) -> Result<()
     };
     if t_s + 1e-9 >= drv.next_update_s {
         let d = w.fuel.dims;
+        // Interior cells only: the ghost ring keeps what the scenario gave it.
         let (u, v) = drv.wind_fields_10m(d, t_s);
         for j in 0..d.ny {
             for i in 0..d.nx {
