@@ -35,7 +35,7 @@ pub mod wind;
 
 pub use fuel::{CellFuel, FuelBed};
 pub use params::{Params, Spread, Wavelet};
-pub use state::{CellState, State};
+pub use state::{CellState, FireType, State};
 pub use step::{front_normal, ignite, step, Inputs, Scratch, StepReport};
 pub use validation::validation_cases;
 pub use wind::{BedWind, CellWind};

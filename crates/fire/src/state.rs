@@ -31,6 +31,40 @@ impl CellState {
     }
 }
 
+/// How a cell burnt, decided when it ignited (FlamMap's and FARSITE's fire type).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[repr(u8)]
+pub enum FireType {
+    /// Never ignited.
+    #[default]
+    None = 0,
+    /// A surface fire: the surface fuel burns, the canopy (if any) does not.
+    Surface = 1,
+    /// A passive crown fire: single trees or groups torch, the crown fire is not self-sustained.
+    Passive = 2,
+    /// An active crown fire: the canopy burns as a continuous front. A hand-set crown fuel bed
+    /// (no canopy description, the crown bed the model is calibrated on) burns this way.
+    Active = 3,
+}
+
+impl FireType {
+    /// The fire type stored as byte `b`.
+    #[inline(always)]
+    pub fn from_u8(b: u8) -> Self {
+        match b {
+            1 => FireType::Surface,
+            2 => FireType::Passive,
+            3 => FireType::Active,
+            _ => FireType::None,
+        }
+    }
+
+    /// True for passive and active crown fire (the cells that loft embers).
+    pub fn is_crown(self) -> bool {
+        matches!(self, FireType::Passive | FireType::Active)
+    }
+}
+
 /// The fire model's evolving state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
@@ -68,6 +102,12 @@ pub struct State {
     pub peak_hrr_w_m2: Vec<f32>,
     /// Water received so far, kg/m^2 (= L/m^2).
     pub water_kg_m2: Vec<f32>,
+    /// How each cell burnt at its latest ignition, [`FireType`] as bytes.
+    pub fire_type: Vec<u8>,
+    /// Byram's fireline intensity at the cell's latest ignition, `I = H w_a R` (heat of
+    /// combustion x fuel consumed in the flaming front x the front's normal spread rate there),
+    /// kW/m; 0 if never ignited.
+    pub intensity_kw_m: Vec<f32>,
     /// Cells currently burning.
     pub burning: usize,
     /// Cells burnt out.
@@ -107,6 +147,8 @@ impl State {
             hrr_w_m2: vec![0.0; n],
             peak_hrr_w_m2: vec![0.0; n],
             water_kg_m2: vec![0.0; n],
+            fire_type: vec![FireType::None as u8; n],
+            intensity_kw_m: vec![0.0; n],
             burning: 0,
             burnt_out: 0,
             ever_ignited: 0,

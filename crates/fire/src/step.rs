@@ -11,9 +11,9 @@ use crate::factors::{
 use crate::fuel::FuelBed;
 use crate::params::{Params, Spread};
 use crate::spread_vector::directional;
-use crate::state::{CellState, State};
+use crate::state::{CellState, FireType, State};
 use crate::view_factor::phi_ft;
-use crate::wind::CellWind;
+use crate::wind::{BedWind, CellWind};
 use crate::FireError;
 use airattack_core::consts::SIGMA;
 use airattack_core::grid::NEIGHBOUR_STEPS;
@@ -268,6 +268,27 @@ struct Update {
     integrated_s: f32,
     burn_rate: f32,
     consumed: f32,
+    fire_type: u8,
+    intensity: f32,
+}
+
+/// How cell `k` burns when it ignites: a hand-set crown fuel bed ([`BedWind::Crown`], the bed
+/// the model is calibrated on) burns as an active crown fire, any other bed as a surface fire.
+#[inline]
+fn ignition_type(fuel: &FuelBed, k: usize) -> FireType {
+    match fuel.wind_law[k] {
+        BedWind::Crown => FireType::Active,
+        _ => FireType::Surface,
+    }
+}
+
+/// Byram's (1959) fireline intensity of cell `k` burning with its front moving at `ros_mps`
+/// (normal to itself): `I = H w_a R`, the fuel consumed in the flaming front w_a being what the
+/// cell burns down to `rho_ext` (eqs 5, 9), kW/m.
+#[inline]
+fn byram_kw_m(fuel: &FuelBed, p: &Params, k: usize, ros_mps: f32) -> f32 {
+    let w_a = fuel.load0_kg_m2[k] * (1.0 - p.residual_fraction);
+    fuel.heat_j_kg[k] * w_a * ros_mps / 1000.0
 }
 
 /// Fuel consumption rate of a cell igniting with spread factors `k_wt` (eq 22) and crossing
@@ -323,6 +344,8 @@ pub fn ignite(
         t_a,
         fuel.cell_m,
     );
+    state.fire_type[k] = ignition_type(fuel, k) as u8;
+    state.intensity_kw_m[k] = byram_kw_m(fuel, p, k, scratch.ros0_mps(k, p));
     state.burning += 1;
     scratch.widen(i, j);
     Ok(())
@@ -457,6 +480,8 @@ fn advance_cell(
         integrated_s: s.integrated_s[k],
         burn_rate: s.burn_rate_per_s[k],
         consumed: 0.0,
+        fire_type: s.fire_type[k],
+        intensity: s.intensity_kw_m[k],
     };
     match s.state(k) {
         CellState::NonFuel => None,
@@ -626,6 +651,8 @@ fn lattice_cell(
         u.ignited_s = t_ig;
         u.integrated_s = t_ig;
         u.burn_rate = burn_rate(p, k_wt, sc.flame_m[k], fuel.thickness_m[k], q_ig / q, a);
+        u.fire_type = ignition_type(fuel, k) as u8;
+        u.intensity = byram_kw_m(fuel, p, k, a * q / q_ig);
     }
     Some(u)
 }
@@ -834,6 +861,8 @@ fn ignite_from(
         t_cross,
         fuel.cell_m,
     );
+    u.fire_type = ignition_type(fuel, k) as u8;
+    u.intensity = byram_kw_m(fuel, p, k, fuel.cell_m / t_cross);
 }
 
 fn apply_updates(
@@ -875,6 +904,8 @@ fn apply_updates(
         s.integrated_s[k] = u.integrated_s;
         s.burn_rate_per_s[k] = u.burn_rate;
         s.consumed_kg_m2[k] = u.consumed;
+        s.fire_type[k] = u.fire_type;
+        s.intensity_kw_m[k] = u.intensity;
         let hrr = fuel.heat_j_kg[k] * u.consumed / dt;
         s.hrr_w_m2[k] = hrr;
         s.peak_hrr_w_m2[k] = s.peak_hrr_w_m2[k].max(hrr);
