@@ -99,6 +99,9 @@ pub struct CellWind {
     pub head_1me: f32,
     /// Eccentricity of Alexander's (1985) ellipse for the 10-m wind speed.
     pub ecc: f32,
+    /// The 10-m open wind speed that drives the cell's fire, m/s (what Cruz's crown rate and
+    /// Alexander's length-to-breadth read).
+    pub u10_eff_mps: f32,
 }
 
 impl CellWind {
@@ -115,7 +118,14 @@ impl CellWind {
             speed_mps: speed,
             head_1me: head * (1.0 - ecc),
             ecc,
+            u10_eff_mps: u10,
         }
+    }
+
+    /// The ellipse wavelet's head factor: the cell's head rate over its no-wind, flat-ground
+    /// rate.
+    pub fn head(&self) -> f32 {
+        self.head_1me / (1.0 - self.ecc)
     }
 }
 
