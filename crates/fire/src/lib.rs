@@ -24,6 +24,7 @@
 pub mod energy;
 pub mod factors;
 pub mod fuel;
+pub mod hamada;
 pub mod metrics;
 pub mod params;
 pub mod spread_vector;
