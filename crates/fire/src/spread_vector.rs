@@ -53,35 +53,41 @@ pub struct Directional {
     pub k_wt: f32,
 }
 
-/// Wind and slope factors along unit vector (ex, ey) for the cell's wind `w` (its fuel-bed wind
-/// and the ellipse of its 10-m wind, [`CellWind`]) and terrain gradient (gx, gy), by eqs 16-17
-/// along that direction (the slope angle is the terrain gradient projected on the direction,
-/// the lattice-free form of eq 18).
+/// Wind and slope factors along unit vector (ex, ey) for the cell's wind `w` ([`CellWind`]) and
+/// terrain gradient (gx, gy). The slope angle along e is the gradient projected on e (the
+/// lattice-free form of eq 18); eq 21's K carries its cosine (the horizontal rate).
+///
+/// * [`Wavelet::Radiation`] (the paper): eq 16 times eq 17 along e.
+/// * [`Wavelet::Ellipse`] (default): an ellipse about its rear focus whose head factor
+///   `1 + phi_e` and direction are wind and slope combined as vectors, its eccentricity
+///   Alexander's for the effective 10-m wind, all precomputed per cell in [`CellWind::new`]:
+///   `K_wt(e) = head (1 - ecc) / (1 - ecc cos(e, head))`, `K(e) = K_wt(e) cos(slope along e)`.
 #[inline]
 pub fn directional(p: &Params, ex: f32, ey: f32, w: &CellWind, gx: f32, gy: f32) -> Directional {
     let tan_th = ex * gx + ey * gy;
     let cos_th = 1.0 / (1.0 + tan_th * tan_th).sqrt();
-    let kt = k_slope(p.k_t, tan_th);
-    let speed = w.speed_mps;
-    let cos_w = if speed > 1e-6 {
-        (ex * w.u_mps + ey * w.v_mps) / speed
-    } else {
-        0.0
-    };
-    let kw = match p.wavelet {
-        Wavelet::Radiation => k_wind(p.k_w_s_m, speed, cos_w),
+    let kwt = match p.wavelet {
+        Wavelet::Radiation => {
+            let speed = w.speed_mps;
+            let cos_w = if speed > 1e-6 {
+                (ex * w.u_mps + ey * w.v_mps) / speed
+            } else {
+                0.0
+            };
+            k_wind(p.k_w_s_m, speed, cos_w) * k_slope(p.k_t, tan_th)
+        }
         Wavelet::Ellipse => {
-            if speed <= 1e-6 {
+            if w.head_len <= 1e-6 {
                 1.0
             } else {
-                // Eq 16 at the head, an ellipse of Alexander's LB for the 10-m wind elsewhere.
-                w.head_1me / (1.0 - w.ecc * cos_w)
+                let cos_h = (ex * w.head_u + ey * w.head_v) / w.head_len;
+                w.head_1me / (1.0 - w.ecc * cos_h)
             }
         }
     };
     Directional {
-        k: kw * kt * cos_th,
-        k_wt: kw * kt,
+        k: kwt * cos_th,
+        k_wt: kwt,
     }
 }
 
@@ -93,7 +99,7 @@ mod tests {
 
     /// The crown bed's wind for a 10-m wind of `u10` m/s toward the east.
     fn east(p: &Params, u10: f32) -> CellWind {
-        CellWind::new(p, BedWind::Crown, u10, 0.0)
+        CellWind::new(p, BedWind::Crown, u10, 0.0, 0.0, 0.0)
     }
 
     #[test]

@@ -61,6 +61,8 @@ impl Inputs<'_> {
             self.fuel.wind_law[k],
             self.wind_u10_mps[k],
             self.wind_v10_mps[k],
+            self.fuel.grad_x[k],
+            self.fuel.grad_y[k],
         )
     }
 }
@@ -157,10 +159,8 @@ impl Scratch {
             load_ext[k] = p.residual_fraction * fuel.load0_kg_m2[k];
             loss[k] = p.k_h_w_m3_k * fuel.thickness_m[k];
         }
-        let wind = fuel
-            .wind_law
-            .iter()
-            .map(|&law| CellWind::new(p, law, 0.0, 0.0))
+        let wind = (0..d.len())
+            .map(|k| CellWind::new(p, fuel.wind_law[k], 0.0, 0.0, fuel.grad_x[k], fuel.grad_y[k]))
             .collect();
         Self {
             ros_coeff,
@@ -224,7 +224,8 @@ impl Scratch {
                 let k = pj * stride + pi;
                 let (u, v) = (inp.wind_u10_mps[k], inp.wind_v10_mps[k]);
                 if u.to_bits() != u_seen[pi].to_bits() || v.to_bits() != v_seen[pi].to_bits() {
-                    wind[pi] = CellWind::new(p, inp.fuel.wind_law[k], u, v);
+                    let (gx, gy) = (inp.fuel.grad_x[k], inp.fuel.grad_y[k]);
+                    wind[pi] = CellWind::new(p, inp.fuel.wind_law[k], u, v, gx, gy);
                     (u_seen[pi], v_seen[pi]) = (u, v);
                 }
             }

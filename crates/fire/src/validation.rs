@@ -247,6 +247,121 @@ pub fn wind_fire_on(params: &Params, law: BedWind, u10_kmh: f32, toward_deg: f32
     (ros as f64 * 60.0, lb as f64)
 }
 
+/// The head of a point fire on a planar slope in wind: its rate of spread and direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadFire {
+    /// Head rate of spread (horizontal), m/min.
+    pub ros_m_min: f64,
+    /// Direction of the head, degrees counter-clockwise from the upslope direction.
+    pub dir_deg: f64,
+}
+
+/// Head of a point fire on the crown fuel bed over a plane of `slope_deg` in a 10-m wind of
+/// `u10_kmh` blowing `cross_deg` counter-clockwise from the upslope direction, with the whole
+/// case (terrain and wind) turned by `grid_deg` against the grid. The head is the direction of
+/// the farthest reach at 60 % of the run (searched every degree), its rate from the arrival
+/// times between 100 m and that reach along it.
+pub fn wind_slope_fire(
+    params: &Params,
+    slope_deg: f64,
+    u10_kmh: f32,
+    cross_deg: f32,
+    grid_deg: f32,
+) -> HeadFire {
+    // Upper estimate of the head (eq 14 x (1 + phi_w + phi_s)) sets the run: about 1 km.
+    let v = u10_kmh / 3.6 * params.wind_adjustment;
+    let phi = (params.k_w_s_m * v).exp() - 1.0
+        + (k_slope(params.k_t, (slope_deg.to_radians().tan()) as f32) - 1.0);
+    let head_est = 10.5 / 60.0 * (1.0 + phi);
+    let duration = (1000.0 / head_est).clamp(600.0, 6000.0) as f64;
+    let t_meas = (0.6 * duration) as f32;
+    let n = 160usize;
+    let up = 90.0 + grid_deg;
+    // Ignite on a cell centre 600 m behind the domain centre, opposite the middle of the
+    // upslope and downwind directions.
+    let mid = (up + 0.5 * cross_deg).to_radians();
+    let c = n as f32 * 10.0;
+    let snap = |x: f32| (x / 20.0).floor() * 20.0 + 10.0;
+    let ignition = (snap(c - 600.0 * mid.cos()), snap(c - 600.0 * mid.sin()));
+    let e = Experiment {
+        params: params.clone(),
+        terrain: TerrainShape::Plane {
+            base_m: 1000.0,
+            slope_deg,
+            upslope_deg: 90.0 - up as f64,
+        },
+        u10_kmh,
+        wind_toward_deg: up + cross_deg,
+        ignition,
+        ..Experiment::flat(n, n, duration)
+    };
+    let (fuel, s) = e.run();
+    let (mut best, mut best_r) = (0.0f32, -1.0f32);
+    for q in -60..=240 {
+        let rel = q as f32;
+        let r = radius_at(&fuel, &s.arrival_s, e.ignition, (up + rel).to_radians(), t_meas)
+            .unwrap_or(-1.0);
+        if r > best_r {
+            (best, best_r) = (rel, r);
+        }
+    }
+    let th = (up + best).to_radians();
+    let ros = ros_between(&fuel, &s.arrival_s, e.ignition, th, 100.0, best_r).unwrap_or(f32::NAN);
+    HeadFire {
+        ros_m_min: ros as f64 * 60.0,
+        dir_deg: best as f64,
+    }
+}
+
+/// A thin grass bed (0.5 m, 0.5 kg/m^2 dry, moisture 0.06, 18.6 MJ/kg).
+pub fn grass_fuel() -> CellFuel {
+    CellFuel {
+        thickness_m: 0.5,
+        load_kg_m2: 0.5,
+        moisture: 0.06,
+        heat_j_kg: 1.86e7,
+    }
+}
+
+/// GR2-like Rothermel wind law (waf 0.36, C' 0.0476, B 0.474) for [`grass_fuel`].
+pub const GRASS_WIND: BedWind = BedWind::Rothermel {
+    waf: 0.36,
+    c: 0.0476,
+    b: 0.474,
+};
+
+/// Area burnt (ha) after `duration_s` on flat [`grass_fuel`] with the [`GRASS_WIND`] law, from a
+/// point ignition at the south-west corner of the middle cell (`corner`) or at its centre, in a
+/// 10-m wind of `u10_kmh` toward `toward_deg` (counter-clockwise from east).
+pub fn grass_point_area_ha(
+    bed: CellFuel,
+    u10_kmh: f32,
+    toward_deg: f32,
+    corner: bool,
+    duration_s: f64,
+) -> f64 {
+    let n = 120usize;
+    let c = (n / 2) as f32 * 20.0;
+    let ignition = if corner { (c, c) } else { (c + 10.0, c + 10.0) };
+    let e = Experiment {
+        u10_kmh,
+        wind_toward_deg: toward_deg,
+        ignition,
+        ..Experiment::flat(n, n, duration_s)
+    };
+    let d = Dims2::new(n, n);
+    let mut fuel = FuelBed::uniform(&Terrain::synthetic(d, 20.0, &e.terrain), bed);
+    for j in 0..n {
+        for i in 0..n {
+            fuel.set_wind_law(i, j, GRASS_WIND)
+                .expect("a valid law on the grid");
+        }
+    }
+    let s = e.run_on(&fuel, None);
+    let burnt = s.arrival_s.iter().filter(|t| t.is_finite()).count();
+    burnt as f64 * 400.0 / 1e4
+}
+
 /// Up- and downslope rates of spread (m/min, horizontal) on a planar slope of `slope_deg` rising
 /// toward the north, no wind, from arrival times between 100 and 600 m upslope and 40 and 240 m downslope of the
 /// ignition.

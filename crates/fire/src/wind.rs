@@ -4,10 +4,18 @@
 //! fuel-bed wind V of eq 16's `K_w = exp(k_w V cos theta)` ([`crate::factors::k_wind`]). Each cell
 //! of the fuel bed carries its law ([`BedWind`]): the crown bed's calibrated
 //! `V = wind_adjustment x U10`, or, over a surface fuel bed fitted to Rothermel's rate of spread,
-//! the V that makes eq 16's head factor Rothermel's wind factor. The ellipse wavelet's
-//! length-to-breadth ratio (Alexander 1985) is a function of U10 itself, whatever the law.
+//! the V that makes eq 16's head factor Rothermel's wind factor.
+//!
+//! For the ellipse wavelet ([`crate::Wavelet::Ellipse`]) wind and slope are combined as vectors,
+//! as Rothermel (1972) and after him BehavePlus and FARSITE (Finney 1998, the effective wind
+//! speed) do: `phi_w = K_w(head) - 1` (eq 16) along the fuel-bed wind and `phi_s = K_t(tan of the
+//! steepest slope) - 1` (eq 17) up the terrain gradient add as vectors to `phi_e`; the head factor
+//! is `1 + phi_e` along their resultant, and the ellipse's length-to-breadth ratio is Alexander's
+//! (1985) for the *effective* 10-m wind, the 10-m speed whose wind factor under the cell's own law
+//! is `1 + phi_e` ([`BedWind::u10_for_factor_mps`]). Wind and slope along one line give
+//! Rothermel's `1 + phi_w + phi_s`; on flat ground the effective wind is the 10-m wind itself.
 
-use crate::factors::{alexander_lb, eccentricity, k_wind};
+use crate::factors::{alexander_lb, eccentricity, k_slope, k_wind};
 use crate::params::Params;
 
 /// Rothermel's wind law is written in ft/min.
@@ -66,6 +74,29 @@ impl BedWind {
         }
     }
 
+    /// The 10-m wind speed (m/s) whose head wind factor under this law is `factor` (>= 1): the
+    /// inverse of eq 16 over [`BedWind::bed_speed_mps`]. The crown bed's factor is
+    /// `exp(k_w wind_adjustment U10)`, so `U10 = ln(factor) / (k_w wind_adjustment)`; a
+    /// Rothermel bed's is `1 + C' (waf U10)^B` (U in ft/min), so
+    /// `U10 = ((factor - 1) / C')^(1/B) / waf`. None where the law has no wind response
+    /// (`k_w`, the wind adjustment or C' zero): no wind speed gives that factor.
+    pub fn u10_for_factor_mps(&self, factor: f32, k_w_s_m: f32, wind_adjustment: f32) -> Option<f32> {
+        let phi = (factor as f64 - 1.0).max(0.0);
+        match *self {
+            BedWind::Crown => {
+                let per = k_w_s_m as f64 * wind_adjustment as f64;
+                (per > 0.0).then(|| ((1.0 + phi).ln() / per) as f32)
+            }
+            BedWind::Rothermel { waf, c, b } => {
+                if k_w_s_m <= 0.0 || c <= 0.0 {
+                    return None;
+                }
+                let u_ft_min = (phi / c as f64).powf(1.0 / b as f64);
+                Some((u_ft_min * M_PER_FT / 60.0 / waf as f64) as f32)
+            }
+        }
+    }
+
     /// Check the law's constants: finite, waf and B positive, C' not negative.
     pub fn validate(&self) -> Result<(), crate::FireError> {
         match *self {
@@ -84,9 +115,10 @@ impl BedWind {
     }
 }
 
-/// The wind of one cell as the spread vector reads it: the fuel-bed wind vector (in the
-/// 10-m wind's direction) and, for the ellipse wavelet, eq 16's head factor and Alexander's
-/// eccentricity for the 10-m wind.
+/// The wind of one cell as the spread vector reads it: the fuel-bed wind vector (in the 10-m
+/// wind's direction, for the paper's wavelet and lattice) and, for the ellipse wavelet, the head
+/// factor of wind and slope combined as vectors, the head's direction and the eccentricity of
+/// Alexander's ellipse for the effective 10-m wind (see the module's documentation).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CellWind {
     /// Fuel-bed wind toward the east, m/s.
@@ -95,35 +127,68 @@ pub struct CellWind {
     pub v_mps: f32,
     /// Its speed V, m/s.
     pub speed_mps: f32,
-    /// Eq 16 at the head times (1 - e): the ellipse wavelet's numerator.
+    /// The head's direction as a vector (east, north) of length `head_len`: the fuel-bed wind
+    /// itself on flat ground, the vector sum of phi_w and phi_s on a slope.
+    pub head_u: f32,
+    /// North component of the head's direction vector.
+    pub head_v: f32,
+    /// Length of (`head_u`, `head_v`); at most 1e-6 where there is no head (calm and flat).
+    pub head_len: f32,
+    /// The head factor (1 + phi_e) times (1 - e): the ellipse wavelet's numerator.
     pub head_1me: f32,
-    /// Eccentricity of Alexander's (1985) ellipse for the 10-m wind speed.
+    /// Eccentricity of Alexander's (1985) ellipse for the effective 10-m wind speed.
     pub ecc: f32,
-    /// The 10-m open wind speed that drives the cell's fire, m/s (what Cruz's crown rate and
-    /// Alexander's length-to-breadth read).
+    /// The effective 10-m open wind speed that drives the cell's fire, m/s: the 10-m speed whose
+    /// wind factor under the cell's law equals the head factor of wind and slope together (on
+    /// flat ground |U10|). What Alexander's length-to-breadth and Cruz's crown rate read.
     pub u10_eff_mps: f32,
 }
 
 impl CellWind {
-    /// The wind of a cell with law `law` under the 10-m wind (u10, v10), m/s.
-    pub fn new(p: &Params, law: BedWind, u10_mps: f32, v10_mps: f32) -> Self {
+    /// The wind of a cell with law `law` under the 10-m wind (u10, v10), m/s, on terrain of
+    /// gradient (dz/dx, dz/dy) = (`grad_x`, `grad_y`).
+    pub fn new(p: &Params, law: BedWind, u10_mps: f32, v10_mps: f32, grad_x: f32, grad_y: f32) -> Self {
         let u10 = (u10_mps * u10_mps + v10_mps * v10_mps).sqrt();
         let (u, v) = law.bed_vector_mps(p, u10_mps, v10_mps);
         let speed = (u * u + v * v).sqrt();
-        let head = k_wind(p.k_w_s_m, speed, 1.0);
-        let ecc = eccentricity(alexander_lb(u10 as f64 * 3.6)) as f32;
+        let kw = k_wind(p.k_w_s_m, speed, 1.0);
+        let tan_max = (grad_x * grad_x + grad_y * grad_y).sqrt();
+        let (head, head_u, head_v, head_len, u10_eff) = if tan_max > 0.0 {
+            // Rothermel's vector sum: phi_w along the wind, phi_s up the gradient.
+            let phi_w = kw - 1.0;
+            let phi_s = k_slope(p.k_t, tan_max) - 1.0;
+            let (wx, wy) = if speed > 0.0 {
+                (u / speed, v / speed)
+            } else {
+                (0.0, 0.0)
+            };
+            let ex = phi_w * wx + phi_s * grad_x / tan_max;
+            let ey = phi_w * wy + phi_s * grad_y / tan_max;
+            let phi_e = (ex * ex + ey * ey).sqrt();
+            let head = 1.0 + phi_e;
+            let eff = law
+                .u10_for_factor_mps(head, p.k_w_s_m, p.wind_adjustment)
+                .unwrap_or(u10);
+            (head, ex, ey, phi_e, eff)
+        } else {
+            (kw, u, v, speed, u10)
+        };
+        let ecc = eccentricity(alexander_lb(u10_eff as f64 * 3.6)) as f32;
         Self {
             u_mps: u,
             v_mps: v,
             speed_mps: speed,
+            head_u,
+            head_v,
+            head_len,
             head_1me: head * (1.0 - ecc),
             ecc,
-            u10_eff_mps: u10,
+            u10_eff_mps: u10_eff,
         }
     }
 
     /// The ellipse wavelet's head factor: the cell's head rate over its no-wind, flat-ground
-    /// rate.
+    /// rate, wind and slope included (1 + phi_e).
     pub fn head(&self) -> f32 {
         self.head_1me / (1.0 - self.ecc)
     }
@@ -136,7 +201,7 @@ mod tests {
     #[test]
     fn crown_bed_wind_is_wind_adjustment_times_u10() {
         let p = Params::default();
-        let w = CellWind::new(&p, BedWind::Crown, 3.0, -4.0);
+        let w = CellWind::new(&p, BedWind::Crown, 3.0, -4.0, 0.0, 0.0);
         assert_eq!(w.u_mps, p.wind_adjustment * 3.0);
         assert_eq!(w.v_mps, p.wind_adjustment * -4.0);
         assert!((w.speed_mps - 5.0 * p.wind_adjustment).abs() < 1e-6);
@@ -168,14 +233,14 @@ mod tests {
     #[test]
     fn rothermel_bed_wind_keeps_the_direction_and_the_eccentricity_of_u10() {
         let p = Params::default();
-        let w = CellWind::new(&p, GRASS, 3.0, 4.0);
+        let w = CellWind::new(&p, GRASS, 3.0, 4.0, 0.0, 0.0);
         assert!((w.u_mps / w.v_mps - 0.75).abs() < 1e-6);
         let want = eccentricity(alexander_lb(5.0 * 3.6)) as f32;
         assert_eq!(w.ecc, want);
         let v = GRASS.bed_speed_mps(5.0, p.k_w_s_m, p.wind_adjustment);
         assert!((w.speed_mps - v).abs() < 1e-5 * v, "{} vs {v}", w.speed_mps);
         // The crown bed under the same 10-m wind has the same shape, not the same V.
-        let crown = CellWind::new(&p, BedWind::Crown, 3.0, 4.0);
+        let crown = CellWind::new(&p, BedWind::Crown, 3.0, 4.0, 0.0, 0.0);
         assert_eq!(crown.ecc, w.ecc);
         assert!((crown.speed_mps - v).abs() > 0.1 * v);
     }
