@@ -107,6 +107,9 @@ pub struct Scratch {
     rows: Vec<Vec<Update>>,
     /// Interior cells (i0, i1, j0, j1), inclusive, that may change; None when nothing can.
     active: Option<(usize, usize, usize, usize)>,
+    /// Cells lit by [`ignite`] whose burning time waits for the wind of the next step
+    /// ([`settle_ignitions`]).
+    pending: Vec<usize>,
 }
 
 /// Fuel-thickness quantum of the view-factor table, m.
@@ -160,7 +163,16 @@ impl Scratch {
             loss[k] = p.k_h_w_m3_k * fuel.thickness_m[k];
         }
         let wind = (0..d.len())
-            .map(|k| CellWind::new(p, fuel.wind_law[k], 0.0, 0.0, fuel.grad_x[k], fuel.grad_y[k]))
+            .map(|k| {
+                CellWind::new(
+                    p,
+                    fuel.wind_law[k],
+                    0.0,
+                    0.0,
+                    fuel.grad_x[k],
+                    fuel.grad_y[k],
+                )
+            })
             .collect();
         Self {
             ros_coeff,
@@ -175,6 +187,7 @@ impl Scratch {
             v10_seen: d.zeros(),
             rows: vec![Vec::new(); d.ny],
             active: None,
+            pending: Vec::new(),
         }
     }
 
@@ -246,6 +259,17 @@ impl Scratch {
     /// Phi_ft of cell `k` radiating into fuel like its own.
     pub fn phi_self(&self, k: usize) -> f32 {
         self.phi(k, k)
+    }
+
+    /// The cells a step visits: the active box grown by one cell, clipped to the grid.
+    fn sweep_window(&self, d: airattack_core::Dims2) -> Option<(usize, usize, usize, usize)> {
+        let (i0, i1, j0, j1) = self.active?;
+        Some((
+            i0.saturating_sub(1),
+            (i1 + 1).min(d.nx - 1),
+            j0.saturating_sub(1),
+            (j1 + 1).min(d.ny - 1),
+        ))
     }
 
     fn widen(&mut self, i: usize, j: usize) {
@@ -349,7 +373,123 @@ pub fn ignite(
     state.intensity_kw_m[k] = byram_kw_m(fuel, p, k, scratch.ros0_mps(k, p));
     state.burning += 1;
     scratch.widen(i, j);
+    scratch.pending.push(k);
     Ok(())
+}
+
+/// The time a point ignition's cell must burn: until its wavelet, leaving the ignition point,
+/// has reached the centre of every neighbour that can burn (at least eq 14's `a / R0`), s.
+///
+/// A cell ignited by a neighbour burns for its crossing time at the front's normal speed
+/// ([`ignite_from`]); a point ignition has no front yet, and where the point lies off the cell's
+/// centre (on a corner, say) its wavelet needs up to 2.1 cells to reach the far neighbours, or
+/// backs slowly into the near ones. Burning for `a / R0` alone (the centre's no-wind value) let
+/// a corner ignition go out or spread depending on the wind's direction.
+fn point_ignition_crossing_s(s: &State, fuel: &FuelBed, p: &Params, sc: &Scratch, k: usize) -> f32 {
+    let d = fuel.dims;
+    let coeff = sc.ros_coeff[k] * p.t_flame_k.powi(4);
+    let a = fuel.cell_m;
+    let mut t_a = a / coeff;
+    let Some((i, j)) = d.ij(k) else {
+        return t_a;
+    };
+    let (sx, sy) = (s.src_x_m[k], s.src_y_m[k]);
+    let (wind, gx, gy) = (sc.wind(k), fuel.grad_x[k], fuel.grad_y[k]);
+    for (di, dj) in NEIGHBOUR_STEPS {
+        let n = (k as isize + dj as isize * d.stride() as isize + di as isize) as usize;
+        if !fuel.burnable(n) {
+            continue;
+        }
+        let (xc, yc) = (
+            (i as f32 + di as f32 + 0.5) * a,
+            (j as f32 + dj as f32 + 0.5) * a,
+        );
+        let (dx, dy) = (xc - sx, yc - sy);
+        let dist = (dx * dx + dy * dy).sqrt();
+        if dist <= 1e-3 {
+            continue;
+        }
+        let ros = coeff * directional(p, dx / dist, dy / dist, wind, gx, gy).k;
+        if ros > 0.0 && ros.is_finite() {
+            t_a = t_a.max(dist / ros);
+        }
+    }
+    t_a
+}
+
+/// A point ignition closer than one cell to a neighbour's centre (off its own cell's centre)
+/// finds that neighbour's heating window (the front within one cell, [`front_candidate`])
+/// already open: give the neighbour the radiation it would have received since the window
+/// opened, `a / R - dist / R` seconds of eq 21's flux (eq 5), so it ignites when the wavelet
+/// reaches its centre, as it does from a centre ignition.
+fn preheat_near_neighbours(state: &mut State, fuel: &FuelBed, p: &Params, sc: &Scratch, k: usize) {
+    let d = fuel.dims;
+    let Some((i, j)) = d.ij(k) else {
+        return;
+    };
+    let a = fuel.cell_m;
+    let (sx, sy, st) = (state.src_x_m[k], state.src_y_m[k], state.src_t_s[k]);
+    let t4 = state.temp_k[k].powi(4);
+    let (wind, gx, gy) = (sc.wind(k), fuel.grad_x[k], fuel.grad_y[k]);
+    for (di, dj) in NEIGHBOUR_STEPS {
+        let n = (k as isize + dj as isize * d.stride() as isize + di as isize) as usize;
+        if !fuel.burnable(n) || state.state(n) != CellState::Unburnt {
+            continue;
+        }
+        let (xc, yc) = (
+            (i as f32 + di as f32 + 0.5) * a,
+            (j as f32 + dj as f32 + 0.5) * a,
+        );
+        let (dx, dy) = (xc - sx, yc - sy);
+        let dist = (dx * dx + dy * dy).sqrt();
+        if dist >= a || dist <= 1e-3 {
+            continue;
+        }
+        let dir = directional(p, dx / dist, dy / dist, wind, gx, gy);
+        let ros = sc.ros_coeff[k] * t4 * dir.k;
+        if ros <= 0.0 || !ros.is_finite() || state.moisture[n] > 0.0 && state.temp_k[n] > p.t_evap_k
+        {
+            continue;
+        }
+        let q_in = SIGMA as f32 * t4 * dir.k * sc.phi(k, n) * sc.flame_m[k] / a;
+        let r = heat(
+            p,
+            state.temp_k[n],
+            state.moisture[n],
+            state.load_kg_m2[n],
+            q_in,
+            (a - dist) / ros,
+        );
+        // Less than the a / R the whole window takes: the neighbour does not ignite here.
+        if r.ignited_after_s.is_none() {
+            state.temp_k[n] = r.temp_k;
+            state.moisture[n] = r.moisture;
+            state.integrated_s[n] = state.integrated_s[n].max(st);
+        }
+    }
+}
+
+/// Give the cells lit by [`ignite`] since the last step their burning time, now that their wind
+/// is known ([`point_ignition_crossing_s`] in eq 8's phi_rho).
+fn settle_ignitions(state: &mut State, fuel: &FuelBed, p: &Params, scratch: &mut Scratch) {
+    let pending = std::mem::take(&mut scratch.pending);
+    for &k in &pending {
+        if state.state(k) != CellState::Burning {
+            continue;
+        }
+        let t_a = point_ignition_crossing_s(state, fuel, p, scratch, k);
+        preheat_near_neighbours(state, fuel, p, scratch, k);
+        state.burn_rate_per_s[k] = burn_rate(
+            p,
+            1.0,
+            scratch.flame_m[k],
+            fuel.thickness_m[k],
+            t_a,
+            fuel.cell_m,
+        );
+    }
+    scratch.pending = pending;
+    scratch.pending.clear();
 }
 
 /// Advance the fire by `dt_s` (paper eqs 5-22 with the spread vector). `state` and `scratch`
@@ -376,6 +516,12 @@ pub fn step(
     if let Some(w) = inputs.water_kg_m2 {
         report.put_out = apply_water(state, fuel, p, scratch, w, t0);
     }
+    // Every wind the sweep reads lies in its window: burning cells (whose wavelets it follows)
+    // are active, and igniting cells are in the window.
+    if let Some(window) = scratch.sweep_window(fuel.dims) {
+        scratch.refresh_wind(p, inputs, window);
+    }
+    settle_ignitions(state, fuel, p, scratch);
     sweep(state, p, inputs, scratch, t1, dt_s as f32);
     apply_updates(state, fuel, p, scratch, &mut report, dt_s as f32)?;
     state.t_s += dt_s;
@@ -429,16 +575,10 @@ fn apply_water(
 }
 
 fn sweep(state: &State, p: &Params, inputs: &Inputs<'_>, scratch: &mut Scratch, t1: f32, dt: f32) {
-    let Some((i0, i1, j0, j1)) = scratch.active else {
+    let fuel = inputs.fuel;
+    let Some((i0, i1, j0, j1)) = scratch.sweep_window(fuel.dims) else {
         return;
     };
-    let fuel = inputs.fuel;
-    let d = fuel.dims;
-    let (i0, i1) = (i0.saturating_sub(1), (i1 + 1).min(d.nx - 1));
-    let (j0, j1) = (j0.saturating_sub(1), (j1 + 1).min(d.ny - 1));
-    // Every wind the sweep reads lies in its window: burning cells (whose wavelets it follows)
-    // are active, and igniting cells are in the window.
-    scratch.refresh_wind(p, inputs, (i0, i1, j0, j1));
     let mut rows = std::mem::take(&mut scratch.rows);
     let sc: &Scratch = scratch;
     rows.par_iter_mut().enumerate().for_each(|(j, out)| {

@@ -299,8 +299,14 @@ pub fn wind_slope_fire(
     let (mut best, mut best_r) = (0.0f32, -1.0f32);
     for q in -60..=240 {
         let rel = q as f32;
-        let r = radius_at(&fuel, &s.arrival_s, e.ignition, (up + rel).to_radians(), t_meas)
-            .unwrap_or(-1.0);
+        let r = radius_at(
+            &fuel,
+            &s.arrival_s,
+            e.ignition,
+            (up + rel).to_radians(),
+            t_meas,
+        )
+        .unwrap_or(-1.0);
         if r > best_r {
             (best, best_r) = (rel, r);
         }
@@ -363,16 +369,17 @@ pub fn grass_point_area_ha(
 }
 
 /// Up- and downslope rates of spread (m/min, horizontal) on a planar slope of `slope_deg` rising
-/// toward the north, no wind, from arrival times between 100 and 600 m upslope and 40 and 240 m downslope of the
-/// ignition.
-pub fn slope_fire(slope_deg: f64) -> (f64, f64) {
+/// toward the north, no wind, from arrival times between 100 and 600 m upslope and 40 and 240 m
+/// downslope of the ignition, with `params` (the wavelet decides the backing rate).
+pub fn slope_fire(params: &Params, slope_deg: f64) -> (f64, f64) {
     let e = Experiment {
+        params: params.clone(),
         terrain: TerrainShape::Plane {
             base_m: 500.0,
             slope_deg,
             upslope_deg: 0.0,
         },
-        ..Experiment::flat(60, 100, 6000.0)
+        ..Experiment::flat(60, 100, 24000.0)
     };
     let (fuel, s) = e.run();
     let up = ros_between(
@@ -569,6 +576,17 @@ pub fn validation_cases() -> Vec<Case> {
             run: case_slope,
         },
         Case {
+            name: "fire/wind-slope",
+            reference:
+                "Rothermel (1972) vector sum of wind and slope: aligned head 1 + phi_w + phi_s",
+            run: case_wind_slope,
+        },
+        Case {
+            name: "fire/ignition-in-cell",
+            reference: "a point ignition spreads alike wherever it lies in its cell",
+            run: case_ignition_in_cell,
+        },
+        Case {
             name: "fire/firebreak",
             reference: "a one-cell non-fuel strip stops a windless fire",
             run: case_firebreak,
@@ -761,26 +779,161 @@ fn case_rotation() -> CaseOutcome {
 fn case_slope() -> CaseOutcome {
     let mut checks = vec![];
     let ros0 = ros0_crown_mps();
+    let paper = Params {
+        wavelet: Wavelet::Radiation,
+        ..Params::default()
+    };
+    let def = Params::default();
     for &deg in &[10.0f64, 20.0] {
-        let (up, down) = slope_fire(deg);
         let t = deg.to_radians().tan() as f32;
+        let up_want = ros0 * 60.0 * k_slope(3.533, t) as f64 * deg.to_radians().cos();
+        let (up, down) = slope_fire(&paper, deg);
         let want = (k_slope(3.533, t) / k_slope(3.533, -t)) as f64;
         checks.push(Check::rel(
-            format!("upslope / downslope ROS at {deg} deg"),
+            format!("paper's wavelet: upslope / downslope ROS at {deg} deg"),
             want,
             up / down,
             1e-5,
         ));
         checks.push(Check::rel(
-            format!("upslope ROS at {deg} deg (m/min)"),
-            ros0 * 60.0 * k_slope(3.533, t) as f64 * deg.to_radians().cos(),
+            format!("paper's wavelet: upslope ROS at {deg} deg (m/min)"),
+            up_want,
+            up,
+            1e-4,
+        ));
+        let (up, down) = slope_fire(&def, deg);
+        let w = crate::CellWind::new(&def, BedWind::Crown, 0.0, 0.0, 0.0, t);
+        let e = w.ecc as f64;
+        checks.push(Check::rel(
+            format!("ellipse: upslope / downslope ROS at {deg} deg"),
+            (1.0 + e) / (1.0 - e),
+            up / down,
+            0.02,
+        ));
+        checks.push(Check::rel(
+            format!("ellipse: upslope ROS at {deg} deg (m/min)"),
+            up_want,
             up,
             1e-4,
         ));
     }
     CaseOutcome {
         checks,
-        note: "Planar slope, no wind; rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells, interpolated bilinearly. On the plane the ratio is eq 17's to 4e-7 (the measurement's bias is the same up and down), held to 1e-5. The upslope rate is eq 14's rate x K_t x cos(slope) (eq 21) to 3e-7, held to 1e-4.".into(),
+        note: "Planar slope, no wind; rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells, interpolated bilinearly. Paper's wavelet (eq 17 along every direction): the ratio is eq 17's to 4e-7 (the measurement's bias is the same up and down), held to 1e-5. Default ellipse: slope is Rothermel's phi_s up the gradient, the ellipse's LB Alexander's for the effective wind (the 10-m wind whose factor is K_t), so up / down = (1 + e) / (1 - e), held to 2 %. Both: the upslope rate is eq 14's rate x K_t x cos(slope) (eq 21), held to 1e-4.".into(),
+    }
+}
+
+/// The head rate the vector sum gives with wind and slope aligned on the crown bed (Rothermel's
+/// `1 + phi_w + phi_s` times eq 14's rate and the cosine of the slope), m/min.
+pub fn aligned_head_m_min(params: &Params, slope_deg: f64, u10_kmh: f32) -> f64 {
+    let v = BedWind::Crown.bed_speed_mps(u10_kmh / 3.6, params.k_w_s_m, params.wind_adjustment);
+    let phi_w = k_wind(params.k_w_s_m, v, 1.0) as f64 - 1.0;
+    let phi_s = k_slope(params.k_t, slope_deg.to_radians().tan() as f32) as f64 - 1.0;
+    ros0_crown_mps() * 60.0 * (1.0 + phi_w + phi_s) * slope_deg.to_radians().cos()
+}
+
+fn case_wind_slope() -> CaseOutcome {
+    let p = Params::default();
+    let slope = 20.0;
+    let mut checks = vec![];
+    let s_only = wind_slope_fire(&p, slope, 0.0, 0.0, 0.0).ros_m_min;
+    for &u in &[10.0f32, 20.0] {
+        let w_only = wind_slope_fire(&p, 0.0, u, 0.0, 0.0).ros_m_min;
+        let floor = w_only.max(s_only);
+        let r0 = aligned_head_m_min(&p, slope, u);
+        for &cross in &[0.0f32, 45.0, 90.0, 135.0, 180.0] {
+            let h = wind_slope_fire(&p, slope, u, cross, 0.0);
+            let at = format!("{u} km/h at {cross} deg from upslope");
+            if cross == 0.0 {
+                checks.push(Check::rel(
+                    format!("aligned head ROS, {at} (m/min)"),
+                    r0,
+                    h.ros_m_min,
+                    0.10,
+                ));
+            } else if cross <= 90.0 {
+                checks.push(Check::within(
+                    format!("head ROS >= max(wind only, slope only), {at} (m/min)"),
+                    floor,
+                    h.ros_m_min,
+                    floor,
+                    r0 * 1.02,
+                ));
+            } else {
+                checks.push(Check::report(
+                    format!("head ROS (ref: max(wind only, slope only)), {at} (m/min)"),
+                    floor,
+                    h.ros_m_min,
+                ));
+            }
+            if cross < 180.0 {
+                checks.push(Check::within(
+                    format!("head direction between upslope and downwind, {at} (deg)"),
+                    0.5 * cross as f64,
+                    h.dir_deg,
+                    -1.0,
+                    cross as f64 + 1.0,
+                ));
+            } else {
+                checks.push(Check::report(
+                    format!("head direction, {at} (deg from upslope)"),
+                    f64::NAN,
+                    h.dir_deg,
+                ));
+            }
+        }
+        let h0 = wind_slope_fire(&p, slope, u, 90.0, 0.0).ros_m_min;
+        let h30 = wind_slope_fire(&p, slope, u, 90.0, 30.0).ros_m_min;
+        checks.push(Check::abs(format!("head ROS change with the case turned 30 deg on the grid, {u} km/h at 90 deg (fraction)"), 0.0, (h30 - h0) / h0, 0.03));
+    }
+    CaseOutcome {
+        checks,
+        note: format!("Crown bed on a {slope}-deg plane, point ignition, default ellipse wavelet; head = direction of the farthest reach (1-deg search), its rate from arrival times. Slope only {s_only:.1} m/min. phi_w (eq 16 - 1) along the wind and phi_s (eq 17 at the steepest slope - 1) up the gradient add as vectors (Rothermel 1972, FARSITE's effective wind); aligned they give 1 + phi_w + phi_s, held to 10 %; crossing, the head is at least the faster of wind or slope alone (up to the aligned rate + 2 %) for angles up to 90 deg and lies between upslope and downwind (1-deg search resolution). Past 90 deg the two partly cancel and the head may fall below slope alone (reported). The same case turned 30 deg against the grid keeps its head rate within 3 %."),
+    }
+}
+
+/// Hours of fire after which [`case_ignition_in_cell`] compares the burnt areas.
+pub const IGNITION_IN_CELL_S: f64 = 7200.0;
+
+/// Burnt areas (ha) on [`grass_fuel`] 1 m deep under a 10 km/h wind toward each of 8 directions,
+/// from a corner and from a centre ignition, after [`IGNITION_IN_CELL_S`].
+pub fn corner_and_centre_areas_ha() -> Vec<(f32, f64, f64)> {
+    let bed = CellFuel {
+        thickness_m: 1.0,
+        ..grass_fuel()
+    };
+    (0..8)
+        .map(|q| {
+            let th = q as f32 * 45.0;
+            let corner = grass_point_area_ha(bed, 10.0, th, true, IGNITION_IN_CELL_S);
+            let centre = grass_point_area_ha(bed, 10.0, th, false, IGNITION_IN_CELL_S);
+            (th, corner, centre)
+        })
+        .collect()
+}
+
+fn case_ignition_in_cell() -> CaseOutcome {
+    let runs = corner_and_centre_areas_ha();
+    let mean_centre = runs.iter().map(|r| r.2).sum::<f64>() / runs.len() as f64;
+    let mut checks = vec![];
+    for &(th, corner, centre) in &runs {
+        checks.push(Check::within(
+            format!("corner / centre burnt area, wind toward {th} deg"),
+            1.0,
+            corner / centre,
+            0.85,
+            1.05,
+        ));
+        checks.push(Check::rel(
+            format!("centre burnt area, wind toward {th} deg, against the 8-direction mean (ha)"),
+            mean_centre,
+            centre,
+            0.03,
+        ));
+    }
+    CaseOutcome {
+        checks,
+        note: format!("Flat grass bed (1 m, 0.5 kg/m^2, moisture 0.06, GR2-like Rothermel wind law), 10 km/h, {} h. A marginal bed: a cell burns t_r = 60 s beyond its crossing time of about 350 s. Before the fix a corner ignition went out (0.04 ha) for 6 of 8 wind directions: the ignited cell burnt for the centre's no-wind crossing time, shorter than its wavelet needs to reach the far neighbours from a corner. Now the ignition cell burns until its wavelet has reached every neighbour's centre and neighbours nearer than one cell get the heat of their already-open window. The corner fire lags most with the wind toward the corner's own side (225 deg): its first cells lie within a cell of the source and their side neighbours fall outside their burning time (the lattice's path dependence in a bed this marginal); corner / centre is held to 0.85-1.05.", IGNITION_IN_CELL_S / 3600.0),
     }
 }
 

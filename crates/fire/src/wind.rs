@@ -80,7 +80,12 @@ impl BedWind {
     /// Rothermel bed's is `1 + C' (waf U10)^B` (U in ft/min), so
     /// `U10 = ((factor - 1) / C')^(1/B) / waf`. None where the law has no wind response
     /// (`k_w`, the wind adjustment or C' zero): no wind speed gives that factor.
-    pub fn u10_for_factor_mps(&self, factor: f32, k_w_s_m: f32, wind_adjustment: f32) -> Option<f32> {
+    pub fn u10_for_factor_mps(
+        &self,
+        factor: f32,
+        k_w_s_m: f32,
+        wind_adjustment: f32,
+    ) -> Option<f32> {
         let phi = (factor as f64 - 1.0).max(0.0);
         match *self {
             BedWind::Crown => {
@@ -147,7 +152,14 @@ pub struct CellWind {
 impl CellWind {
     /// The wind of a cell with law `law` under the 10-m wind (u10, v10), m/s, on terrain of
     /// gradient (dz/dx, dz/dy) = (`grad_x`, `grad_y`).
-    pub fn new(p: &Params, law: BedWind, u10_mps: f32, v10_mps: f32, grad_x: f32, grad_y: f32) -> Self {
+    pub fn new(
+        p: &Params,
+        law: BedWind,
+        u10_mps: f32,
+        v10_mps: f32,
+        grad_x: f32,
+        grad_y: f32,
+    ) -> Self {
         let u10 = (u10_mps * u10_mps + v10_mps * v10_mps).sqrt();
         let (u, v) = law.bed_vector_mps(p, u10_mps, v10_mps);
         let speed = (u * u + v * v).sqrt();
@@ -268,5 +280,69 @@ mod tests {
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
+    }
+
+    #[test]
+    fn inverse_laws_give_back_the_10m_wind_of_a_wind_factor() {
+        let p = Params::default();
+        for law in [BedWind::Crown, GRASS] {
+            for u10 in [0.5f32, 3.0, 11.0] {
+                let v = law.bed_speed_mps(u10, p.k_w_s_m, p.wind_adjustment);
+                let factor = k_wind(p.k_w_s_m, v, 1.0);
+                let back = law
+                    .u10_for_factor_mps(factor, p.k_w_s_m, p.wind_adjustment)
+                    .unwrap();
+                assert!((back - u10).abs() < 1e-3 * u10, "{law:?} {u10}: {back}");
+            }
+            assert_eq!(
+                law.u10_for_factor_mps(1.0, p.k_w_s_m, p.wind_adjustment),
+                Some(0.0)
+            );
+        }
+        let calm = BedWind::Rothermel {
+            waf: 0.4,
+            c: 0.0,
+            b: 0.5,
+        };
+        assert_eq!(
+            calm.u10_for_factor_mps(2.0, p.k_w_s_m, p.wind_adjustment),
+            None
+        );
+    }
+
+    #[test]
+    fn wind_and_slope_add_as_vectors() {
+        let p = Params::default();
+        let tan20 = 20f32.to_radians().tan();
+        let u10 = 10.0 / 3.6;
+        let wind = CellWind::new(&p, BedWind::Crown, 0.0, u10, 0.0, 0.0);
+        let slope = CellWind::new(&p, BedWind::Crown, 0.0, 0.0, 0.0, tan20);
+        let (phi_w, phi_s) = (wind.head() - 1.0, slope.head() - 1.0);
+        assert!((phi_s - (k_slope(p.k_t, tan20) - 1.0)).abs() < 1e-5);
+        // Aligned (wind up the slope): Rothermel's 1 + phi_w + phi_s, not K_w K_t.
+        let up = CellWind::new(&p, BedWind::Crown, 0.0, u10, 0.0, tan20);
+        assert!(
+            (up.head() - (1.0 + phi_w + phi_s)).abs() < 1e-5,
+            "{}",
+            up.head()
+        );
+        // Across: the resultant's length, pointing between upslope and downwind.
+        let across = CellWind::new(&p, BedWind::Crown, u10, 0.0, 0.0, tan20);
+        let want = 1.0 + (phi_w * phi_w + phi_s * phi_s).sqrt();
+        assert!((across.head() - want).abs() < 1e-5);
+        let dir = across.head_v.atan2(across.head_u).to_degrees();
+        assert!((dir - phi_s.atan2(phi_w).to_degrees()).abs() < 1e-3 && dir > 0.0 && dir < 90.0);
+        // Its ellipse is Alexander's for the effective wind, whose factor is the head's.
+        let v = BedWind::Crown.bed_speed_mps(across.u10_eff_mps, p.k_w_s_m, p.wind_adjustment);
+        assert!((k_wind(p.k_w_s_m, v, 1.0) - across.head()).abs() < 1e-4);
+        let ecc = eccentricity(alexander_lb(across.u10_eff_mps as f64 * 3.6)) as f32;
+        assert_eq!(across.ecc, ecc);
+        assert!(across.u10_eff_mps > u10);
+        // Flat ground: the 10-m wind itself, head eq 16's.
+        assert_eq!(wind.u10_eff_mps, u10);
+        assert_eq!(
+            wind.head_1me,
+            k_wind(p.k_w_s_m, wind.speed_mps, 1.0) * (1.0 - wind.ecc)
+        );
     }
 }

@@ -63,9 +63,13 @@ fn default_wavelet_gives_alexander_shapes_and_the_paper_wavelet_gives_round_ones
 // Rates from arrival-time differences over 500 m (up) and 200 m (down) on 20 m cells with
 // bilinear interpolation; on the plane the ratio is eq 17's to 4e-7 (the same bias up and down).
 #[test]
-fn upslope_over_downslope_spread_is_kt_up_over_kt_down() {
+fn paper_wavelet_upslope_over_downslope_spread_is_kt_up_over_kt_down() {
     for deg in [10.0f64, 20.0] {
-        let (up, down) = slope_fire(deg);
+        let paper = Params {
+            wavelet: Wavelet::Radiation,
+            ..Params::default()
+        };
+        let (up, down) = slope_fire(&paper, deg);
         let t = deg.to_radians().tan() as f32;
         let want = (k_slope(3.533, t) / k_slope(3.533, -t)) as f64;
         assert!(
