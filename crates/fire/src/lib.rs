@@ -13,6 +13,8 @@
 //! ```text
 //! apply_water   drops raise H_mu; burning cells left below T_ig go out      (eq 5, L_ev)
 //! wind          cells whose 10-m wind changed get their fuel-bed wind anew (eq 16's V)
+//!               and, for the ellipse, wind and slope combined as vectors
+//! ignitions     cells lit by `ignite` get their burning time for the wind (eq 8)
 //! sweep         every active cell from the state at the start of the step:
 //!   burning     consume fuel (eqs 5, 8, 9, 22); burn out at rho_ext
 //!   unburnt     find the first-arriving wavelet of a burning neighbour; heat by its

@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Wavelet {
-    /// Head rate from eq 16 (K_w along the wind), flanks and back on an ellipse whose
-    /// length-to-breadth ratio is Alexander's (1985) for the cell's 10-m wind; slope by eq 17
-    /// along every direction. The default: eq 16 applied along every direction (`Radiation`)
+    /// Head factor from wind and slope added as vectors (Rothermel 1972: eq 16 - 1 along the
+    /// wind, eq 17 - 1 up the gradient), flanks and back on an ellipse whose length-to-breadth
+    /// ratio is Alexander's (1985) for the effective 10-m wind ([`crate::CellWind`]). The
+    /// default: eq 16 applied along every direction (`Radiation`)
     /// gives fires far too round in wind (LB ~1.05 at 20 km/h against the observed 2.6), because
     /// exp(k_w V cos theta) falls only gently toward the flanks.
     #[default]
