@@ -447,7 +447,9 @@ fn preheat_near_neighbours(state: &mut State, fuel: &FuelBed, p: &Params, sc: &S
         }
         let dir = directional(p, dx / dist, dy / dist, wind, gx, gy);
         let ros = sc.ros_coeff[k] * t4 * dir.k;
-        if ros <= 0.0 || !ros.is_finite() || state.moisture[n] > 0.0 && state.temp_k[n] > p.t_evap_k
+        if ros <= 0.0
+            || !ros.is_finite()
+            || (state.moisture[n] > 0.0 && state.temp_k[n] > p.t_evap_k)
         {
             continue;
         }
