@@ -177,6 +177,7 @@ fn all_cases() -> Vec<Case> {
     let mut v = airattack_fire::validation_cases();
     v.extend(airattack_air::validation_cases());
     v.extend(airattack_aircraft::validation_cases());
+    v.extend(airattack_sim::validation::validation_cases());
     v
 }
 

@@ -59,6 +59,9 @@ pub struct FuelBed {
     pub grad_y: Vec<f32>,
     /// How the 10-m wind becomes each cell's fuel-bed wind ([`BedWind::Crown`] unless set).
     pub wind_law: Vec<BedWind>,
+    /// The canopy over surface fuel beds (a landscape's or `[fuel] canopy`), None for none: the
+    /// hand-set crown fuel bed the model is calibrated on burns as a crown fire by itself.
+    pub canopy: Option<CanopyBed>,
 }
 
 impl FuelBed {
@@ -77,6 +80,7 @@ impl FuelBed {
             grad_x,
             grad_y,
             wind_law: vec![BedWind::Crown; d.len()],
+            canopy: None,
         };
         for j in 0..d.ny {
             for i in 0..d.nx {
@@ -145,5 +149,58 @@ impl FuelBed {
         }
         let (i, j) = ((x_m / a) as usize, (y_m / a) as usize);
         (i < self.dims.nx && j < self.dims.ny).then_some((i, j))
+    }
+}
+
+/// The canopy over a landscape's surface fuel beds, struct-of-arrays on the fuel bed's padded
+/// grid (a cell has a canopy where `load_kg_m2 > 0`): what Scott & Reinhardt's (2001) crown fire
+/// linkage reads when a surface fire reaches the cell ([`crate::crown`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CanopyBed {
+    /// Canopy base height CBH, m.
+    pub base_m: Vec<f32>,
+    /// Canopy bulk density CBD, kg/m^3.
+    pub bulk_density_kg_m3: Vec<f32>,
+    /// Available canopy fuel load CBD x (CH - CBH), kg/m^2 (0 = no canopy).
+    pub load_kg_m2: Vec<f32>,
+    /// Foliar moisture content FMC, %.
+    pub foliar_pct: Vec<f32>,
+    /// Heat per unit area of the surface fire's flaming front, H_A = I_R t_r (Rothermel's
+    /// reaction intensity x Anderson's residence time 384 / sigma min), J/m^2: Byram's surface
+    /// intensity is H_A R.
+    pub surface_heat_j_m2: Vec<f32>,
+    /// Dead fine (1-h) fuel moisture, Cruz et al.'s (2005) EFFM, %; kept current by the weather
+    /// stream.
+    pub effm_pct: Vec<f32>,
+}
+
+impl CanopyBed {
+    /// No canopy anywhere on a grid of `n` padded cells.
+    pub fn empty(n: usize) -> Self {
+        Self {
+            base_m: vec![0.0; n],
+            bulk_density_kg_m3: vec![0.0; n],
+            load_kg_m2: vec![0.0; n],
+            foliar_pct: vec![0.0; n],
+            surface_heat_j_m2: vec![0.0; n],
+            effm_pct: vec![0.0; n],
+        }
+    }
+
+    /// True if the cell at flat index `k` has canopy fuel.
+    #[inline(always)]
+    pub fn has_canopy(&self, k: usize) -> bool {
+        self.load_kg_m2[k] > 0.0
+    }
+
+    /// The ignition test's view of the cell at flat index `k`.
+    pub fn cell(&self, k: usize) -> crate::crown::CanopyCell {
+        crate::crown::CanopyCell {
+            cbh_m: self.base_m[k] as f64,
+            cbd_kg_m3: self.bulk_density_kg_m3[k] as f64,
+            fmc_pct: self.foliar_pct[k] as f64,
+            effm_pct: self.effm_pct[k] as f64,
+            surface_heat_j_m2: self.surface_heat_j_m2[k] as f64,
+        }
     }
 }

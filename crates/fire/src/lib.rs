@@ -21,6 +21,7 @@
 //! apply         write the updates in row order; check finiteness once
 //! ```
 
+pub mod crown;
 pub mod energy;
 pub mod factors;
 pub mod fuel;
@@ -33,7 +34,7 @@ pub mod validation;
 pub mod view_factor;
 pub mod wind;
 
-pub use fuel::{CellFuel, FuelBed};
+pub use fuel::{CanopyBed, CellFuel, FuelBed};
 pub use params::{Params, Spread, Wavelet};
 pub use state::{CellState, FireType, State};
 pub use step::{front_normal, ignite, step, Inputs, Scratch, StepReport};

@@ -108,6 +108,13 @@ pub struct State {
     /// combustion x fuel consumed in the flaming front x the front's normal spread rate there),
     /// kW/m; 0 if never ignited.
     pub intensity_kw_m: Vec<f32>,
+    /// The factor a crown fire multiplies the cell's wavelet by (its crown head rate over its
+    /// surface head rate, >= 1), set at ignition; 1 for a surface fire and for the hand-set
+    /// crown fuel bed (whose own rate is the crown rate).
+    pub rate_factor: Vec<f32>,
+    /// The front's normal spread rate at the cell's latest ignition (the crown rate in a crown
+    /// fire), m/s; 0 if never ignited.
+    pub spread_mps: Vec<f32>,
     /// Cells currently burning.
     pub burning: usize,
     /// Cells burnt out.
@@ -149,6 +156,8 @@ impl State {
             water_kg_m2: vec![0.0; n],
             fire_type: vec![FireType::None as u8; n],
             intensity_kw_m: vec![0.0; n],
+            rate_factor: vec![1.0; n],
+            spread_mps: vec![0.0; n],
             burning: 0,
             burnt_out: 0,
             ever_ignited: 0,
@@ -160,6 +169,20 @@ impl State {
     #[inline(always)]
     pub fn state(&self, k: usize) -> CellState {
         CellState::from_u8(self.cell[k])
+    }
+
+    /// Cells ignited so far by fire type: [surface, passive, active].
+    pub fn fire_type_counts(&self) -> [usize; 3] {
+        let mut c = [0usize; 3];
+        for &t in &self.fire_type {
+            match FireType::from_u8(t) {
+                FireType::Surface => c[0] += 1,
+                FireType::Passive => c[1] += 1,
+                FireType::Active => c[2] += 1,
+                FireType::None => {}
+            }
+        }
+        c
     }
 
     /// Burnt area: cells that have ever ignited (burning, burnt out, or put out by water after

@@ -3,6 +3,7 @@
 //! the state at the start of the step and applied in row order (deterministic for any thread
 //! count).
 
+use crate::crown::crown_outcome;
 use crate::energy::{burn, cool, heat, wet};
 use crate::factors::{
     burnout_time_eq9, crossing_time_eq14, flame_power_eq10, k_slope, k_wind, phi_rho, phi_wt,
@@ -270,6 +271,8 @@ struct Update {
     consumed: f32,
     fire_type: u8,
     intensity: f32,
+    rate_factor: f32,
+    spread: f32,
 }
 
 /// How cell `k` burns when it ignites: a hand-set crown fuel bed ([`BedWind::Crown`], the bed
@@ -344,8 +347,22 @@ pub fn ignite(
         t_a,
         fuel.cell_m,
     );
-    state.fire_type[k] = ignition_type(fuel, k) as u8;
-    state.intensity_kw_m[k] = byram_kw_m(fuel, p, k, scratch.ros0_mps(k, p));
+    let ros0 = scratch.ros0_mps(k, p);
+    let first = state.fire_type[k] == FireType::None as u8;
+    match crowning(fuel, p, scratch, k, ros0, first) {
+        None => {
+            state.fire_type[k] = ignition_type(fuel, k) as u8;
+            state.intensity_kw_m[k] = byram_kw_m(fuel, p, k, ros0);
+            state.spread_mps[k] = ros0;
+        }
+        Some(cr) => {
+            state.fire_type[k] = cr.fire_type as u8;
+            state.intensity_kw_m[k] = cr.intensity_kw_m;
+            state.rate_factor[k] = cr.factor;
+            state.load_kg_m2[k] += cr.canopy_load_kg_m2;
+            state.spread_mps[k] = ros0 * cr.factor;
+        }
+    }
     state.burning += 1;
     scratch.widen(i, j);
     Ok(())
@@ -482,6 +499,8 @@ fn advance_cell(
         consumed: 0.0,
         fire_type: s.fire_type[k],
         intensity: s.intensity_kw_m[k],
+        rate_factor: s.rate_factor[k],
+        spread: s.spread_mps[k],
     };
     match s.state(k) {
         CellState::NonFuel => None,
@@ -650,9 +669,23 @@ fn lattice_cell(
         u.src = (xc, yc, t_ig);
         u.ignited_s = t_ig;
         u.integrated_s = t_ig;
-        u.burn_rate = burn_rate(p, k_wt, sc.flame_m[k], fuel.thickness_m[k], q_ig / q, a);
-        u.fire_type = ignition_type(fuel, k) as u8;
-        u.intensity = byram_kw_m(fuel, p, k, a * q / q_ig);
+        let mut t_cross = q_ig / q;
+        let first = u.fire_type == FireType::None as u8;
+        match crowning(fuel, p, sc, k, a * q / q_ig, first) {
+            None => {
+                u.fire_type = ignition_type(fuel, k) as u8;
+                u.intensity = byram_kw_m(fuel, p, k, a * q / q_ig);
+            }
+            Some(cr) => {
+                t_cross /= cr.factor;
+                u.fire_type = cr.fire_type as u8;
+                u.intensity = cr.intensity_kw_m;
+                u.rate_factor = cr.factor;
+                u.load += cr.canopy_load_kg_m2;
+            }
+        }
+        u.burn_rate = burn_rate(p, k_wt, sc.flame_m[k], fuel.thickness_m[k], t_cross, a);
+        u.spread = a / t_cross;
     }
     Some(u)
 }
@@ -735,7 +768,9 @@ fn front_candidate(
         };
         let dir = directional(p, ex, ey, sc.wind(n), fuel.grad_x[n], fuel.grad_y[n]);
         let t4 = s.temp_k[n].powi(4);
-        let ros = sc.ros_coeff[n] * t4 * dir.k;
+        // A crown fire's wavelet runs at its crown rate (`State::rate_factor`, 1 otherwise).
+        let f = s.rate_factor[n];
+        let ros = sc.ros_coeff[n] * t4 * dir.k * f;
         if ros <= 0.0 || !ros.is_finite() {
             continue;
         }
@@ -743,7 +778,8 @@ fn front_candidate(
         if best.as_ref().is_some_and(|(b, _)| *b <= t_arr) {
             continue;
         }
-        let q_in = SIGMA as f32 * t4 * dir.k * sc.phi(n, k) * sc.flame_m[n] / a;
+        // The radiation scales with the rate, so the heating time over one cell stays a / R.
+        let q_in = SIGMA as f32 * t4 * dir.k * sc.phi(n, k) * sc.flame_m[n] / a * f;
         best = Some((
             t_arr,
             Candidate {
@@ -846,11 +882,26 @@ fn ignite_from(
     let (xc, yc) = (c.src.0 + c.e.0 * c.dist, c.src.1 + c.e.1 * c.dist);
     let at = (xc, yc);
     let (gtx, gty) = arrival_gradient(p, coeff, (c.src.0, c.src.1), at, fuel.cell_m, wind, grad);
-    let t_cross = (fuel.cell_m * (gtx * gtx + gty * gty).sqrt()).max(fuel.cell_m / ros);
+    let mut t_cross = (fuel.cell_m * (gtx * gtx + gty * gty).sqrt()).max(fuel.cell_m / ros);
+    let first = u.fire_type == FireType::None as u8;
     u.cell = CellState::Burning as u8;
     u.temp_k = p.t_flame_k;
     u.moisture = 0.0;
-    u.src = (c.src.0, c.src.1, t_ig - c.dist / ros);
+    match crowning(fuel, p, sc, k, fuel.cell_m / t_cross, first) {
+        None => {
+            u.src = (c.src.0, c.src.1, t_ig - c.dist / ros);
+            u.fire_type = ignition_type(fuel, k) as u8;
+            u.intensity = byram_kw_m(fuel, p, k, fuel.cell_m / t_cross);
+        }
+        Some(cr) => {
+            u.src = (c.src.0, c.src.1, t_ig - c.dist / (ros * cr.factor));
+            t_cross /= cr.factor;
+            u.fire_type = cr.fire_type as u8;
+            u.intensity = cr.intensity_kw_m;
+            u.rate_factor = cr.factor;
+            u.load += cr.canopy_load_kg_m2;
+        }
+    }
     u.ignited_s = t_ig;
     u.integrated_s = t_ig;
     u.burn_rate = burn_rate(
@@ -861,8 +912,54 @@ fn ignite_from(
         t_cross,
         fuel.cell_m,
     );
-    u.fire_type = ignition_type(fuel, k) as u8;
-    u.intensity = byram_kw_m(fuel, p, k, fuel.cell_m / t_cross);
+    u.spread = fuel.cell_m / t_cross;
+}
+
+/// A canopy cell's crown fire at ignition ([`crate::crown`]).
+#[derive(Clone, Copy, Debug)]
+struct Crowning {
+    fire_type: FireType,
+    /// The crown head rate over the cell's surface head rate (`CellWind::head()` x ros0), >= 1.
+    factor: f32,
+    /// Canopy fuel the fire adds to the cell's load (CFB x canopy load, first ignition only),
+    /// kg/m^2.
+    canopy_load_kg_m2: f32,
+    /// Byram's total intensity, `(H_A + q CFB w_canopy) R_final`, kW/m.
+    intensity_kw_m: f32,
+}
+
+/// Scott & Reinhardt's (2001) surface-to-crown linkage at canopy cell `k` whose surface front
+/// moves at `r_surface_mps` (normal to itself): the surface intensity H_A R against Van
+/// Wagner's I_0, Cruz et al.'s (2005) active or passive crown rate at the cell's driving 10-m
+/// wind and dead fine moisture, and the rate factor that makes the cell's wavelet run at it
+/// (the crown head rate over the cell's surface head rate). The canopy burns at the cell's heat
+/// of combustion q. None where the cell has no canopy.
+#[inline]
+fn crowning(
+    fuel: &FuelBed,
+    p: &Params,
+    sc: &Scratch,
+    k: usize,
+    r_surface_mps: f32,
+    first: bool,
+) -> Option<Crowning> {
+    let cb = fuel.canopy.as_ref().filter(|cb| cb.has_canopy(k))?;
+    let wind = sc.wind(k);
+    let out = crown_outcome(&cb.cell(k), r_surface_mps as f64, wind.u10_eff_mps as f64);
+    let surface_head = (wind.head() * sc.ros0_mps(k, p)) as f64;
+    let factor = if out.fire_type.is_crown() && surface_head > 0.0 {
+        (out.crown_head_mps / surface_head).max(1.0)
+    } else {
+        1.0
+    };
+    let canopy = out.cfb * cb.load_kg_m2[k] as f64;
+    let heat = cb.surface_heat_j_m2[k] as f64 + fuel.heat_j_kg[k] as f64 * canopy;
+    Some(Crowning {
+        fire_type: out.fire_type,
+        factor: factor as f32,
+        canopy_load_kg_m2: if first { canopy as f32 } else { 0.0 },
+        intensity_kw_m: (heat * r_surface_mps as f64 * factor / 1000.0) as f32,
+    })
 }
 
 fn apply_updates(
@@ -906,6 +1003,8 @@ fn apply_updates(
         s.consumed_kg_m2[k] = u.consumed;
         s.fire_type[k] = u.fire_type;
         s.intensity_kw_m[k] = u.intensity;
+        s.rate_factor[k] = u.rate_factor;
+        s.spread_mps[k] = u.spread;
         let hrr = fuel.heat_j_kg[k] * u.consumed / dt;
         s.hrr_w_m2[k] = hrr;
         s.peak_hrr_w_m2[k] = s.peak_hrr_w_m2[k].max(hrr);

@@ -439,6 +439,11 @@ pub fn validation_cases() -> Vec<Case> {
             run: case_cruz,
         },
         Case {
+            name: "fire/crown-linkage-cruz",
+            reference: "Cruz, Alexander & Wakimoto (2005) CROS_A / CROS_P on a surface bed under a canopy (Scott & Reinhardt 2001 linkage)",
+            run: case_crown_linkage,
+        },
+        Case {
             name: "fire/alexander-lb",
             reference: "Alexander (1985) length-to-breadth ratio",
             run: case_alexander,
@@ -585,6 +590,143 @@ fn case_cruz() -> CaseOutcome {
         note: format!(
             "Crown fuel bed of validation::crown_fuel (3.0 kg/m^2, H_mu 0.9, 15 m); Cruz evaluated at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %. Fuel-bed wind = {} x U10. The calibration makes eq 16's exp(k_w V) follow Cruz's U10^0.9 over 10-40 km/h; the two curves cross, and the largest gap is 13.0 % (20 km/h, low; +12.6 % at 40 km/h, +4.5 % at 10, -6.1 % at 30): +-15 % holds the documented 13 % with a 2-point margin.",
             p.wind_adjustment
+        ),
+    }
+}
+
+/// Two-sided band of the simulated crown head rate around the linkage's Cruz et al. (2005)
+/// rate (CROS_A, or CROS_P for a passive crown fire), fraction.
+pub const CROWN_LINKAGE_BAND: f64 = 0.35;
+
+/// The surface fuel bed of the crown-linkage experiment: a 2-m, 1.0 kg/m^2 bed at 8 % moisture
+/// (the fire model's no-wind rate on 20-m cells about 1 m/min, a litter-and-understorey bed),
+/// whose wind factor is a Rothermel law (sheltered midflame wind 0.15 x U10, C' 0.02, B 0.9).
+pub fn crown_linkage_surface() -> (CellFuel, BedWind) {
+    (
+        CellFuel {
+            thickness_m: 2.0,
+            load_kg_m2: 1.0,
+            moisture: 0.08,
+            heat_j_kg: 1.86e7,
+        },
+        BedWind::Rothermel {
+            waf: 0.15,
+            c: 0.02,
+            b: 0.9,
+        },
+    )
+}
+
+/// A canopy experiment's stand: CBH 0.5 m (so the head fire always initiates), FMC 100 %,
+/// canopy fuel CBD x 10 m, surface heat per unit area H_A = 10 MJ/m^2.
+pub fn crown_linkage_stand(cbd_kg_m3: f32, effm_pct: f32) -> crate::crown::CanopyCell {
+    crate::crown::CanopyCell {
+        cbh_m: 0.5,
+        cbd_kg_m3: cbd_kg_m3 as f64,
+        fmc_pct: 100.0,
+        effm_pct: effm_pct as f64,
+        surface_heat_j_m2: 1.0e7,
+    }
+}
+
+/// Head rate (m/min) of a point-ignition fire on [`crown_linkage_surface`] under the canopy
+/// [`crown_linkage_stand`] in a 10-m wind of `u10_kmh` toward the east, measured like
+/// [`wind_fire`]; with the fire types of the cells ignited by the end ([surface, passive,
+/// active]).
+pub fn crown_linkage_fire(cbd_kg_m3: f32, effm_pct: f32, u10_kmh: f32) -> (f64, [usize; 3]) {
+    let params = Params::default();
+    let stand = crown_linkage_stand(cbd_kg_m3, effm_pct);
+    let (surface, law) = crown_linkage_surface();
+    let cros_a = cruz_2005_cros(u10_kmh as f64, cbd_kg_m3 as f64, effm_pct as f64);
+    let head_est = cros_a.max(1.0) / 60.0;
+    let duration = (1200.0 / head_est).clamp(600.0, 9000.0);
+    let t_meas = (0.6 * duration) as f32;
+    let n = 200usize;
+    let c = n as f32 * 10.0;
+    let ignition = ((c - 700.0) / 20.0).floor() * 20.0 + 10.0;
+    let e = Experiment {
+        params,
+        u10_kmh,
+        wind_toward_deg: 0.0,
+        ignition: (ignition, c + 10.0),
+        ..Experiment::flat(n, n, duration)
+    };
+    let d = Dims2::new(n, n);
+    let mut fuel = FuelBed::uniform(&Terrain::synthetic(d, e.cell_m, &e.terrain), surface);
+    let mut cb = crate::CanopyBed::empty(d.len());
+    for j in 0..n {
+        for i in 0..n {
+            fuel.set_wind_law(i, j, law)
+                .expect("a valid law on the grid");
+            let k = d.idx(i, j);
+            cb.base_m[k] = stand.cbh_m as f32;
+            cb.bulk_density_kg_m3[k] = cbd_kg_m3;
+            cb.load_kg_m2[k] = cbd_kg_m3 * 10.0;
+            cb.foliar_pct[k] = stand.fmc_pct as f32;
+            cb.effm_pct[k] = effm_pct;
+            cb.surface_heat_j_m2[k] = stand.surface_heat_j_m2 as f32;
+        }
+    }
+    fuel.canopy = Some(cb);
+    let s = e.run_on(&fuel, None);
+    let reach = radius_at(&fuel, &s.arrival_s, e.ignition, 0.0, t_meas).unwrap_or(f32::NAN);
+    let ros = ros_between(&fuel, &s.arrival_s, e.ignition, 0.0, 100.0, reach).unwrap_or(f32::NAN);
+    (ros as f64 * 60.0, s.fire_type_counts())
+}
+
+/// The crown rate the linkage gives a head fire of [`crown_linkage_stand`]: Cruz et al.'s
+/// CROS_A where CAC >= 1, else CROS_P, m/min; and whether it is active.
+pub fn crown_linkage_want(cbd_kg_m3: f32, effm_pct: f32, u10_kmh: f32) -> (f64, bool) {
+    use crate::crown::{criterion_for_active_crowning, passive_crown_ros_m_min};
+    let a = cruz_2005_cros(u10_kmh as f64, cbd_kg_m3 as f64, effm_pct as f64);
+    if criterion_for_active_crowning(a, cbd_kg_m3 as f64) >= 1.0 {
+        (a, true)
+    } else {
+        (passive_crown_ros_m_min(a, cbd_kg_m3 as f64), false)
+    }
+}
+
+fn case_crown_linkage() -> CaseOutcome {
+    use rayon::prelude::*;
+    let mut grid = Vec::new();
+    for cbd in [0.05f32, 0.15, 0.35] {
+        for effm in [4.0f32, 9.0, 14.0] {
+            for u in [10.0f32, 30.0, 50.0] {
+                grid.push((cbd, effm, u));
+            }
+        }
+    }
+    let runs: Vec<(f64, [usize; 3])> = grid
+        .par_iter()
+        .map(|&(cbd, effm, u)| crown_linkage_fire(cbd, effm, u))
+        .collect();
+    let mut checks = Vec::new();
+    for (&(cbd, effm, u), (ros, counts)) in grid.iter().zip(&runs) {
+        let (want, active) = crown_linkage_want(cbd, effm, u);
+        checks.push(Check::rel(
+            format!(
+                "CBD {cbd} EFFM {effm} % U10 {u} km/h: head ROS (m/min), {} (cells surface/passive/active {}/{}/{})",
+                if active { "active CROS_A" } else { "passive CROS_P" },
+                counts[0],
+                counts[1],
+                counts[2]
+            ),
+            want,
+            *ros,
+            CROWN_LINKAGE_BAND,
+        ));
+    }
+    let e = Experiment::flat(1, 1, 0.0);
+    let (surface, _) = crown_linkage_surface();
+    let fuel = FuelBed::uniform(
+        &Terrain::synthetic(Dims2::new(1, 1), e.cell_m, &e.terrain),
+        surface,
+    );
+    let ros0 = Scratch::new(&fuel, &e.params).ros0_mps(fuel.dims.idx(0, 0), &e.params) * 60.0;
+    CaseOutcome {
+        checks,
+        note: format!(
+            "A surface bed (no-wind rate {ros0:.2} m/min, Rothermel wind law) under a canopy with CBH 0.5 m, H_A 10 MJ/m^2: at each ignition the surface intensity H_A R against Van Wagner's I_0, then Cruz's CAC for active / passive, and the cell's wavelet scaled by crown head rate / surface head rate. Measured like fire/cruz-2005 (head arrival times from 100 m to the reach at 60 % of the run)."
         ),
     }
 }

@@ -563,6 +563,9 @@ pub struct Rothermel {
     pub slope_k: f64,
     /// Reaction intensity I_R, W/m^2.
     pub reaction_w_m2: f64,
+    /// Anderson's (1969) flame residence time t_r = 384 / sigma min (sigma the characteristic
+    /// SAVR in 1/ft), s: the heat per unit area of the flaming front is H_A = I_R t_r.
+    pub residence_s: f64,
 }
 
 impl Rothermel {
@@ -570,6 +573,12 @@ impl Rothermel {
     pub fn phi_wind(&self, u_mps: f64) -> f64 {
         let u_ft_min = u_mps.max(0.0) / M_PER_FT * 60.0;
         self.wind_c * u_ft_min.powf(self.wind_b)
+    }
+
+    /// Heat per unit area of the flaming front, `H_A = I_R t_r` (Rothermel 1972, Anderson 1969;
+    /// Scott & Reinhardt 2001 eq 6), J/m^2: Byram's intensity is H_A R.
+    pub fn heat_per_area_j_m2(&self) -> f64 {
+        self.reaction_w_m2 * self.residence_s
     }
 
     /// Head rate of spread with midflame wind `u_mps` (m/s) upslope on a slope of tangent
@@ -714,6 +723,7 @@ pub fn rothermel(m: &SurfaceModel, w: &Moistures) -> Option<Rothermel> {
         wind_b: b,
         slope_k: 5.275 * beta.powf(-0.3),
         reaction_w_m2: i_r * J_KG_PER_BTU_LB * 0.453_592_37 / 0.092_903_04 / 60.0,
+        residence_s: 384.0 / sigma * 60.0,
     })
 }
 
@@ -833,6 +843,52 @@ pub fn surface_calibration(
         rothermel: roth,
         ros0_mps: r / load_scale,
     })
+}
+
+/// Feet per minute in one metre per second.
+const FT_MIN_PER_MPS: f64 = 60.0 / M_PER_FT;
+
+/// Scott & Reinhardt's (2001) torching index: the 20-ft open wind (m/s) at which the surface
+/// fire of `surface` (Rothermel's model at its moistures, heading upslope on a slope of tangent
+/// `tan_slope` with midflame-over-20-ft wind adjustment `waf`) reaches Van Wagner's critical
+/// intensity `i0_kw_m`: `H_A R_0 (1 + phi_w + phi_s) = I_0` solved for the wind (RMRS-RP-29 eq
+/// 18). 0 when the fire torches without wind; None when the bed does not burn.
+pub fn torching_index_mps(
+    surface: &Rothermel,
+    waf: f64,
+    tan_slope: f64,
+    i0_kw_m: f64,
+) -> Option<f64> {
+    let h_a = surface.heat_per_area_j_m2();
+    if !(h_a > 0.0 && surface.r0_mps > 0.0 && waf > 0.0) {
+        return None;
+    }
+    let r_needed = i0_kw_m * 1000.0 / h_a;
+    let phi_w = r_needed / surface.r0_mps - 1.0 - surface.slope_k * tan_slope * tan_slope;
+    Some(wind_for_phi(surface, phi_w) / waf)
+}
+
+/// The midflame wind (m/s) at which Rothermel's wind factor is `phi_w`: `(phi_w / C')^(1/B)`
+/// (U in ft/min); 0 for `phi_w <= 0`.
+fn wind_for_phi(r: &Rothermel, phi_w: f64) -> f64 {
+    if phi_w <= 0.0 || r.wind_c <= 0.0 {
+        return 0.0;
+    }
+    (phi_w / r.wind_c).powf(1.0 / r.wind_b) / FT_MIN_PER_MPS
+}
+
+/// Scott & Reinhardt's (2001) crowning index, O'_active: the 20-ft open wind (m/s) at which
+/// Rothermel's (1991) active crown rate, 3.34 x fuel model 10's rate at midflame wind 0.4 x
+/// U20 on flat ground (`fm10`: Rothermel's model of Anderson's FM10 at the stand's dead and
+/// live moistures), equals Van Wagner's R'_a = 3 / CBD (RMRS-RP-29 eq 20; BehavePlus's
+/// `Crown::calculateCrownFireActiveWindSpeed`). None without canopy bulk density.
+pub fn crowning_index_mps(fm10: &Rothermel, cbd_kg_m3: f64) -> Option<f64> {
+    if !(cbd_kg_m3 > 0.0 && fm10.r0_mps > 0.0) {
+        return None;
+    }
+    let r_active = airattack_fire::crown::critical_active_ros_m_min(cbd_kg_m3) / 60.0;
+    let phi_w = r_active / 3.34 / fm10.r0_mps - 1.0;
+    Some(wind_for_phi(fm10, phi_w) / 0.4)
 }
 
 #[cfg(test)]

@@ -23,6 +23,7 @@ pub mod output;
 pub mod run;
 pub mod scenario;
 pub mod schedule;
+pub mod validation;
 pub mod world;
 
 pub use error::SimError;

@@ -67,7 +67,8 @@ pub struct Landscape {
     pub nodata_fraction: f64,
     /// Fraction of domain cells that cannot burn (nodata included).
     pub non_burnable_fraction: f64,
-    /// Fraction of domain cells whose fuel bed includes canopy fuel.
+    /// Fraction of domain cells with canopy fuel over their surface fuel (the fuel bed's
+    /// [`airattack_fire::CanopyBed`]).
     pub crown_fraction: f64,
     /// Domain cells per fuel code.
     pub code_counts: BTreeMap<i32, usize>,
@@ -130,6 +131,9 @@ impl Landscape {
                 });
                 match fit {
                     Some(f) => {
+                        if let Some(cb) = self.fuel.canopy.as_mut() {
+                            cb.surface_heat_j_m2[k] = f.rothermel.heat_per_area_j_m2() as f32;
+                        }
                         self.fuel.thickness_m[k] = f.thickness_m as f32;
                         let sc = f.load_scale as f32;
                         self.fuel.load0_kg_m2[k] *= sc;
@@ -661,6 +665,7 @@ fn build_bed(
     let mut bed = FuelBed::uniform(&terrain, CellFuel::NONE);
     let mut loads = vec![CellLoads::default(); dims.len()];
     let mut wind_law = vec![BedWind::Crown; dims.len()];
+    let mut canopy_bed = airattack_fire::CanopyBed::empty(dims.len());
     let (mut nodata, mut nonburn, mut crown) = (0usize, 0usize, 0usize);
     for j in 0..d.ny {
         for i in 0..d.nx {
@@ -673,12 +678,23 @@ fn build_bed(
             match &classes[&code] {
                 FuelClass::NonBurnable(_) => nonburn += 1,
                 FuelClass::Burnable(m) => {
-                    let b = cell_bed(m, &canopy, w);
+                    // The surface fuel bed; the canopy above it rides on the bed's
+                    // `CanopyBed` for the crown-fire linkage at ignition.
+                    let b = cell_bed(m, &Canopy::default(), w);
                     if b.load_kg_m2 <= 0.0 || b.thickness_m <= 0.0 {
                         nonburn += 1;
                         continue;
                     }
-                    crown += usize::from(b.crown);
+                    let k = dims.idx(i, j);
+                    let cfl = canopy.fuel_load_kg_m2();
+                    if cfl > 0.0 {
+                        crown += 1;
+                        canopy_bed.base_m[k] = canopy.base_m.max(0.0) as f32;
+                        canopy_bed.bulk_density_kg_m3[k] = canopy.bulk_density_kg_m3 as f32;
+                        canopy_bed.load_kg_m2[k] = cfl as f32;
+                        canopy_bed.foliar_pct[k] = (100.0 * w.foliar) as f32;
+                        canopy_bed.effm_pct[k] = (100.0 * w.m1) as f32;
+                    }
                     bed.set(
                         i,
                         j,
@@ -690,7 +706,7 @@ fn build_bed(
                         },
                     );
                     loads[dims.idx(i, j)] = b.loads;
-                    if !b.crown {
+                    {
                         let ratio = if canopy.height_m > 0.0 {
                             ((canopy.height_m - canopy.base_m.max(0.0)) / canopy.height_m)
                                 .clamp(0.0, 1.0)
@@ -713,6 +729,9 @@ fn build_bed(
                 }
             }
         }
+    }
+    if crown > 0 {
+        bed.canopy = Some(canopy_bed);
     }
     BuiltBed {
         fuel: bed,
@@ -841,6 +860,9 @@ pub fn initial_moisture(
             }
             n += 1;
             l.fuel.moisture0[k] = l.loads[k].moisture(dead[0][c], dead[1][c], dead[2][c]);
+            if let Some(cb) = l.fuel.canopy.as_mut() {
+                cb.effm_pct[k] = 100.0 * dead[0][c];
+            }
         }
     }
     if n == 0 {

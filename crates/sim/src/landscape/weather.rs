@@ -470,7 +470,16 @@ impl WeatherDriver {
 
     /// Set the moisture of the cells the fire has not heated (unburnt, at ambient temperature
     /// `ambient_k`, no water) from the stream's dead moistures at time `t`.
-    pub fn refresh_moisture(&self, d: Dims2, st: &mut fire::State, ambient_k: f32, t: f64) {
+    /// The dead fine (1-h) moisture of every canopy cell of `canopy` (Cruz's EFFM for the
+    /// crown-fire linkage, [`airattack_fire::CanopyBed::effm_pct`]) follows the stream too.
+    pub fn refresh_moisture(
+        &self,
+        d: Dims2,
+        st: &mut fire::State,
+        mut canopy: Option<&mut fire::CanopyBed>,
+        ambient_k: f32,
+        t: f64,
+    ) {
         let (Some(loads), Some(dead)) = (&self.loads, &self.dead) else {
             return;
         };
@@ -489,6 +498,11 @@ impl WeatherDriver {
                     continue;
                 }
                 let c = j * d.nx + i;
+                if let Some(cb) = canopy.as_deref_mut() {
+                    if cb.has_canopy(k) {
+                        cb.effm_pct[k] = 100.0 * self.sample(&m[0], c);
+                    }
+                }
                 st.moisture[k] = loads[k].moisture(
                     self.sample(&m[0], c),
                     self.sample(&m[1], c),

@@ -37,7 +37,8 @@ pub fn write_arrival(out: &Path, w: &FireWorld) -> Result<(), SimError> {
 }
 
 /// The GIS products of a fire: GeoTIFFs of arrival time (s), final state (0 no fuel, 1 unburnt,
-/// 2 burning, 3 burnt out), peak heat release (W/m^2) and water received (kg/m^2 = L/m^2), in the
+/// 2 burning, 3 burnt out), fire type (0 not burnt, 1 surface, 2 passive crown, 3 active crown;
+/// FlamMap's crown fire activity codes), peak heat release (W/m^2) and water received (kg/m^2 = L/m^2), in the
 /// local transverse Mercator CRS about the domain centre; and the perimeters at `times_s` (plus
 /// the end) as WGS84 GeoJSON. Returns the file names written.
 pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<String>, SimError> {
@@ -54,7 +55,7 @@ pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<Strin
             .collect()
     };
     let st = &w.state;
-    let rasters: [(&str, Vec<f32>); 4] = [
+    let rasters: [(&str, Vec<f32>); 5] = [
         (
             "arrival_time_s.tif",
             band(&|k| {
@@ -68,6 +69,7 @@ pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<Strin
         ("final_state.tif", band(&|k| st.cell[k] as f32)),
         ("peak_hrr_w_m2.tif", band(&|k| st.peak_hrr_w_m2[k])),
         ("water_kg_m2.tif", band(&|k| st.water_kg_m2[k])),
+        ("fire_type.tif", band(&|k| st.fire_type[k] as f32)),
     ];
     let mut files = Vec::new();
     for (name, data) in rasters {
@@ -108,3 +110,25 @@ pub const MAP_LEGEND: [([u8; 3], &str); 5] = [
     ([165, 150, 130], "no fuel"),
     ([45, 80, 180], "water dropped"),
 ];
+
+/// Legend of [`FireWorld::fire_type_image`].
+pub const FIRE_TYPE_LEGEND: [([u8; 3], &str); 5] = [
+    ([235, 200, 40], "surface fire"),
+    ([240, 120, 20], "passive crown fire"),
+    ([150, 10, 10], "active crown fire"),
+    ([200, 225, 190], "unburnt fuel"),
+    ([165, 150, 130], "no fuel"),
+];
+
+/// Cells burnt by fire type as a summary table: `{"surface", "passive", "active"}` cell counts
+/// and the crown (passive + active) fraction of the cells burnt.
+pub fn fire_type_summary(w: &FireWorld) -> serde_json::Value {
+    let [s, p, a] = w.state.fire_type_counts();
+    let all = (s + p + a).max(1) as f64;
+    json!({
+        "surface_cells": s,
+        "passive_crown_cells": p,
+        "active_crown_cells": a,
+        "crown_fraction": (p + a) as f64 / all,
+    })
+}

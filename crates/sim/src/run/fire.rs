@@ -31,7 +31,11 @@ pub fn run_fire(
         .clone()
         .ok_or_else(|| SimError::config(file, "run", "(missing)", "required for a fire run"))?;
     let mut rec = run_to_end(s, file, out, &mut w, &r, progress)?;
-    let head_ros = head_ros_from_reach(&rec.reach, rec.edge_t);
+    let head_ros = if w.landscape_summary.is_some() {
+        head_ros_of_front(&w.state, &w.fuel, rec.edge_t)
+    } else {
+        head_ros_from_reach(&rec.reach, rec.edge_t)
+    };
     let gis = write_fire_products(s, out, &w, &r, &mut rec)?;
     let wall_s = wall.elapsed().as_secs_f64();
     let summary = fire_summary(s, &w, &rec, head_ros, gis, wall_s);
@@ -188,6 +192,16 @@ fn write_fire_products(
     let title = format!("{}: fire at t = {:.0} min", s.name, w.state.t_s / 60.0);
     draw_fire_map(out, "fire_map_final.png", &title, w)?;
     rec.map_files.push("fire_map_final.png".into());
+    map_png(
+        &out.join("fire_type_map.png"),
+        &format!("{}: fire type (Scott & Reinhardt 2001)", s.name),
+        &w.fire_type_image(),
+        extent_km(w),
+        &[],
+        &[],
+        &crate::output::gis::FIRE_TYPE_LEGEND,
+    )?;
+    rec.map_files.push("fire_type_map.png".into());
     Ok(gis)
 }
 
@@ -213,6 +227,8 @@ fn fire_summary(
         "burnt_out_cells": w.state.burnt_out,
         "head_ros_mps": head_ros,
         "head_ros_m_per_min": head_ros.map(|r| r * 60.0),
+        "head_ros_method": if w.landscape_summary.is_some() { "p90 of the front's normal spread rate at ignition over the cells ignited before the fire reached the domain edge" } else { "slope of the reach from the first ignition over the second half of the record" },
+        "fire_type": crate::output::gis::fire_type_summary(w),
         "fire_reached_domain_edge_s": edge_t.is_finite().then_some(edge_t),
         "wall_time_s": wall_s,
         "fire_model_wall_time_s": model_wall,
@@ -325,4 +341,30 @@ pub fn head_ros_from_reach(reach: &[(f64, f64)], edge_t: f64) -> Option<f64> {
     let sxx: f64 = half.iter().map(|p| (p.0 - mx).powi(2)).sum();
     let sxy: f64 = half.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// Head rate of spread on a landscape (m/s): the 90th percentile of the front's normal spread
+/// rate at ignition (`State::spread_mps`, the crown rate where the cell crowned) over the cells
+/// ignited before the fire reached the domain edge (`edge_t`). On a landscape the fire runs
+/// and stalls with the weather and the fuel, so the reach from the ignition over the record's
+/// second half (the flat-domain measure) says little; the 90th percentile is the speed the
+/// front's fastest tenth kept (the head and its runs) without being one cell's outlier. None
+/// when no cell spread.
+pub fn head_ros_of_front(
+    st: &airattack_fire::State,
+    fuel: &airattack_fire::FuelBed,
+    edge_t: f64,
+) -> Option<f64> {
+    let d = fuel.dims;
+    let mut v: Vec<f32> = (0..d.ny)
+        .flat_map(|j| (0..d.nx).map(move |i| d.idx(i, j)))
+        .filter(|&k| (st.arrival_s[k] as f64) < edge_t && st.spread_mps[k] > 0.0)
+        .map(|k| st.spread_mps[k])
+        .collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f32::total_cmp);
+    let i = ((v.len() - 1) as f64 * 0.9).round() as usize;
+    Some(v[i] as f64)
 }

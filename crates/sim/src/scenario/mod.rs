@@ -183,6 +183,34 @@ pub struct FuelSpec {
     /// Rectangles with other fuel (or none), applied in order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub patch: Vec<FuelPatch>,
+    /// A canopy over the bed (every fuel cell, patches included): the bed then burns as a
+    /// surface fire that may crown by Scott & Reinhardt's (2001) linkage
+    /// (`airattack_fire::crown`); without it the bed is the hand-set crown bed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub canopy: Option<FuelCanopy>,
+}
+
+/// A `[fuel.canopy]` table: the stand over a hand-set bed.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FuelCanopy {
+    /// Canopy cover, percent (0 = no canopy).
+    pub cover_pct: f64,
+    /// Canopy height CH, m.
+    pub height_m: f64,
+    /// Canopy base height CBH, m (at most CH).
+    pub base_height_m: f64,
+    /// Canopy bulk density CBD, kg/m^3.
+    pub bulk_density_kg_m3: f64,
+    /// Foliar moisture content FMC, percent (default 100, Scott & Reinhardt 2001's).
+    #[serde(default = "default_fmc")]
+    pub foliar_moisture_pct: f64,
+    /// Dead fine (1-h) fuel moisture, percent: Cruz et al.'s (2005) EFFM for the crown rate.
+    pub dead_fine_moisture_pct: f64,
+}
+
+fn default_fmc() -> f64 {
+    100.0
 }
 
 fn default_heat() -> f64 {
@@ -541,6 +569,38 @@ fn check_fuel(f: &FuelSpec, file: &str) -> Result<(), SimError> {
     check_range(file, "fuel.load_kg_m2", f.load_kg_m2, 0.01, 50.0)?;
     check_range(file, "fuel.moisture", f.moisture, 0.0, 3.0)?;
     check_range(file, "fuel.heat_j_kg", f.heat_j_kg, 1e6, 3e7)?;
+    if let Some(c) = &f.canopy {
+        check_range(file, "fuel.canopy.cover_pct", c.cover_pct, 0.0, 100.0)?;
+        check_range(file, "fuel.canopy.height_m", c.height_m, 0.0, 100.0)?;
+        check_range(
+            file,
+            "fuel.canopy.base_height_m",
+            c.base_height_m,
+            0.0,
+            c.height_m.max(0.0),
+        )?;
+        check_range(
+            file,
+            "fuel.canopy.bulk_density_kg_m3",
+            c.bulk_density_kg_m3,
+            0.0,
+            2.0,
+        )?;
+        check_range(
+            file,
+            "fuel.canopy.foliar_moisture_pct",
+            c.foliar_moisture_pct,
+            30.0,
+            300.0,
+        )?;
+        check_range(
+            file,
+            "fuel.canopy.dead_fine_moisture_pct",
+            c.dead_fine_moisture_pct,
+            1.0,
+            40.0,
+        )?;
+    }
     for (n, p) in f.patch.iter().enumerate() {
         let fld = |s: &str| format!("fuel.patch[{n}].{s}");
         check_range(file, &fld("x0_m"), p.x0_m, -1e7, 1e7)?;

@@ -45,7 +45,13 @@ pub fn apply(w: &mut FireWorld, s: &Scenario, file: &str, t_s: f64) -> Result<()
                 w.set_wind_10m(k, u[k], v[k]);
             }
         }
-        drv.refresh_moisture(d, &mut w.state, w.params.t_ambient_k, t_s);
+        drv.refresh_moisture(
+            d,
+            &mut w.state,
+            w.fuel.canopy.as_mut(),
+            w.params.t_ambient_k,
+            t_s,
+        );
         drv.next_update_s = t_s + drv.update_interval_s;
     }
     w.weather = Some(drv);
@@ -130,6 +136,11 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
             }
         }
     }
+    if let Some(c) = s.fuel.as_ref().and_then(|f| f.canopy.as_ref()) {
+        if s.landscape.is_none() {
+            fuel.canopy = hand_set_canopy(&fuel, &params, c);
+        }
+    }
     let state = fire::State::new(&fuel, &params);
     let scratch = fire::Scratch::new(&fuel, &params);
     let (wind_u10_mps, wind_v10_mps) = wind_10m(s, file, dims)?;
@@ -169,6 +180,41 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
         landscape_summary: land.map(|b| b.summary),
     };
     Ok(w)
+}
+
+/// The canopy of a `[fuel.canopy]` table over every fuel cell of a hand-set bed, None when it
+/// holds no canopy fuel (cover, CBD or crown depth 0). The surface heat per unit area is the
+/// bed's own Byram heat, `H_A = q rho_0 (1 - residual)` (what [`fire::State::intensity_kw_m`]
+/// takes on a bed without canopy).
+fn hand_set_canopy(
+    fuel: &FuelBed,
+    p: &fire::Params,
+    c: &crate::scenario::FuelCanopy,
+) -> Option<fire::CanopyBed> {
+    let stand = crate::fuel_models::Canopy {
+        cover_pct: c.cover_pct,
+        height_m: c.height_m,
+        base_m: c.base_height_m,
+        bulk_density_kg_m3: c.bulk_density_kg_m3,
+    };
+    let cfl = stand.fuel_load_kg_m2();
+    if cfl <= 0.0 {
+        return None;
+    }
+    let mut cb = fire::CanopyBed::empty(fuel.dims.len());
+    for k in 0..fuel.dims.len() {
+        if !fuel.burnable(k) {
+            continue;
+        }
+        cb.base_m[k] = c.base_height_m as f32;
+        cb.bulk_density_kg_m3[k] = c.bulk_density_kg_m3 as f32;
+        cb.load_kg_m2[k] = cfl as f32;
+        cb.foliar_pct[k] = c.foliar_moisture_pct as f32;
+        cb.effm_pct[k] = c.dead_fine_moisture_pct as f32;
+        cb.surface_heat_j_m2[k] =
+            fuel.heat_j_kg[k] * fuel.load0_kg_m2[k] * (1.0 - p.residual_fraction);
+    }
+    Some(cb)
 }
 
 /// The 10-m wind per cell (padded): the scenario's uniform 10-m wind or its prescribed field.
@@ -366,6 +412,29 @@ impl FireWorld {
                     [c[0] / 2, c[1] / 2 + 20, (c[2] / 2).saturating_add(140)]
                 } else {
                     c
+                };
+                img.set(i, d.ny - 1 - j, c);
+            }
+        }
+        img
+    }
+
+    /// How each cell burnt, one pixel per cell, north up (legend
+    /// [`crate::output::gis::FIRE_TYPE_LEGEND`]): surface fire yellow, passive crown fire orange,
+    /// active crown fire dark red; unburnt fuel pale green, no fuel grey-brown.
+    pub fn fire_type_image(&self) -> Rgb {
+        let d = self.fuel.dims;
+        let mut img = Rgb::new(d.nx, d.ny, [255, 255, 255]);
+        let legend = &crate::output::gis::FIRE_TYPE_LEGEND;
+        for j in 0..d.ny {
+            for i in 0..d.nx {
+                let k = d.idx(i, j);
+                let c = match fire::FireType::from_u8(self.state.fire_type[k]) {
+                    fire::FireType::Surface => legend[0].0,
+                    fire::FireType::Passive => legend[1].0,
+                    fire::FireType::Active => legend[2].0,
+                    fire::FireType::None if self.fuel.burnable(k) => legend[3].0,
+                    fire::FireType::None => legend[4].0,
                 };
                 img.set(i, d.ny - 1 - j, c);
             }

@@ -1,0 +1,166 @@
+//! The simulator's check cases that need Rothermel's surface model: Scott & Reinhardt's (2001)
+//! surface-to-crown linkage (torching and crowning indices, surface intensity) against
+//! BehavePlus's own test values (`firelab/behave`, `src/testBehave/testBehave.cpp`,
+//! `testFirelineIntensity`, `testCrownModuleRothermel`, `testCrownModuleScottAndReinhardt`).
+
+use crate::fuel_models::{
+    crowning_index_mps, lookup, rothermel, torching_index_mps, wind_adjustment_factor, FuelClass,
+    FuelCodes, Moistures, SurfaceModel, M_PER_FT,
+};
+use airattack_core::units::{KG_M3_PER_LB_FT3, MPS_PER_MPH};
+use airattack_core::validate::{Case, CaseOutcome, Check};
+use airattack_fire::crown::critical_surface_intensity_kw_m;
+
+/// The simulator's validation cases.
+pub fn validation_cases() -> Vec<Case> {
+    vec![
+        Case {
+            name: "sim/crown-behaveplus",
+            reference: "BehavePlus testBehave.cpp (firelab/behave): fireline intensity, crown fire type and critical open wind (Scott & Reinhardt 2001)",
+            run: case_behave_crown,
+        },
+        Case {
+            name: "sim/van-wagner-1977",
+            reference: "Van Wagner (1977) eq 4 worked example: CBH 6 m, FMC 100 % -> (0.010 x 6 x 3050)^1.5 = 2475.6 kW/m",
+            run: case_van_wagner,
+        },
+    ]
+}
+
+fn model(table: FuelCodes, code: i32) -> SurfaceModel {
+    match lookup(table, code) {
+        Some(FuelClass::Burnable(m)) => m,
+        // The tables are compiled in: a missing model is a bug here.
+        _ => unreachable!("fuel model {code} is in the table"),
+    }
+}
+
+fn moist(m1: f64, m10: f64, m100: f64, herb: f64, woody: f64) -> Moistures {
+    Moistures {
+        m1: m1 / 100.0,
+        m10: m10 / 100.0,
+        m100: m100 / 100.0,
+        herb: herb / 100.0,
+        woody: woody / 100.0,
+        foliar: 1.0,
+    }
+}
+
+/// Feet per minute per m/s.
+const FT_MIN: f64 = 60.0 / M_PER_FT;
+
+fn case_behave_crown() -> CaseOutcome {
+    let mut checks = Vec::new();
+    // testFirelineIntensity: GS4 (124), M 6/7/8/60/90 %, 5 mph 20-ft upslope wind, 30 % slope,
+    // cover 50 %, canopy 30 ft, crown ratio 0.5 -> 598.339039 Btu/ft/s = 2072.730450 kW/m.
+    let gs4 = model(FuelCodes::Sb40, 124);
+    let low = moist(6.0, 7.0, 8.0, 60.0, 90.0);
+    let ch = 30.0 * M_PER_FT;
+    if let Some(r) = rothermel(&gs4, &low) {
+        let waf = wind_adjustment_factor(gs4.depth_m, 50.0, ch, 0.5);
+        let i = r.heat_per_area_j_m2() * r.ros_mps(waf * 5.0 * MPS_PER_MPH, 0.30) / 1000.0;
+        checks.push(Check::rel(
+            "GS4 surface intensity H_A R (kW/m)",
+            2072.730450,
+            i,
+            1e-3,
+        ));
+        // testCrownModuleRothermel: the same stand with CBH 6 ft, CBD 0.03 lb/ft^3, FMC 120 %
+        // (BehavePlus takes the crown ratio (CH - CBH) / CH = 0.8 for the wind adjustment):
+        // torching at 5 mph (so TI < 5 mph); surface at 1-h 20 % (TI > 5 mph); crowning at
+        // 10 mph (CI <= 10 mph, and CI > 5 mph since 5 mph only torches).
+        let waf = wind_adjustment_factor(gs4.depth_m, 50.0, ch, 0.8);
+        let i0 = critical_surface_intensity_kw_m(6.0 * M_PER_FT, 120.0);
+        let mph = |v: Option<f64>| v.map_or(f64::NAN, |v| v / MPS_PER_MPH);
+        let ti = mph(torching_index_mps(&r, waf, 0.30, i0));
+        checks.push(Check::within(
+            "GS4 low moisture: torching index (20-ft mph), Behave torches at 5",
+            5.0,
+            ti,
+            0.0,
+            5.0,
+        ));
+        let wet = moist(20.0, 7.0, 8.0, 60.0, 90.0);
+        let ti_wet = rothermel(&gs4, &wet).and_then(|r| torching_index_mps(&r, waf, 0.30, i0));
+        checks.push(Check::within(
+            "GS4 at 1-h 20 %: torching index (20-ft mph), Behave: surface fire at 5",
+            5.0,
+            mph(ti_wet),
+            5.0,
+            f64::INFINITY,
+        ));
+        let fm10 = rothermel(&model(FuelCodes::Anderson13, 10), &low);
+        let cbd = 0.03 * KG_M3_PER_LB_FT3;
+        let ci = mph(fm10.and_then(|f| crowning_index_mps(&f, cbd)));
+        checks.push(Check::within(
+            "GS4 stand, CBD 0.03 lb/ft^3: crowning index (20-ft mph), Behave: torching at 5, crowning at 10",
+            10.0,
+            ci,
+            5.0,
+            10.0,
+        ));
+        // Conditional crown fire: CH 60 ft, CBH 30 ft, CBD 0.06 lb/ft^3, 5 mph: no initiation
+        // (TI > 5 mph) but an active crown fire could run (CI < 5 mph).
+        let waf = wind_adjustment_factor(gs4.depth_m, 50.0, 60.0 * M_PER_FT, 0.5);
+        let i0 = critical_surface_intensity_kw_m(30.0 * M_PER_FT, 120.0);
+        checks.push(Check::within(
+            "conditional stand (CBH 30 ft): torching index (20-ft mph), Behave: no torching at 5",
+            5.0,
+            mph(torching_index_mps(&r, waf, 0.30, i0)),
+            5.0,
+            f64::INFINITY,
+        ));
+        let ci = mph(fm10.and_then(|f| crowning_index_mps(&f, 0.06 * KG_M3_PER_LB_FT3)));
+        checks.push(Check::within(
+            "conditional stand (CBD 0.06 lb/ft^3): crowning index (20-ft mph), Behave: active possible at 5",
+            5.0,
+            ci,
+            0.0,
+            5.0,
+        ));
+    }
+    // testCrownModuleScottAndReinhardt: the critical open wind speed O'_active (the crowning
+    // index) of fuel model 10 at the stand's moistures.
+    for (m, cbd_lb_ft3, want_ft_min) in [
+        (moist(8.0, 9.0, 10.0, 0.0, 117.0), 0.01311, 1717.916785),
+        (moist(5.0, 6.0, 8.0, 0.0, 117.0), 0.003746, 3874.421988),
+    ] {
+        let fm10 = rothermel(&model(FuelCodes::Anderson13, 10), &m);
+        let got = fm10
+            .and_then(|f| crowning_index_mps(&f, cbd_lb_ft3 * KG_M3_PER_LB_FT3))
+            .map_or(f64::NAN, |v| v * FT_MIN);
+        checks.push(Check::rel(
+            format!(
+                "crowning index, 1-h {:.0} %, CBD {cbd_lb_ft3} lb/ft^3 (20-ft ft/min)",
+                100.0 * m.m1
+            ),
+            want_ft_min,
+            got,
+            2e-3,
+        ));
+    }
+    CaseOutcome {
+        checks,
+        note: "Rothermel's model as BehavePlus codes it (fuel_models::rothermel); torching index = the 20-ft wind at which H_A R = Van Wagner's I_0 (Scott & Reinhardt eq 18); crowning index = the 20-ft wind at which 3.34 x FM10's rate at waf 0.4 = 3 / CBD (eq 20). BehavePlus hard-codes FM10's wind constants B, C' and propagating flux; they are computed here.".into(),
+    }
+}
+
+fn case_van_wagner() -> CaseOutcome {
+    CaseOutcome {
+        checks: vec![
+            Check::rel(
+                "I_0 at CBH 6 m, FMC 100 % (kW/m)",
+                2475.6,
+                critical_surface_intensity_kw_m(6.0, 100.0),
+                1e-4,
+            ),
+            Check::rel(
+                "R'_a at CBD 0.15 kg/m^3 (m/min)",
+                20.0,
+                airattack_fire::crown::critical_active_ros_m_min(0.15),
+                1e-9,
+            ),
+        ],
+        note: "0.010 x 6 x (460 + 25.9 x 100) = 183; 183^1.5 = 2475.6 kW/m (the 2,459 kW/m sometimes quoted does not follow from the formula); R'_a = 3.0 / CBD.".into(),
+    }
+}
