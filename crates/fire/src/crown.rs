@@ -183,9 +183,9 @@ mod tests {
 
     #[test]
     fn byram_flame_length_and_intensity_are_inverse() {
-        // 1000 kW/m -> 0.0775 x 1000^0.46 = 1.87 m.
+        // 1000 kW/m -> 0.0775 x 1000^0.46 = 1.859 m.
         let l = byram_flame_length_m(1000.0);
-        assert!((l - 0.0775 * 1000f64.powf(0.46)).abs() < 1e-12 && (l - 1.87).abs() < 0.01);
+        assert!((l - 0.0775 * 1000f64.powf(0.46)).abs() < 1e-12 && (l - 1.859).abs() < 1e-3);
         assert!((byram_intensity_kw_m(l) - 1000.0).abs() < 1e-6);
     }
 

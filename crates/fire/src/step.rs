@@ -634,7 +634,8 @@ fn lattice_cell(
             * s.temp_k[n].powi(4)
             * sc.phi(n, k)
             * sc.flame_m[n]
-            / a;
+            / a
+            * s.rate_factor[n];
         if qi > best {
             (best, k_wt) = (qi, kw * kt);
         }

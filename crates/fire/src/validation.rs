@@ -598,20 +598,21 @@ fn case_cruz() -> CaseOutcome {
 /// rate (CROS_A, or CROS_P for a passive crown fire), fraction.
 pub const CROWN_LINKAGE_BAND: f64 = 0.35;
 
-/// The surface fuel bed of the crown-linkage experiment: a 2-m, 1.0 kg/m^2 bed at 8 % moisture
-/// (the fire model's no-wind rate on 20-m cells about 1 m/min, a litter-and-understorey bed),
-/// whose wind factor is a Rothermel law (sheltered midflame wind 0.15 x U10, C' 0.02, B 0.9).
+/// The surface fuel bed of the crown-linkage experiment: a 2-m, 4.0 kg/m^2 bed at 8 % moisture
+/// (the fire model's no-wind rate on 20-m cells near 1 m/min, a litter-and-understorey bed),
+/// whose wind factor is a Rothermel law (sheltered midflame wind 0.15 x U10, C' 0.01, B 0.9),
+/// slow enough that its head stays below the crown rate over the whole grid.
 pub fn crown_linkage_surface() -> (CellFuel, BedWind) {
     (
         CellFuel {
             thickness_m: 2.0,
-            load_kg_m2: 1.0,
+            load_kg_m2: 4.0,
             moisture: 0.08,
             heat_j_kg: 1.86e7,
         },
         BedWind::Rothermel {
             waf: 0.15,
-            c: 0.02,
+            c: 0.01,
             b: 0.9,
         },
     )
@@ -637,10 +638,21 @@ pub fn crown_linkage_fire(cbd_kg_m3: f32, effm_pct: f32, u10_kmh: f32) -> (f64, 
     let params = Params::default();
     let stand = crown_linkage_stand(cbd_kg_m3, effm_pct);
     let (surface, law) = crown_linkage_surface();
-    let cros_a = cruz_2005_cros(u10_kmh as f64, cbd_kg_m3 as f64, effm_pct as f64);
-    let head_est = cros_a.max(1.0) / 60.0;
-    let duration = (1200.0 / head_est).clamp(600.0, 9000.0);
-    let t_meas = (0.6 * duration) as f32;
+    let head_est = crown_linkage_want(cbd_kg_m3, effm_pct, u10_kmh).0.max(1.0) / 60.0;
+    // The point ignition burns as a surface fire (its cell's rate is the no-wind rate): allow
+    // the time its first two cells take at the surface head rate, then 1.5 km of crown fire,
+    // measured at 60 % of that.
+    let surface_head = {
+        let one = FuelBed::uniform(
+            &Terrain::synthetic(Dims2::new(1, 1), 20.0, &TerrainShape::Flat { base_m: 0.0 }),
+            surface,
+        );
+        let ros0 = Scratch::new(&one, &params).ros0_mps(one.dims.idx(0, 0), &params) as f64;
+        ros0 * crate::CellWind::new(&params, law, u10_kmh / 3.6, 0.0).head() as f64
+    };
+    let t_start = 40.0 / surface_head.max(1e-4);
+    let duration = (t_start + 1500.0 / head_est).min(40_000.0);
+    let t_meas = (t_start + 0.6 * 1500.0 / head_est) as f32;
     let n = 200usize;
     let c = n as f32 * 10.0;
     let ignition = ((c - 700.0) / 20.0).floor() * 20.0 + 10.0;

@@ -139,14 +139,24 @@ fn rasters_on_the_domain_plane_resample_to_themselves() {
             assert_eq!(l.fuel.burnable(k), i != 7, "({i}, {j})");
         }
     }
-    // GR2 (west): 1.10 t/ac, 1 ft deep; SH2 under canopy (east): CH 17.5 m, + CBD x (CH - CBH).
+    // GR2 (west): 1.10 t/ac, 1 ft deep; SH2 under canopy (east): a surface bed of SH2 with the
+    // canopy (CH 17.5 m, CBH 0.6 m, CBD 0.16) and its fuel CBD x (CH - CBH) on the canopy bed.
     let gr2 = l.fuel.get(2, 3);
     assert!((gr2.load_kg_m2 as f64 - 1.10 * KG_M2_PER_TON_ACRE).abs() < 1e-5);
     assert!((gr2.thickness_m - 0.3048).abs() < 1e-6);
-    let crown = l.fuel.get(15, 3);
+    let under = l.fuel.get(15, 3);
     let sh2 = (1.35 + 2.40 + 0.75 + 3.85) * KG_M2_PER_TON_ACRE;
-    assert!((crown.load_kg_m2 as f64 - (sh2 + 0.16 * (17.5 - 0.6))).abs() < 1e-4);
-    assert_eq!(crown.thickness_m, 17.5);
+    assert!((under.load_kg_m2 as f64 - sh2).abs() < 1e-4);
+    assert!(
+        (under.thickness_m - 0.3048).abs() < 1e-6,
+        "{}",
+        under.thickness_m
+    );
+    let cb = l.fuel.canopy.as_ref().expect("a canopy bed");
+    let (kc, kg) = (dims.idx(15, 3), dims.idx(2, 3));
+    assert!(cb.has_canopy(kc) && !cb.has_canopy(kg));
+    assert!((cb.load_kg_m2[kc] as f64 - 0.16 * (17.5 - 0.6)).abs() < 1e-4);
+    assert!((cb.base_m[kc] - 0.6).abs() < 1e-6 && (cb.bulk_density_kg_m3[kc] - 0.16).abs() < 1e-6);
     assert_eq!(l.nodata_fraction, 0.0);
     assert!((l.non_burnable_fraction - 1.0 / NX as f64).abs() < 1e-12);
     assert!((l.crown_fraction - 6.0 / NX as f64).abs() < 1e-12);
