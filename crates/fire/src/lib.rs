@@ -15,12 +15,14 @@
 //! wind          cells whose 10-m wind changed get their fuel-bed wind anew (eq 16's V)
 //! sweep         every active cell from the state at the start of the step:
 //!   burning     consume fuel (eqs 5, 8, 9, 22); burn out at rho_ext
-//!   unburnt     find the first-arriving wavelet of a burning neighbour; heat by its
-//!               radiation (eqs 10-21); ignite at T_ig, inheriting its virtual source
+//!   unburnt     find the first-arriving wavelet of a burning neighbour (or, beside
+//!               non-fuel, of a burning cell whose flame reaches across it: breach); heat
+//!               by its radiation (eqs 10-21); ignite at T_ig, inheriting its virtual source
 //!   cooling     no radiation: lose heat by eqs 6-7
 //! apply         write the updates in row order; check finiteness once
 //! ```
 
+pub mod breach;
 pub mod energy;
 pub mod factors;
 pub mod fuel;

@@ -38,7 +38,8 @@
 //!
 //! Radiation crosses a cell corner only if one of the two cells sharing that corner can burn:
 //! a one-cell firebreak running at 45 degrees blocks the diagonal exchange as a straight one
-//! blocks the edge exchange.
+//! blocks the edge exchange. Only a flame long and leaning enough crosses either
+//! ([`crate::breach`]).
 
 use crate::factors::{k_slope, k_wind};
 use crate::params::{Params, Wavelet};

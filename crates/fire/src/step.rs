@@ -3,6 +3,7 @@
 //! the state at the start of the step and applied in row order (deterministic for any thread
 //! count).
 
+use crate::breach::with_breach;
 use crate::energy::{burn, cool, heat, wet};
 use crate::factors::{
     burnout_time_eq9, crossing_time_eq14, flame_power_eq10, k_slope, k_wind, phi_rho, phi_wt,
@@ -84,9 +85,9 @@ const COLD_K: f32 = 0.01;
 pub struct Scratch {
     /// R = coeff * T^4 * K: rate of spread per unit radiation factor and T^4, from eq 14
     /// (`sigma Phi_ft h_f / Q_ig`), (m/s)/K^4.
-    ros_coeff: Vec<f32>,
+    pub(crate) ros_coeff: Vec<f32>,
     /// Flame height h_f0 = ratio * h_t, m.
-    flame_m: Vec<f32>,
+    pub(crate) flame_m: Vec<f32>,
     /// Index of the cell's fuel thickness in the view-factor table.
     level: Vec<u16>,
     /// Phi_ft between a flame over fuel level l and a target of level m, at [l * n + m].
@@ -105,6 +106,9 @@ pub struct Scratch {
     rows: Vec<Vec<Update>>,
     /// Interior cells (i0, i1, j0, j1), inclusive, that may change; None when nothing can.
     active: Option<(usize, usize, usize, usize)>,
+    /// Burnable cells with a non-fuel neighbour: where a breach can start or land
+    /// ([`crate::breach::near_non_fuel`]).
+    pub(crate) near_non_fuel: Vec<bool>,
 }
 
 /// Fuel-thickness quantum of the view-factor table, m.
@@ -175,12 +179,13 @@ impl Scratch {
             v10_seen: d.zeros(),
             rows: vec![Vec::new(); d.ny],
             active: None,
+            near_non_fuel: crate::breach::near_non_fuel(fuel),
         }
     }
 
     /// The wind of padded cell `k` as last refreshed.
     #[inline(always)]
-    fn wind(&self, k: usize) -> &CellWind {
+    pub(crate) fn wind(&self, k: usize) -> &CellWind {
         &self.wind[k]
     }
 
@@ -233,7 +238,7 @@ impl Scratch {
 
     /// Phi_ft (eq 12) from the flame of cell `from` to the fuel of cell `to`.
     #[inline(always)]
-    fn phi(&self, from: usize, to: usize) -> f32 {
+    pub(crate) fn phi(&self, from: usize, to: usize) -> f32 {
         self.phi[self.level[from] as usize * self.n_levels + self.level[to] as usize]
     }
 
@@ -524,7 +529,8 @@ fn advance_cell(
         CellState::Unburnt if p.spread == Spread::Lattice => {
             lattice_cell(s, fuel, p, sc, k, t1, dt, base)
         }
-        CellState::Unburnt => match front_candidate(s, fuel, p, sc, i, j) {
+        // Breaching (crate::breach): a flame reaching across non-fuel may ignite the cell first.
+        CellState::Unburnt => match with_breach(s, fuel, p, sc, i, j, front_candidate(s, fuel, p, sc, i, j)) {
             Some(c) => {
                 let start = c.t_window.max(s.integrated_s[k]).max(s.ignited_s[c.from]);
                 if start < t1 {
@@ -684,16 +690,16 @@ fn cool_unburnt(
 
 /// The burning neighbour whose wavelet reaches a cell first.
 #[derive(Clone, Copy, Debug)]
-struct Candidate {
-    from: usize,
-    src: (f32, f32, f32),
+pub(crate) struct Candidate {
+    pub(crate) from: usize,
+    pub(crate) src: (f32, f32, f32),
     /// Unit vector from the virtual source to the cell, and the distance, m.
-    e: (f32, f32),
-    dist: f32,
+    pub(crate) e: (f32, f32),
+    pub(crate) dist: f32,
     /// When the front stands one cell from the cell's centre, s.
-    t_window: f32,
+    pub(crate) t_window: f32,
     /// Radiation the cell receives, W/m^2 (eq 21 without lattice weights).
-    q_in: f32,
+    pub(crate) q_in: f32,
 }
 
 #[inline]

@@ -327,6 +327,133 @@ pub fn firebreak_leak(diagonal: bool) -> usize {
     leaked
 }
 
+/// The non-fuel break a [`breach_run`] fire meets, across its path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Break {
+    /// `cells` whole columns of non-fuel, crossed along the x axis (width 20 m per cell; 0 for
+    /// the same fire in unbroken fuel).
+    Straight {
+        /// Width, cells.
+        cells: usize,
+    },
+    /// `rows` diagonal rows `i + j = c..c + rows` of non-fuel, a 45-degree stair-step break of
+    /// perpendicular width `rows x 20 / sqrt(2)` m, crossed along the diagonal.
+    Diagonal {
+        /// Width, diagonal rows.
+        rows: usize,
+    },
+}
+
+/// The fuel a [`breach_run`] fire burns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BreachFuel {
+    /// The crown bed of [`crown_fuel`] (an active crown fire).
+    Crown,
+    /// A light surface bed: 1-m grass and litter of 0.5 kg/m^2 at 10 % moisture with GR2's
+    /// Rothermel wind law in the open ([`GR2_OPEN`]): a low-intensity surface fire.
+    LightSurface,
+}
+
+/// GR2 in the open (SB40 102, no canopy): midflame wind 0.3622 / 1.15 of the 10-m wind,
+/// Rothermel's C' 0.00342 and B 1.455 (sigma 1820 1/ft, beta / beta_op 0.229).
+pub const GR2_OPEN: BedWind = BedWind::Rothermel {
+    waf: 0.3149,
+    c: 0.003_42,
+    b: 1.455,
+};
+
+/// The light surface bed of [`BreachFuel::LightSurface`].
+pub fn light_surface_fuel() -> CellFuel {
+    CellFuel {
+        thickness_m: 1.0,
+        load_kg_m2: 0.5,
+        moisture: 0.1,
+        heat_j_kg: 1.86e7,
+    }
+}
+
+/// What a fire did at a break.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BreachOutcome {
+    /// Cells burnt beyond the break.
+    pub beyond: usize,
+    /// Cells burnt on the fire's side that border the break (0: the fire never reached it).
+    pub at_break: usize,
+    /// Peak Byram intensity of the cells at the break, kW/m.
+    pub intensity_kw_m: f32,
+}
+
+/// A point fire 400 m upwind of a break across its path, driven by a 10-m wind of `u10_kmh`
+/// along the break's normal (east for a straight break, north-east for a diagonal one), run
+/// until its head has had time to go 400 m past the break. 100 x 100 cells of 20 m.
+pub fn breach_run(fuel_kind: BreachFuel, brk: Break, u10_kmh: f32) -> BreachOutcome {
+    let n = 100usize;
+    let diagonal = matches!(brk, Break::Diagonal { .. });
+    let toward_deg = if diagonal { 45.0 } else { 0.0 };
+    // Straight: columns 50..50 + w; diagonal: rows i + j = 100..100 + w.
+    let (c, w) = match brk {
+        Break::Straight { cells } => (50, cells),
+        Break::Diagonal { rows } => (100, rows),
+    };
+    let along = |i: usize, j: usize| if diagonal { i + j } else { i };
+    let ig = if diagonal {
+        // 400 m up the diagonal: 28 rows of i + j.
+        let k = (c - 28) / 2;
+        (k as f32 * 20.0 + 10.0, k as f32 * 20.0 + 10.0)
+    } else {
+        ((c - 20) as f32 * 20.0 + 10.0, (n / 2) as f32 * 20.0 + 10.0)
+    };
+    let (cell, law) = match fuel_kind {
+        BreachFuel::Crown => (crown_fuel(), BedWind::Crown),
+        BreachFuel::LightSurface => (light_surface_fuel(), GR2_OPEN),
+    };
+    let d = Dims2::new(n, n);
+    let e0 = Experiment::flat(n, n, 0.0);
+    let mut fuel = FuelBed::uniform(&Terrain::synthetic(d, 20.0, &e0.terrain), cell);
+    for j in 0..n {
+        for i in 0..n {
+            fuel.set_wind_law(i, j, law).expect("a valid law on the grid");
+            if (c..c + w).contains(&along(i, j)) {
+                fuel.set(i, j, CellFuel::NONE);
+            }
+        }
+    }
+    // Head rate from the model's own eq 14 and eq 16 head factor.
+    let p = Params::default();
+    let sc = Scratch::new(&fuel, &p);
+    let k_ig = d.idx((ig.0 / 20.0) as usize, (ig.1 / 20.0) as usize);
+    let v = law.bed_speed_mps(u10_kmh / 3.6, p.k_w_s_m, p.wind_adjustment);
+    let head_mps = sc.ros0_mps(k_ig, &p) * (p.k_w_s_m * v).exp();
+    let e = Experiment {
+        u10_kmh,
+        wind_toward_deg: toward_deg,
+        ignition: ig,
+        ..Experiment::flat(n, n, (800.0 / head_mps as f64).clamp(300.0, 20_000.0))
+    };
+    let s = e.run_on(&fuel, None);
+    let mut out = BreachOutcome {
+        beyond: 0,
+        at_break: 0,
+        intensity_kw_m: 0.0,
+    };
+    for j in 0..n {
+        for i in 0..n {
+            let k = d.idx(i, j);
+            if !s.arrival_s[k].is_finite() {
+                continue;
+            }
+            let x = along(i, j);
+            if x >= c + w {
+                out.beyond += 1;
+            } else if x + 1 == c {
+                out.at_break += 1;
+                out.intensity_kw_m = out.intensity_kw_m.max(s.intensity_kw_m[k]);
+            }
+        }
+    }
+    out
+}
+
 /// Outcome of dropping water on a moving front.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WaterOutcome {
@@ -457,6 +584,11 @@ pub fn validation_cases() -> Vec<Case> {
             name: "fire/firebreak",
             reference: "a one-cell non-fuel strip stops a windless fire",
             run: case_firebreak,
+        },
+        Case {
+            name: "fire/breach",
+            reference: "flame reach (Byram 1959 / Thomas 1963 length, Nelson & Adkins 1986 tilt) against the break's width; Wilson (1988): breaching grows with intensity, falls with width",
+            run: case_breach,
         },
         Case {
             name: "fire/water",
@@ -685,7 +817,75 @@ fn case_firebreak() -> CaseOutcome {
                 0.0,
             ),
         ],
-        note: "Windless point fire inside a ring (square) or diamond of non-fuel cells.".into(),
+        note: "Windless point fire inside a ring (square) or diamond of non-fuel cells. Breaching (crate::breach) does not cross them: a windless flame on flat ground stands upright and reaches nothing past its cell.".into(),
+    }
+}
+
+/// The wind of the breach checks, km/h.
+pub const BREACH_WIND_KMH: f32 = 40.0;
+
+fn case_breach() -> CaseOutcome {
+    use crate::breach::{flame_length_m, flame_tan_tilt, midflame_wind_mps};
+    let mut checks = vec![];
+    let crown_open = breach_run(BreachFuel::Crown, Break::Straight { cells: 0 }, BREACH_WIND_KMH);
+    let crown_open_diag = breach_run(BreachFuel::Crown, Break::Diagonal { rows: 0 }, BREACH_WIND_KMH);
+    for (brk, what, open) in [
+        (Break::Straight { cells: 1 }, "a straight 20-m break", &crown_open),
+        (Break::Diagonal { rows: 1 }, "a 45-deg one-cell (14.1-m) break", &crown_open_diag),
+    ] {
+        let surface = breach_run(BreachFuel::LightSurface, brk, BREACH_WIND_KMH);
+        checks.push(Check::within(
+            format!("light surface fire: cells burnt at {what} (it reached the break)"),
+            f64::NAN,
+            surface.at_break as f64,
+            5.0,
+            1e9,
+        ));
+        checks.push(Check::abs(
+            format!("light surface fire: cells burnt beyond {what}"),
+            0.0,
+            surface.beyond as f64,
+            0.0,
+        ));
+        let crown = breach_run(BreachFuel::Crown, brk, BREACH_WIND_KMH);
+        checks.push(Check::within(
+            format!("crown fire: cells burnt beyond {what} / without it"),
+            1.0,
+            crown.beyond as f64 / open.beyond as f64,
+            0.8,
+            1.1,
+        ));
+        // The reach the crossing rests on, for the record.
+        let l = flame_length_m(crown.intensity_kw_m, crate::FireType::Active);
+        let tan = flame_tan_tilt(midflame_wind_mps(BedWind::Crown, BREACH_WIND_KMH / 3.6), l);
+        checks.push(Check::report(
+            format!("crown fire at {what}: head flame length (m; ref: its reach)"),
+            (l * tan / (1.0 + tan * tan).sqrt()) as f64,
+            l as f64,
+        ));
+    }
+    for (brk, what) in [
+        (Break::Straight { cells: 4 }, "a straight 80-m break"),
+        (Break::Diagonal { rows: 6 }, "a 45-deg 84.9-m break"),
+    ] {
+        let crown = breach_run(BreachFuel::Crown, brk, BREACH_WIND_KMH);
+        checks.push(Check::within(
+            format!("crown fire: cells burnt at {what} (it reached the break)"),
+            f64::NAN,
+            crown.at_break as f64,
+            5.0,
+            1e9,
+        ));
+        checks.push(Check::abs(
+            format!("crown fire: cells burnt beyond {what}"),
+            0.0,
+            crown.beyond as f64,
+            0.0,
+        ));
+    }
+    CaseOutcome {
+        checks,
+        note: format!("Point fire 400 m upwind of the break, {BREACH_WIND_KMH} km/h along its normal, run until the head could be 400 m past it. A flame breaches when its horizontal reach (Byram 1959 or Thomas 1963 length, Nelson & Adkins 1986 tilt) covers the non-fuel gap (crate::breach). The light surface bed (1 m, 0.5 kg/m^2, GR2 wind law) burns a low-intensity fire whose short, upright flame stops at any break; the crown fire's 35-40 m flame leaning about 40 degrees reaches 20-25 m and crosses 20 m (and the 14.1-m staircase), after which the far side burns as without the break (ratio held to 0.8-1.1); 80 m and more stop both (ember spotting, not modelled here, would cross them)."),
     }
 }
 
