@@ -171,10 +171,7 @@ impl Flame {
 /// whose other two cells are non-fuel get the 45-degree break's perpendicular width `a /
 /// sqrt(2)` (see the module's docs).
 pub fn gap_m(fuel: &FuelBed, from: (usize, usize), to: (usize, usize)) -> Option<f32> {
-    let (di, dj) = (
-        to.0 as i64 - from.0 as i64,
-        to.1 as i64 - from.1 as i64,
-    );
+    let (di, dj) = (to.0 as i64 - from.0 as i64, to.1 as i64 - from.1 as i64);
     let (ax, ay) = (di.abs(), dj.abs());
     let m = ax.max(ay);
     if m == 0 || (ax + ay == 1) {
@@ -251,6 +248,19 @@ pub fn near_non_fuel(fuel: &FuelBed) -> Vec<bool> {
     flag
 }
 
+/// How many cells beyond the active cells' neighbours the sweep must cover for a breach to
+/// land: [`SEARCH_CELLS`] - 1 where the domain holds non-fuel cells, else 0 (the domain's edge
+/// alone breaks nothing a breach could cross).
+pub fn sweep_margin(fuel: &FuelBed) -> usize {
+    let d = fuel.dims;
+    let any = (0..d.ny).any(|j| (0..d.nx).any(|i| !fuel.burnable(d.idx(i, j))));
+    if any {
+        SEARCH_CELLS - 1
+    } else {
+        0
+    }
+}
+
 /// The ordinary front's candidate `front` for unburnt cell (i, j), or a breach's if the
 /// cell borders non-fuel and a breach would ignite it earlier.
 #[inline]
@@ -319,8 +329,8 @@ fn candidate(
             );
             let l_nj = (di * di + dj * dj).sqrt();
             // No reach exceeds the flame's length; no gap is under dist - a sqrt(2) or a / sqrt(2).
-            let gap_floor = (a * (l_nj - std::f32::consts::SQRT_2))
-                .max(a * std::f32::consts::FRAC_1_SQRT_2);
+            let gap_floor =
+                (a * (l_nj - std::f32::consts::SQRT_2)).max(a * std::f32::consts::FRAC_1_SQRT_2);
             if flame.length_m < gap_floor {
                 continue;
             }
@@ -391,9 +401,9 @@ mod tests {
 
     #[test]
     fn byram_and_thomas_flame_lengths_at_1000_and_50000_kw_m() {
-        // Byram: 0.0775 x 1000^0.46 = 1.87 m; Thomas: 0.0266 x 50000^(2/3) = 36.1 m.
+        // Byram: 0.0775 x 1000^0.46 = 1.859 m; Thomas: 0.0266 x 50000^(2/3) = 36.10 m.
         let surf = flame_length_m(1000.0, FireType::Surface);
-        assert!((surf - 1.8665).abs() < 1e-3, "{surf}");
+        assert!((surf - 1.8591).abs() < 1e-3, "{surf}");
         let crown = flame_length_m(50_000.0, FireType::Active);
         assert!((crown - 36.10).abs() < 0.01, "{crown}");
         assert_eq!(flame_length_m(0.0, FireType::Active), 0.0);

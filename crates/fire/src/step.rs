@@ -109,6 +109,9 @@ pub struct Scratch {
     /// Burnable cells with a non-fuel neighbour: where a breach can start or land
     /// ([`crate::breach::near_non_fuel`]).
     pub(crate) near_non_fuel: Vec<bool>,
+    /// Extra cells the sweep covers beyond the active ones' neighbours so a breach can land
+    /// ([`crate::breach::sweep_margin`]); 0 on a bed without non-fuel inside the domain.
+    breach_margin: usize,
 }
 
 /// Fuel-thickness quantum of the view-factor table, m.
@@ -180,6 +183,7 @@ impl Scratch {
             rows: vec![Vec::new(); d.ny],
             active: None,
             near_non_fuel: crate::breach::near_non_fuel(fuel),
+            breach_margin: crate::breach::sweep_margin(fuel),
         }
     }
 
@@ -438,8 +442,10 @@ fn sweep(state: &State, p: &Params, inputs: &Inputs<'_>, scratch: &mut Scratch, 
     };
     let fuel = inputs.fuel;
     let d = fuel.dims;
-    let (i0, i1) = (i0.saturating_sub(1), (i1 + 1).min(d.nx - 1));
-    let (j0, j1) = (j0.saturating_sub(1), (j1 + 1).min(d.ny - 1));
+    // One cell round the active ones, and as far as a breach reaches where the bed has breaks.
+    let m = 1 + scratch.breach_margin;
+    let (i0, i1) = (i0.saturating_sub(m), (i1 + m).min(d.nx - 1));
+    let (j0, j1) = (j0.saturating_sub(m), (j1 + m).min(d.ny - 1));
     // Every wind the sweep reads lies in its window: burning cells (whose wavelets it follows)
     // are active, and igniting cells are in the window.
     scratch.refresh_wind(p, inputs, (i0, i1, j0, j1));
@@ -529,8 +535,7 @@ fn advance_cell(
         CellState::Unburnt if p.spread == Spread::Lattice => {
             lattice_cell(s, fuel, p, sc, k, t1, dt, base)
         }
-        // Breaching (crate::breach): a flame reaching across non-fuel may ignite the cell first.
-        CellState::Unburnt => match with_breach(s, fuel, p, sc, i, j, front_candidate(s, fuel, p, sc, i, j)) {
+        CellState::Unburnt => match unburnt_candidate(s, fuel, p, sc, i, j) {
             Some(c) => {
                 let start = c.t_window.max(s.integrated_s[k]).max(s.ignited_s[c.from]);
                 if start < t1 {
@@ -686,6 +691,20 @@ fn cool_unburnt(
         },
         ..base
     })
+}
+
+/// The candidate that heats unburnt cell (i, j): the ordinary front's, or a breach's where a
+/// flame reaching across non-fuel would ignite it first ([`crate::breach`]).
+#[inline]
+fn unburnt_candidate(
+    s: &State,
+    fuel: &FuelBed,
+    p: &Params,
+    sc: &Scratch,
+    i: usize,
+    j: usize,
+) -> Option<Candidate> {
+    with_breach(s, fuel, p, sc, i, j, front_candidate(s, fuel, p, sc, i, j))
 }
 
 /// The burning neighbour whose wavelet reaches a cell first.

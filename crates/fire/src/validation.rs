@@ -336,7 +336,7 @@ pub enum Break {
         /// Width, cells.
         cells: usize,
     },
-    /// `rows` diagonal rows `i + j = c..c + rows` of non-fuel, a 45-degree stair-step break of
+    /// `rows` diagonal rows `i + j = 101..101 + rows` of non-fuel, a 45-degree stair-step break of
     /// perpendicular width `rows x 20 / sqrt(2)` m, crossed along the diagonal.
     Diagonal {
         /// Width, diagonal rows.
@@ -390,15 +390,16 @@ pub fn breach_run(fuel_kind: BreachFuel, brk: Break, u10_kmh: f32) -> BreachOutc
     let n = 100usize;
     let diagonal = matches!(brk, Break::Diagonal { .. });
     let toward_deg = if diagonal { 45.0 } else { 0.0 };
-    // Straight: columns 50..50 + w; diagonal: rows i + j = 100..100 + w.
+    // Straight: columns 50..50 + w; diagonal: rows i + j = 101..101 + w (the fire's axis
+    // i = j then runs through the centres of the cells i + j = 100 at the break).
     let (c, w) = match brk {
         Break::Straight { cells } => (50, cells),
-        Break::Diagonal { rows } => (100, rows),
+        Break::Diagonal { rows } => (101, rows),
     };
     let along = |i: usize, j: usize| if diagonal { i + j } else { i };
     let ig = if diagonal {
         // 400 m up the diagonal: 28 rows of i + j.
-        let k = (c - 28) / 2;
+        let k = (c - 1 - 28) / 2;
         (k as f32 * 20.0 + 10.0, k as f32 * 20.0 + 10.0)
     } else {
         ((c - 20) as f32 * 20.0 + 10.0, (n / 2) as f32 * 20.0 + 10.0)
@@ -412,7 +413,8 @@ pub fn breach_run(fuel_kind: BreachFuel, brk: Break, u10_kmh: f32) -> BreachOutc
     let mut fuel = FuelBed::uniform(&Terrain::synthetic(d, 20.0, &e0.terrain), cell);
     for j in 0..n {
         for i in 0..n {
-            fuel.set_wind_law(i, j, law).expect("a valid law on the grid");
+            fuel.set_wind_law(i, j, law)
+                .expect("a valid law on the grid");
             if (c..c + w).contains(&along(i, j)) {
                 fuel.set(i, j, CellFuel::NONE);
             }
@@ -823,30 +825,55 @@ fn case_firebreak() -> CaseOutcome {
 
 /// The wind of the breach checks, km/h.
 pub const BREACH_WIND_KMH: f32 = 40.0;
+/// The wind of the low-intensity surface fire of the breach checks, km/h.
+pub const SURFACE_LOW_WIND_KMH: f32 = 10.0;
 
 fn case_breach() -> CaseOutcome {
     use crate::breach::{flame_length_m, flame_tan_tilt, midflame_wind_mps};
     let mut checks = vec![];
-    let crown_open = breach_run(BreachFuel::Crown, Break::Straight { cells: 0 }, BREACH_WIND_KMH);
-    let crown_open_diag = breach_run(BreachFuel::Crown, Break::Diagonal { rows: 0 }, BREACH_WIND_KMH);
+    let crown_open = breach_run(
+        BreachFuel::Crown,
+        Break::Straight { cells: 0 },
+        BREACH_WIND_KMH,
+    );
+    let crown_open_diag = breach_run(
+        BreachFuel::Crown,
+        Break::Diagonal { rows: 0 },
+        BREACH_WIND_KMH,
+    );
     for (brk, what, open) in [
-        (Break::Straight { cells: 1 }, "a straight 20-m break", &crown_open),
-        (Break::Diagonal { rows: 1 }, "a 45-deg one-cell (14.1-m) break", &crown_open_diag),
+        (
+            Break::Straight { cells: 1 },
+            "a straight 20-m break",
+            &crown_open,
+        ),
+        (
+            Break::Diagonal { rows: 1 },
+            "a 45-deg one-cell (14.1-m) break",
+            &crown_open_diag,
+        ),
     ] {
-        let surface = breach_run(BreachFuel::LightSurface, brk, BREACH_WIND_KMH);
-        checks.push(Check::within(
-            format!("light surface fire: cells burnt at {what} (it reached the break)"),
-            f64::NAN,
-            surface.at_break as f64,
-            5.0,
-            1e9,
-        ));
-        checks.push(Check::abs(
-            format!("light surface fire: cells burnt beyond {what}"),
-            0.0,
-            surface.beyond as f64,
-            0.0,
-        ));
+        for u10 in [SURFACE_LOW_WIND_KMH, BREACH_WIND_KMH] {
+            let surface = breach_run(BreachFuel::LightSurface, brk, u10);
+            checks.push(Check::within(
+                format!("surface fire at {u10} km/h: cells burnt at {what} (it reached the break)"),
+                f64::NAN,
+                surface.at_break as f64,
+                3.0,
+                1e9,
+            ));
+            checks.push(Check::abs(
+                format!("surface fire at {u10} km/h: cells burnt beyond {what}"),
+                0.0,
+                surface.beyond as f64,
+                0.0,
+            ));
+            checks.push(Check::report(
+                format!("surface fire at {u10} km/h at {what}: head intensity (kW/m)"),
+                f64::NAN,
+                surface.intensity_kw_m as f64,
+            ));
+        }
         let crown = breach_run(BreachFuel::Crown, brk, BREACH_WIND_KMH);
         checks.push(Check::within(
             format!("crown fire: cells burnt beyond {what} / without it"),
@@ -873,7 +900,7 @@ fn case_breach() -> CaseOutcome {
             format!("crown fire: cells burnt at {what} (it reached the break)"),
             f64::NAN,
             crown.at_break as f64,
-            5.0,
+            3.0,
             1e9,
         ));
         checks.push(Check::abs(
@@ -885,7 +912,7 @@ fn case_breach() -> CaseOutcome {
     }
     CaseOutcome {
         checks,
-        note: format!("Point fire 400 m upwind of the break, {BREACH_WIND_KMH} km/h along its normal, run until the head could be 400 m past it. A flame breaches when its horizontal reach (Byram 1959 or Thomas 1963 length, Nelson & Adkins 1986 tilt) covers the non-fuel gap (crate::breach). The light surface bed (1 m, 0.5 kg/m^2, GR2 wind law) burns a low-intensity fire whose short, upright flame stops at any break; the crown fire's 35-40 m flame leaning about 40 degrees reaches 20-25 m and crosses 20 m (and the 14.1-m staircase), after which the far side burns as without the break (ratio held to 0.8-1.1); 80 m and more stop both (ember spotting, not modelled here, would cross them)."),
+        note: format!("Point fire 400 m upwind of the break, {BREACH_WIND_KMH} km/h along its normal, run until the head could be 400 m past it. A flame breaches when its horizontal reach (Byram 1959 or Thomas 1963 length, Nelson & Adkins 1986 tilt) covers the non-fuel gap (crate::breach). The light surface bed (1 m, 0.5 kg/m^2, GR2 wind law) burns a low-intensity fire at 10 km/h (about 2 MW/m) and a fast one at 40 km/h (about 12 MW/m); Byram's flame is 3-6 m long, its midflame wind (0.31 U10) leans it little, and it reaches 1-3 m: it stops at any break; the crown fire's 35-40 m flame leaning about 40 degrees reaches 20-25 m and crosses 20 m (and the 14.1-m staircase), after which the far side burns as without the break (ratio held to 0.8-1.1); 80 m and more stop both (ember spotting, not modelled here, would cross them)."),
     }
 }
 

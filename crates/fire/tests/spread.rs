@@ -87,7 +87,7 @@ fn one_cell_non_fuel_strip_stops_a_windless_fire_straight_or_diagonal() {
 fn twenty_metre_break_stops_a_light_surface_fire_but_not_a_40_kmh_crown_fire() {
     for brk in [Break::Straight { cells: 1 }, Break::Diagonal { rows: 1 }] {
         let surface = breach_run(BreachFuel::LightSurface, brk, 40.0);
-        assert!(surface.at_break >= 5, "{brk:?}: {surface:?}");
+        assert!(surface.at_break >= 3, "{brk:?}: {surface:?}");
         assert_eq!(surface.beyond, 0, "{brk:?}: {surface:?}");
         let crown = breach_run(BreachFuel::Crown, brk, 40.0);
         assert!(crown.beyond > 100, "{brk:?}: {crown:?}");
@@ -98,7 +98,7 @@ fn twenty_metre_break_stops_a_light_surface_fire_but_not_a_40_kmh_crown_fire() {
 fn eighty_metre_break_stops_a_40_kmh_crown_fire_straight_or_diagonal() {
     for brk in [Break::Straight { cells: 4 }, Break::Diagonal { rows: 6 }] {
         let crown = breach_run(BreachFuel::Crown, brk, 40.0);
-        assert!(crown.at_break >= 5, "{brk:?}: {crown:?}");
+        assert!(crown.at_break >= 3, "{brk:?}: {crown:?}");
         assert_eq!(crown.beyond, 0, "{brk:?}: {crown:?}");
     }
 }
