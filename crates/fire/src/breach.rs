@@ -263,7 +263,7 @@ pub fn sweep_margin(fuel: &FuelBed) -> usize {
 
 /// The ordinary front's candidate `front` for unburnt cell (i, j), or a breach's if the
 /// cell borders non-fuel and a breach would ignite it earlier.
-#[inline]
+#[inline(always)]
 pub(crate) fn with_breach(
     s: &State,
     fuel: &FuelBed,
@@ -273,10 +273,24 @@ pub(crate) fn with_breach(
     j: usize,
     front: Option<Candidate>,
 ) -> Option<Candidate> {
-    let k = fuel.dims.idx(i, j);
-    if !sc.near_non_fuel[k] {
+    if !sc.near_non_fuel[fuel.dims.idx(i, j)] {
         return front;
     }
+    breach_or_front(s, fuel, p, sc, i, j, front)
+}
+
+/// [`with_breach`] beside non-fuel, out of line (most cells are not).
+#[inline(never)]
+fn breach_or_front(
+    s: &State,
+    fuel: &FuelBed,
+    p: &Params,
+    sc: &Scratch,
+    i: usize,
+    j: usize,
+    front: Option<Candidate>,
+) -> Option<Candidate> {
+    let k = fuel.dims.idx(i, j);
     let q_ig = p.q_ignition_j_m2(fuel.load0_kg_m2[k], fuel.moisture0[k]);
     let Some((t_b, b)) = candidate(s, fuel, p, sc, i, j, q_ig) else {
         return front;
