@@ -4,6 +4,7 @@
 //! count).
 
 use crate::crown::crown_outcome;
+use crate::breach::with_breach;
 use crate::energy::{burn, cool, heat, wet};
 use crate::factors::{
     burnout_time_eq9, crossing_time_eq14, flame_power_eq10, k_slope, k_wind, phi_rho, phi_wt,
@@ -87,9 +88,9 @@ const COLD_K: f32 = 0.01;
 pub struct Scratch {
     /// R = coeff * T^4 * K: rate of spread per unit radiation factor and T^4, from eq 14
     /// (`sigma Phi_ft h_f / Q_ig`), (m/s)/K^4.
-    ros_coeff: Vec<f32>,
+    pub(crate) ros_coeff: Vec<f32>,
     /// Flame height h_f0 = ratio * h_t, m.
-    flame_m: Vec<f32>,
+    pub(crate) flame_m: Vec<f32>,
     /// Index of the cell's fuel thickness in the view-factor table.
     level: Vec<u16>,
     /// Phi_ft between a flame over fuel level l and a target of level m, at [l * n + m].
@@ -111,6 +112,12 @@ pub struct Scratch {
     /// Cells lit by [`ignite`] whose burning time waits for the wind of the next step
     /// ([`settle_ignitions`]).
     pending: Vec<usize>,
+    /// Burnable cells with a non-fuel neighbour: where a breach can start or land
+    /// ([`crate::breach::near_non_fuel`]).
+    pub(crate) near_non_fuel: Vec<bool>,
+    /// Extra cells the sweep covers beyond the active ones' neighbours so a breach can land
+    /// ([`crate::breach::sweep_margin`]); 0 on a bed without non-fuel inside the domain.
+    breach_margin: usize,
 }
 
 /// Fuel-thickness quantum of the view-factor table, m.
@@ -189,12 +196,14 @@ impl Scratch {
             rows: vec![Vec::new(); d.ny],
             active: None,
             pending: Vec::new(),
+            near_non_fuel: crate::breach::near_non_fuel(fuel),
+            breach_margin: crate::breach::sweep_margin(fuel),
         }
     }
 
     /// The wind of padded cell `k` as last refreshed.
     #[inline(always)]
-    fn wind(&self, k: usize) -> &CellWind {
+    pub(crate) fn wind(&self, k: usize) -> &CellWind {
         &self.wind[k]
     }
 
@@ -248,7 +257,7 @@ impl Scratch {
 
     /// Phi_ft (eq 12) from the flame of cell `from` to the fuel of cell `to`.
     #[inline(always)]
-    fn phi(&self, from: usize, to: usize) -> f32 {
+    pub(crate) fn phi(&self, from: usize, to: usize) -> f32 {
         self.phi[self.level[from] as usize * self.n_levels + self.level[to] as usize]
     }
 
@@ -262,14 +271,16 @@ impl Scratch {
         self.phi(k, k)
     }
 
-    /// The cells a step visits: the active box grown by one cell, clipped to the grid.
+    /// The cells a step visits: the active box grown by one cell, and as far as a breach
+    /// reaches where the bed has breaks, clipped to the grid.
     fn sweep_window(&self, d: airattack_core::Dims2) -> Option<(usize, usize, usize, usize)> {
         let (i0, i1, j0, j1) = self.active?;
+        let m = 1 + self.breach_margin;
         Some((
-            i0.saturating_sub(1),
-            (i1 + 1).min(d.nx - 1),
-            j0.saturating_sub(1),
-            (j1 + 1).min(d.ny - 1),
+            i0.saturating_sub(m),
+            (i1 + m).min(d.nx - 1),
+            j0.saturating_sub(m),
+            (j1 + m).min(d.ny - 1),
         ))
     }
 
@@ -686,7 +697,7 @@ fn advance_cell(
         CellState::Unburnt if p.spread == Spread::Lattice => {
             lattice_cell(s, fuel, p, sc, k, t1, dt, base)
         }
-        CellState::Unburnt => match front_candidate(s, fuel, p, sc, i, j) {
+        CellState::Unburnt => match unburnt_candidate(s, fuel, p, sc, i, j) {
             Some(c) => {
                 let start = c.t_window.max(s.integrated_s[k]).max(s.ignited_s[c.from]);
                 if start < t1 {
@@ -859,18 +870,32 @@ fn cool_unburnt(
     })
 }
 
+/// The candidate that heats unburnt cell (i, j): the ordinary front's, or a breach's where a
+/// flame reaching across non-fuel would ignite it first ([`crate::breach`]).
+#[inline]
+fn unburnt_candidate(
+    s: &State,
+    fuel: &FuelBed,
+    p: &Params,
+    sc: &Scratch,
+    i: usize,
+    j: usize,
+) -> Option<Candidate> {
+    with_breach(s, fuel, p, sc, i, j, front_candidate(s, fuel, p, sc, i, j))
+}
+
 /// The burning neighbour whose wavelet reaches a cell first.
 #[derive(Clone, Copy, Debug)]
-struct Candidate {
-    from: usize,
-    src: (f32, f32, f32),
+pub(crate) struct Candidate {
+    pub(crate) from: usize,
+    pub(crate) src: (f32, f32, f32),
     /// Unit vector from the virtual source to the cell, and the distance, m.
-    e: (f32, f32),
-    dist: f32,
+    pub(crate) e: (f32, f32),
+    pub(crate) dist: f32,
     /// When the front stands one cell from the cell's centre, s.
-    t_window: f32,
+    pub(crate) t_window: f32,
     /// Radiation the cell receives, W/m^2 (eq 21 without lattice weights).
-    q_in: f32,
+    pub(crate) q_in: f32,
 }
 
 #[inline]
