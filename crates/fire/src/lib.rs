@@ -19,6 +19,8 @@
 //!               radiation (eqs 10-21); ignite at T_ig, inheriting its virtual source
 //!   cooling     no radiation: lose heat by eqs 6-7
 //! apply         write the updates in row order; check finiteness once
+//! spot          crown-fire cells launch embers; embers landing on unburnt fuel may ignite
+//!               spot fires ([`spotting`]: Albini 1979, ELMFIRE's lognormal, Schroeder 1969)
 //! ```
 
 pub mod energy;
@@ -26,6 +28,7 @@ pub mod factors;
 pub mod fuel;
 pub mod metrics;
 pub mod params;
+pub mod spotting;
 pub mod spread_vector;
 pub mod state;
 pub mod step;
@@ -35,6 +38,7 @@ pub mod wind;
 
 pub use fuel::{CellFuel, FuelBed};
 pub use params::{Params, Spread, Wavelet};
+pub use spotting::{SpotFire, TreeSpecies};
 pub use state::{CellState, FireType, State};
 pub use step::{front_normal, ignite, step, Inputs, Scratch, StepReport};
 pub use validation::validation_cases;

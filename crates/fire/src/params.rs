@@ -89,6 +89,43 @@ pub struct Params {
     pub wavelet: Wavelet,
     /// How radiation reaches the neighbours: the spread vector or the paper's lattice.
     pub spread: Spread,
+    /// Ember spotting from crown-fire cells ([`crate::spotting`]). On by default: without it a
+    /// one-cell non-fuel break stops a 40 km/h crown fire; `spotting = false` turns it off.
+    pub spotting: bool,
+    /// Seed of the spotting's counter-based random stream: the same seed gives the same bits
+    /// whatever the thread count.
+    pub seed: u64,
+    /// Embers launched per m^2 of burning crown-fire cell per second, 1/(m^2 s). 5e-7 (2e-4 per
+    /// 20-m cell per second): ELMFIRE's sample configuration starts the spotting algorithm on 1 %
+    /// of the crown-fire pixels (30 m) with one ember of ignition probability 100 %, i.e. 0.01
+    /// spot fires per 900 m^2 of crown fire; over a flaming time of ~60 s (t_r) and Schroeder's
+    /// probability ~0.38 at 8 % moisture that is 0.01 / (900 x 60 x 0.38) = 4.9e-7.
+    pub spot_embers_per_m2_s: f32,
+    /// ELMFIRE's a: mean spot distance m = a I^b U20^c (m; I kW/m, U20 mph). 5.0, ELMFIRE's sample
+    /// spotting configuration (user guide, "Spotting").
+    pub spot_mean_a_m: f32,
+    /// ELMFIRE's b (SPOT_FLIN_EXP), the fireline-intensity exponent. 0.3 (sample configuration).
+    pub spot_flin_exp: f32,
+    /// ELMFIRE's c (SPOT_WS_EXP), the 20-ft wind exponent. 0.7 (sample configuration).
+    pub spot_ws_exp: f32,
+    /// ELMFIRE's d (NORMALIZED_SPOTTING_DIST_VARIANCE): variance = m d, m. 250 (sample
+    /// configuration).
+    pub spot_variance_d_m: f32,
+    /// Standard deviation of an ember's direction about the 10-m wind, degrees (its lateral
+    /// deviation is normal with sigma = distance x tan of this, with Sardoy's 0.92 Lc in
+    /// quadrature). 2.31: the standard deviation of ELMFIRE's uniform +-4 degree perturbation.
+    pub spot_lateral_deg: f32,
+    /// Moisture of the fine dead fuel embers land in, kg/kg (Schroeder's ignition probability;
+    /// the bed's own `State::moisture` enters only through its change, e.g. water from drops).
+    /// 0.08: the effective fine fuel moisture of the crown-fire calibration (Cruz et al. 2005).
+    pub spot_fine_moisture: f32,
+    /// Trees torching together in a passive crown-fire cell (Albini 1979). 5: a group torching in
+    /// a 20-m cell of 600-1500 stems/ha (25-60 trees).
+    pub spot_torching_trees: f32,
+    /// Diameter at breast height of the torching trees, m. 0.5 (20 in, BehavePlus's example).
+    pub spot_torch_dbh_m: f32,
+    /// Species of the torching trees (Albini's flame height and duration).
+    pub spot_torch_species: crate::spotting::TreeSpecies,
 }
 
 impl Default for Params {
@@ -113,6 +150,18 @@ impl Default for Params {
             feedback_fraction: 0.1,
             wavelet: Wavelet::Ellipse,
             spread: Spread::Vector,
+            spotting: true,
+            seed: 1,
+            spot_embers_per_m2_s: 5.0e-7,
+            spot_mean_a_m: 5.0,
+            spot_flin_exp: 0.3,
+            spot_ws_exp: 0.7,
+            spot_variance_d_m: 250.0,
+            spot_lateral_deg: 2.31,
+            spot_fine_moisture: 0.08,
+            spot_torching_trees: 5.0,
+            spot_torch_dbh_m: 0.5,
+            spot_torch_species: crate::spotting::TreeSpecies::DouglasFir,
         }
     }
 }
@@ -165,6 +214,15 @@ impl Params {
         rule("residual_fraction", self.residual_fraction, 1e-4, 0.9)?;
         rule("wind_adjustment", self.wind_adjustment, 0.01, 2.0)?;
         rule("feedback_fraction", self.feedback_fraction, 0.0, 1.0)?;
+        rule("spot_embers_per_m2_s", self.spot_embers_per_m2_s, 0.0, 1.0)?;
+        rule("spot_mean_a_m", self.spot_mean_a_m, 0.0, 1000.0)?;
+        rule("spot_flin_exp", self.spot_flin_exp, 0.0, 2.0)?;
+        rule("spot_ws_exp", self.spot_ws_exp, 0.0, 3.0)?;
+        rule("spot_variance_d_m", self.spot_variance_d_m, 0.0, 1.0e5)?;
+        rule("spot_lateral_deg", self.spot_lateral_deg, 0.0, 45.0)?;
+        rule("spot_fine_moisture", self.spot_fine_moisture, 0.0, 1.0)?;
+        rule("spot_torching_trees", self.spot_torching_trees, 1.0, 1000.0)?;
+        rule("spot_torch_dbh_m", self.spot_torch_dbh_m, 0.01, 3.0)?;
         Ok(())
     }
 
@@ -209,6 +267,16 @@ mod tests {
         let e = p.validate().unwrap_err();
         assert_eq!(e.field, "residual_fraction");
         assert!(e.to_string().contains("1.5"));
+    }
+
+    #[test]
+    fn negative_ember_rate_is_refused_by_name() {
+        let p = Params {
+            spot_embers_per_m2_s: -1.0,
+            ..Params::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.field, "spot_embers_per_m2_s");
     }
 
     #[test]

@@ -116,6 +116,12 @@ pub struct State {
     pub ever_ignited: usize,
     /// Cells put out by water so far (burning cells that water took below T_ig).
     pub put_out: usize,
+    /// Steps taken (keys the spotting's random stream).
+    pub steps: u64,
+    /// Spot fires started so far, in the order they ignited ([`crate::spotting`]).
+    pub spots: Vec<crate::spotting::SpotFire>,
+    /// Embers launched and still in flight.
+    pub embers: Vec<crate::spotting::Ember>,
 }
 
 impl State {
@@ -153,6 +159,9 @@ impl State {
             burnt_out: 0,
             ever_ignited: 0,
             put_out: 0,
+            steps: 0,
+            spots: Vec::new(),
+            embers: Vec::new(),
         }
     }
 

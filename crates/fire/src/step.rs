@@ -10,6 +10,7 @@ use crate::factors::{
 };
 use crate::fuel::FuelBed;
 use crate::params::{Params, Spread};
+use crate::spotting;
 use crate::spread_vector::directional;
 use crate::state::{CellState, FireType, State};
 use crate::view_factor::phi_ft;
@@ -74,6 +75,8 @@ pub struct StepReport {
     pub burnt_out: usize,
     /// Burning cells that water put out.
     pub put_out: usize,
+    /// Spot fires that embers started.
+    pub spot_fires: usize,
 }
 
 /// Temperature excess below which a cell counts as back at ambient, K.
@@ -377,8 +380,55 @@ pub fn step(
     }
     sweep(state, p, inputs, scratch, t1, dt_s as f32);
     apply_updates(state, fuel, p, scratch, &mut report, dt_s as f32)?;
+    if p.spotting {
+        report.spot_fires = spot(state, p, inputs, scratch, dt_s);
+    }
     state.t_s += dt_s;
+    state.steps += 1;
     Ok(report)
+}
+
+/// The spotting stage ([`crate::spotting`]), after the ordered apply: burning crown-fire cells
+/// launch embers; those landing within the step on unburnt fuel may ignite spot fires at their
+/// landing time (new virtual sources, [`ignite`]). Returns the spot fires started.
+fn spot(
+    state: &mut State,
+    p: &Params,
+    inputs: &Inputs<'_>,
+    scratch: &mut Scratch,
+    dt_s: f64,
+) -> usize {
+    let (t0, t1) = (state.t_s, state.t_s + dt_s);
+    if let Some(window) = scratch.active {
+        let launched = spotting::launch(state, p, inputs, window, t0, t1);
+        state.embers.extend(launched);
+    }
+    let fuel = inputs.fuel;
+    let mut started = 0;
+    for e in spotting::due(&mut state.embers, t1) {
+        let Some((i, j)) = fuel.cell_at(e.x_m as f64, e.y_m as f64) else {
+            continue;
+        };
+        let k = fuel.dims.idx(i, j);
+        if !fuel.burnable(k) || state.state(k) != CellState::Unburnt {
+            continue;
+        }
+        if !spotting::ignites(state, p, inputs, k, &e) {
+            continue;
+        }
+        let t = e.land_t_s.max(t0);
+        if ignite(state, p, fuel, scratch, e.x_m as f64, e.y_m as f64, t).is_ok() {
+            state.spots.push(spotting::SpotFire {
+                t_s: t,
+                x_m: e.x_m,
+                y_m: e.y_m,
+                source: e.source,
+                distance_m: e.distance_m,
+            });
+            started += 1;
+        }
+    }
+    started
 }
 
 /// Drops: water raises H_mu (by water / rho) and takes the heat that warms and boils it

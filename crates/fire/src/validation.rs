@@ -74,14 +74,19 @@ pub struct Experiment {
 }
 
 impl Experiment {
-    /// A flat, windless experiment on `nx` x `ny` cells of 20 m, ignited at the centre.
+    /// A flat, windless experiment on `nx` x `ny` cells of 20 m, ignited at the centre. Spotting
+    /// is off: the experiments measure the radiation front, which is what Cruz's rates, Alexander's
+    /// shapes and the lattice checks describe.
     pub fn flat(nx: usize, ny: usize, duration_s: f64) -> Self {
         Self {
             nx,
             ny,
             cell_m: 20.0,
             terrain: TerrainShape::Flat { base_m: 0.0 },
-            params: Params::default(),
+            params: Params {
+                spotting: false,
+                ..Params::default()
+            },
             u10_kmh: 0.0,
             wind_toward_deg: 0.0,
             ignition: ((nx / 2) as f32 * 20.0 + 10.0, (ny / 2) as f32 * 20.0 + 10.0),
@@ -164,6 +169,66 @@ impl Experiment {
     }
 }
 
+/// Columns of the non-fuel break in [`spot_break_fire`]: 3 cells (60 m) from x = 1000 m.
+pub const SPOT_BREAK_COLUMNS: std::ops::Range<usize> = 50..53;
+
+/// A wind-driven crown fire (hand-set crown bed, 40 km/h toward the east) from a line ignition
+/// at x = 110 m on 200 x 60 cells of 20 m, run for `duration_s` toward a 3-cell (60 m) non-fuel
+/// break at x = 1000-1060 m ([`SPOT_BREAK_COLUMNS`]), with `spotting` on or off and the other
+/// parameters at their defaults. Returns the fuel bed and the final state.
+pub fn spot_break_fire(spotting: bool, duration_s: f64) -> (FuelBed, State) {
+    let e = Experiment {
+        params: Params {
+            spotting,
+            ..Params::default()
+        },
+        u10_kmh: 40.0,
+        wind_toward_deg: 0.0,
+        ignition: (110.0, 610.0),
+        ..Experiment::flat(200, 60, duration_s)
+    };
+    let mut fuel = e.fuel();
+    for j in 0..e.ny {
+        for i in SPOT_BREAK_COLUMNS {
+            fuel.set(i, j, CellFuel::NONE);
+        }
+    }
+    let e = Experiment {
+        ignition_radius_m: 0.0,
+        ..e
+    };
+    let p = &e.params;
+    let d = fuel.dims;
+    let mut s = State::new(&fuel, p);
+    let mut sc = Scratch::new(&fuel, p);
+    let (u, v) = e.wind_u10_uv();
+    let (wu, wv) = (d.filled(u), d.filled(v));
+    for j in 0..d.ny {
+        let (x, y) = fuel.centre(5, j);
+        ignite(&mut s, p, &fuel, &mut sc, x as f64, y as f64, 0.0)
+            .expect("line ignition lies on fuel");
+    }
+    while s.t_s < e.duration_s - 1e-9 {
+        let inp = Inputs {
+            fuel: &fuel,
+            wind_u10_mps: &wu,
+            wind_v10_mps: &wv,
+            water_kg_m2: None,
+        };
+        step(&mut s, p, &inp, &mut sc, e.dt_s).expect("spot-break step");
+    }
+    (fuel, s)
+}
+
+/// Cells downwind of the break in [`spot_break_fire`] that ever ignited.
+pub fn ignited_beyond_break(fuel: &FuelBed, s: &State) -> usize {
+    let d = fuel.dims;
+    (0..d.ny)
+        .flat_map(|j| (SPOT_BREAK_COLUMNS.end..d.nx).map(move |i| d.idx(i, j)))
+        .filter(|&k| s.arrival_s[k].is_finite())
+        .count()
+}
+
 /// Radii (m) of the region burnt by 1500 s from a point ignition on flat ground without wind, in
 /// 16 directions starting 5 degrees off the x axis (so no ray runs along a lattice line).
 pub fn isotropy_radii() -> Vec<f32> {
@@ -180,7 +245,10 @@ pub fn isotropy_radii_with(params: Params) -> Vec<f32> {
         0.0
     };
     let e = Experiment {
-        params,
+        params: Params {
+            spotting: false,
+            ..params
+        },
         ignition_radius_m: disk,
         ..Experiment::flat(120, 120, 2100.0)
     };
@@ -225,7 +293,10 @@ pub fn wind_fire_on(params: &Params, law: BedWind, u10_kmh: f32, toward_deg: f32
     let snap = |x: f32| (x / 20.0).floor() * 20.0 + 10.0;
     let ignition = (snap(c - 700.0 * th.cos()), snap(c - 700.0 * th.sin()));
     let e = Experiment {
-        params: params.clone(),
+        params: Params {
+            spotting: false,
+            ..params.clone()
+        },
         u10_kmh,
         wind_toward_deg: toward_deg,
         ignition,
@@ -414,6 +485,16 @@ pub fn water_on_front(water_kg_m2: f32) -> WaterOutcome {
 pub fn validation_cases() -> Vec<Case> {
     vec![
         Case {
+            name: "fire/albini-torching",
+            reference: "Albini (1979) INT-56 torching-tree spot distance, BehavePlus (firelab/behave testBehave.cpp)",
+            run: case_albini,
+        },
+        Case {
+            name: "fire/schroeder-ignition",
+            reference: "Schroeder (1969) firebrand ignition probability, BehavePlus (firelab/behave testBehave.cpp)",
+            run: case_schroeder,
+        },
+        Case {
             name: "fire/wang-factors",
             reference: "Wang Zhengfei factors, VALIDATION.md",
             run: case_wang,
@@ -562,6 +643,53 @@ fn case_isotropy() -> CaseOutcome {
     CaseOutcome {
         checks,
         note: "Point ignition, flat, uniform crown fuel, no wind; radii from the interpolated arrival-time field. VALIDATION.md asks < 3 %; the spread vector achieves 0.02 %, held to 0.2 % (the arrival-time interpolation's resolution, a tenth of a percent of the 263 m radius). The mean radius is eq 14's rate (Scratch::ros0_mps) times 1500 s within 0.1 % (achieved -0.03 %). A plain Moore-neighbour CA (one neighbour per step) lags 7.6 % at 22.5 deg; the paper's summed eq 15 lattice is shown for contrast (reported: no reference).".into(),
+    }
+}
+
+fn case_albini() -> CaseOutcome {
+    use crate::spotting::{albini_torching_distance_m, TreeSpecies};
+    use airattack_core::units::{MPS_PER_MPH, M_PER_FT};
+    let mile = 5280.0 * M_PER_FT;
+    // BehavePlus's published test (testBehave.cpp, testSpotModule): 15 Engelmann spruce, DBH
+    // 20 in, 30 ft tall, 30 ft downwind cover, 5 mph at 20 ft: 0.181449 mi over flat terrain.
+    let got = albini_torching_distance_m(
+        TreeSpecies::EngelmannSpruce,
+        20.0 * 0.0254,
+        15.0,
+        30.0 * M_PER_FT,
+        30.0 * M_PER_FT,
+        5.0 * MPS_PER_MPH,
+    );
+    let want = 0.181449 * mile;
+    CaseOutcome {
+        checks: vec![Check::within(
+            "flat-terrain max spot distance, 15 torching Engelmann spruce (m)",
+            want,
+            got,
+            0.7 * want,
+            1.3 * want,
+        )],
+        note: "Albini's lofting and drift as BehavePlus codes them (spot.cpp); the band is +-30 %."
+            .into(),
+    }
+}
+
+fn case_schroeder() -> CaseOutcome {
+    use crate::spotting::schroeder_ignition_probability;
+    // testBehave.cpp, testIgniteModule: 1-h moisture 6 %, air 80 F, sun shade 50 % (fuel
+    // 95 F): P = 0.54831705.
+    let t_k = (95.0 - 32.0) * 5.0 / 9.0 + 273.15;
+    let got = schroeder_ignition_probability(0.06, t_k);
+    let want = 0.548_317_05;
+    CaseOutcome {
+        checks: vec![Check::within(
+            "firebrand ignition probability, 6 % at 35 C",
+            want,
+            got,
+            0.99 * want,
+            1.01 * want,
+        )],
+        note: "Q_ig of fine fuel at moisture and temperature; the ember's landing cell uses fire.spot_fine_moisture plus its moisture gain at T_a.".into(),
     }
 }
 
