@@ -104,3 +104,25 @@ fn tables_a_fire_run_would_ignore_are_refused() {
     let e = refusal(&no_air);
     assert!(e.contains("run.twin") && e.contains("[atmosphere]"), "{e}");
 }
+
+#[test]
+fn spotting_settings_out_of_range_or_of_the_wrong_type_are_refused_by_name() {
+    let with = |fire: &str| format!("{BASE}[fire]\n{fire}\n");
+    let e = refusal(&with("spot_embers_per_m2_s = -0.5"));
+    assert!(
+        e.contains("hostile.toml") && e.contains("fire.spot_embers_per_m2_s") && e.contains("-0.5"),
+        "{e}"
+    );
+    for bad in ["seed = 1.5", "seed = -3", "seed = \"abc\""] {
+        let e = refusal(&with(bad));
+        assert!(
+            e.contains("hostile.toml") && e.contains("seed"),
+            "{bad}: {e}"
+        );
+    }
+    let e = refusal(&with("spotting = 1"));
+    assert!(e.contains("spotting"), "{e}");
+    let s = checked(&with("seed = 42\nspotting = false")).expect("valid spotting settings");
+    let p = s.fire.expect("[fire] given");
+    assert_eq!((p.seed, p.spotting), (42, false));
+}

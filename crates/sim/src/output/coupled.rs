@@ -337,6 +337,8 @@ fn coupled_summary(
         "burnt_area_m2_without_drops": burnt_base,
         "burnt_area_reduction_m2": burnt_base.map(|b| b - burnt),
         "burnt_area_reduction_fraction": burnt_base.map(|b| if b > 0.0 { (b - burnt) / b } else { 0.0 }),
+        "spot_fires": drop_w.fire.state.spots.len(),
+        "spot_fires_without_drops": base_w.map(|w| w.fire.state.spots.len()),
         "burning_cells_at_end_with_drops": drop_w.fire.state.burning,
         "burning_cells_at_end_without_drops": base_w.map(|w| w.fire.state.burning),
         "water_released_kg": totals.released_kg,

@@ -7,7 +7,7 @@ use crate::world::fire_world::FireWorld;
 use airattack_core::geo::GeoOrigin;
 use airattack_io::ascii_grid::write_ascii_grid;
 use airattack_io::geotiff::{write_geotiff, Crs};
-use airattack_io::vector::{perimeters, write_perimeters_geojson};
+use airattack_io::vector::{perimeters, write_features_geojson, write_perimeters_geojson, Feature};
 use airattack_io::write_atomic;
 use serde_json::json;
 use std::path::Path;
@@ -97,7 +97,47 @@ pub fn write_gis(out: &Path, w: &FireWorld, times_s: &[f64]) -> Result<Vec<Strin
         &json!({"kind": "fire perimeter"}),
     )?;
     files.push("perimeters.geojson".into());
+    write_spot_fires(&out.join("spot_fires.geojson"), w)?;
+    files.push("spot_fires.geojson".into());
     Ok(files)
+}
+
+/// The spot fires of a fire world as GeoJSON points (WGS84, projected back from the domain's
+/// plane like the perimeters), each with its ignition time `time_s`, the source cell
+/// (`source_i`, `source_j`: column and row from the south-west corner), the distance flown
+/// `distance_m` and the landing point in the fire's frame (`x_m`, `y_m` from the south-west
+/// corner); altitude the landing cell's ground.
+pub fn write_spot_fires(path: &Path, w: &FireWorld) -> Result<(), SimError> {
+    let g = w.grid_geo();
+    let plane = w.plane_crs();
+    let features: Vec<Feature> = w
+        .state
+        .spots
+        .iter()
+        .map(|sp| {
+            let (px, py) = (g.xll_m + sp.x_m as f64, g.yll_m + sp.y_m as f64);
+            let (lat, lon) = plane.inverse(px, py);
+            let z = w
+                .fuel
+                .cell_at(sp.x_m as f64, sp.y_m as f64)
+                .map_or(0.0, |(i, j)| w.fuel.z_m[w.fuel.dims.idx(i, j)] as f64);
+            Feature {
+                name: format!("spot fire at {:.0} s", sp.t_s),
+                coords: vec![(lon, lat, z)],
+                properties: json!({
+                    "kind": "spot fire",
+                    "time_s": sp.t_s,
+                    "source_i": sp.source.0,
+                    "source_j": sp.source.1,
+                    "distance_m": sp.distance_m,
+                    "x_m": sp.x_m,
+                    "y_m": sp.y_m,
+                }),
+            }
+        })
+        .collect();
+    write_features_geojson(path, &features)?;
+    Ok(())
 }
 
 /// Legend of [`FireWorld::map_image`].

@@ -211,6 +211,8 @@ fn fire_summary(
         "burnt_area_ha": w.state.burnt_area_m2(w.fuel.cell_m) / 1e4,
         "burning_cells": w.state.burning,
         "burnt_out_cells": w.state.burnt_out,
+        "spot_fires": w.state.spots.len(),
+        "spotting": w.params.spotting,
         "head_ros_mps": head_ros,
         "head_ros_m_per_min": head_ros.map(|r| r * 60.0),
         "fire_reached_domain_edge_s": edge_t.is_finite().then_some(edge_t),
@@ -225,6 +227,7 @@ fn fire_summary(
             "burning_cells_plot": "burning_cells.png",
             "maps": rec.map_files,
             "report": "report.html",
+            "spot_fires": "spot_fires.geojson",
             "gis": gis,
         },
     })
