@@ -102,8 +102,10 @@ fn gis_outputs_read_back_independently_and_perimeters_sit_on_the_rasters() {
     std::fs::create_dir_all(&dir).unwrap();
     let (nx, ny, a) = (400usize, 400usize, 50.0f64);
     let (lat0, lon0) = (38.5, -122.7);
+    // Spotting off: the perimeter checks below assume one compact burnt region (a vertex on a
+    // burnt cell centre has an unburnt 4-neighbour), which isolated spot fires' saddles break.
     let text = format!(
-        "name = \"gis\"\n[domain]\nnx = {nx}\nny = {ny}\ncell_m = {a}\ncenter_lat_deg = {lat0}\ncenter_lon_deg = {lon0}\n[fuel]\nthickness_m = 15.0\nload_kg_m2 = 3.0\nmoisture = 0.9\n[wind]\nspeed_10m_mps = 8.0\nfrom_deg = 20.0\n[[ignition]]\nx_m = 17000.0\ny_m = 18000.0\n[run]\nduration_s = 6000.0\nmap_times_s = [3000.0]\n"
+        "name = \"gis\"\n[domain]\nnx = {nx}\nny = {ny}\ncell_m = {a}\ncenter_lat_deg = {lat0}\ncenter_lon_deg = {lon0}\n[fuel]\nthickness_m = 15.0\nload_kg_m2 = 3.0\nmoisture = 0.9\n[wind]\nspeed_10m_mps = 8.0\nfrom_deg = 20.0\n[[ignition]]\nx_m = 17000.0\ny_m = 18000.0\n[run]\nduration_s = 6000.0\nmap_times_s = [3000.0]\n[fire]\nspotting = false\n"
     );
     let p = dir.join("gis.toml");
     std::fs::write(&p, text).unwrap();
