@@ -1,5 +1,7 @@
 //! Fire runs through the scenario layer: built-ins parse, prescribed wind fields drive the fire.
 
+mod common;
+
 use airattack_io::ascii_grid::{write_ascii_grid, GridGeo};
 use airattack_sim::run::fire::run_fire;
 use airattack_sim::scenario::builtin_list;
@@ -90,8 +92,9 @@ fn geokey(dir: &[u16], dbl: &[f64], key: u16) -> Option<(u16, f64)> {
 /// The GIS products of a fire run read back without the project's readers: the GeoTIFFs by the
 /// `tiff` crate's decoder (raw tags 33550, 33922, 34735, 34736, 42113 and the pixels), the
 /// arrival times against the ESRI ASCII grid parsed as text, the perimeters as plain JSON; each
-/// perimeter vertex is put on the raster by the GeoTIFF's own georeferencing and must sit where
-/// marching squares puts the perimeter time between two cell centres (to 1 % of a cell).
+/// perimeter vertex is put on the raster by the GeoTIFF's own georeferencing and must sit on a
+/// cell corner (to 1 % of a cell), each edge between a cell burnt by the perimeter's time and one
+/// not, every ring valid (`polygon_check`) and the area the burnt cells' area (within 1 %).
 /// `gdalinfo`, where installed, must agree on the CRS and origin (skipped with a note otherwise).
 #[test]
 fn gis_outputs_read_back_independently_and_perimeters_sit_on_the_rasters() {
@@ -166,75 +169,36 @@ fn gis_outputs_read_back_independently_and_perimeters_sit_on_the_rasters() {
         burnt += usize::from(*t != -9999.0);
     }
     assert!(burnt > 100);
-    // Arrival at column i, row r from the top, as marching squares sees it (never burnt: far
-    // below any threshold).
-    let v_at = |i: usize, r: usize| {
-        let t = px[r * nx + i] as f64;
-        if t == -9999.0 {
-            -1e15
-        } else {
-            -t
-        }
-    };
-
-    // Perimeters: plain JSON, WGS84 longitude/latitude.
+    // Perimeters: plain JSON, WGS84 longitude/latitude, put back on the plane and held against
+    // the raster (south row first) cell edge by cell edge, then validated.
     let gj: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("perimeters.geojson")).unwrap())
             .unwrap();
-    assert_eq!(gj["type"], "FeatureCollection");
-    let plane = airattack_io::proj::MapCrs::parse(&format!(
-        "+proj=tmerc +lat_0={lat0} +lon_0={lon0} +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m"
-    ))
-    .unwrap();
-    let mut checked = 0;
-    let mut worst = 0.0f64;
-    for feat in gj["features"].as_array().unwrap() {
-        let t = feat["properties"]["t_s"].as_f64().unwrap();
-        assert_eq!(feat["geometry"]["type"], "MultiPolygon");
-        for poly in feat["geometry"]["coordinates"].as_array().unwrap() {
-            for ring in poly.as_array().unwrap() {
-                for pt in ring.as_array().unwrap() {
-                    let (lon, lat) = (pt[0].as_f64().unwrap(), pt[1].as_f64().unwrap());
-                    assert!((lon - lon0).abs() < 0.2 && (lat - lat0).abs() < 0.2, "{pt}");
-                    let (e, n) = plane.forward(lat, lon);
-                    // Centre-based raster coordinates (column, row from the top).
-                    let c = (e - tie[3]) / a - 0.5;
-                    let r = (tie[4] - n) / a - 0.5;
-                    let on_col = (c - c.round()).abs() < 0.01;
-                    let on_row = (r - r.round()).abs() < 0.01;
-                    assert!(on_col || on_row, "{pt} at ({c}, {r})");
-                    if on_col && on_row {
-                        // At a cell centre: a burnt cell beside one that is not (yet).
-                        let (i, j) = (c.round() as usize, r.round() as usize);
-                        assert!(v_at(i, j) >= -t, "{pt}: cell ({i}, {j}) unburnt at {t}");
-                        assert!(
-                            [(i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)]
-                                .iter()
-                                .any(|&(x, y)| v_at(x, y) < -t),
-                            "{pt}: cell ({i}, {j}) inside the perimeter of {t}"
-                        );
-                        checked += 1;
-                        continue;
-                    }
-                    let (fixed, along) = if on_col { (c, r) } else { (r, c) };
-                    let (k, lo) = (fixed.round() as usize, along.floor() as usize);
-                    let (v0, v1) = if on_col {
-                        (v_at(k, lo), v_at(k, lo + 1))
-                    } else {
-                        (v_at(lo, k), v_at(lo + 1, k))
-                    };
-                    let want = lo as f64 + (-t - v0) / (v1 - v0);
-                    worst = worst.max((along - want).abs());
-                    checked += 1;
-                }
-            }
-        }
+    let south_first: Vec<f64> = (0..ny)
+        .rev()
+        .flat_map(|r| px[r * nx..(r + 1) * nx].iter().map(|&v| v as f64))
+        .collect();
+    let geo = GridGeo {
+        ncols: nx,
+        nrows: ny,
+        xll_m: tie[3],
+        yll_m: tie[4] - ny as f64 * a,
+        cell_m: a,
+    };
+    let figures = common::check_perimeters(&gj, lat0, lon0, &geo, &south_first, -9999.0);
+    assert_eq!(figures.len(), 2, "the map time and the end");
+    for (f, feat) in figures.iter().zip(gj["features"].as_array().unwrap()) {
+        println!("{f:?}");
+        assert!(f.rings >= 1 && f.burnt_m2 > 0.0);
+        assert!(
+            (f.area_m2 - f.burnt_m2).abs() <= 0.01 * f.burnt_m2,
+            "perimeter area {} m^2 against {} m^2 burnt",
+            f.area_m2,
+            f.burnt_m2
+        );
+        let ha = feat["properties"]["area_ha"].as_f64().unwrap();
+        assert!((ha * 1e4 - f.burnt_m2).abs() <= 1e-6 * f.burnt_m2, "{ha} ha");
     }
-    assert!(checked > 50, "{checked} vertices");
-    assert!(
-        worst < 0.01,
-        "a perimeter vertex is {worst} cells off the raster's perimeter"
-    );
 
     // GDAL, where installed, reads the same CRS and origin.
     match std::process::Command::new("gdalinfo")

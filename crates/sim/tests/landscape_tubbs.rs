@@ -93,7 +93,7 @@ fn tubbs_landscape_loads_with_every_fuel_code_mapped() {
 }
 
 #[test]
-fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
+fn tubbs_run_burns_only_burnable_land_and_writes_valid_perimeters_of_the_burnt_area() {
     let Some(mut s) = tubbs() else { return };
     // A short run: 40 minutes after the ignition at t = 1800 s.
     let r = s.run.as_mut().unwrap();
@@ -138,6 +138,25 @@ fn tubbs_run_burns_only_burnable_land_and_writes_a_perimeter() {
             .unwrap();
     let feats = gj["features"].as_array().unwrap();
     assert!(!feats.is_empty());
+    // Every ring valid, on the raster's cell edges, enclosing the burnt cells' area.
+    let dom = s.domain.as_ref().unwrap();
+    let figures = common::check_perimeters(
+        &gj,
+        dom.center_lat_deg,
+        dom.center_lon_deg,
+        &at.geo,
+        &at.bands[0],
+        -9999.0,
+    );
+    for f in &figures {
+        println!("{f:?}");
+        assert!(
+            (f.area_m2 - f.burnt_m2).abs() <= 0.01 * f.burnt_m2,
+            "perimeter area {} m^2 against {} m^2 burnt",
+            f.area_m2,
+            f.burnt_m2
+        );
+    }
     std::fs::remove_dir_all(&out).ok();
 }
 

@@ -9,6 +9,7 @@ use crate::mission::DropRecord;
 use crate::mission::Sortie;
 use crate::output::gis::write_gis;
 use crate::output::gis::MAP_LEGEND;
+use crate::scenario::coupled::AirframeKind;
 use crate::scenario::Scenario;
 use crate::world::air_world::AirWorld;
 use crate::world::fire_world::FireWorld;
@@ -17,7 +18,7 @@ use airattack_io::image::Rgb;
 use airattack_io::plot::{line_plot, map_png, Marker, Polyline, Series, VLine};
 use airattack_io::report::{write_report, Figure};
 use airattack_io::table::{write_csv, write_json};
-use airattack_io::vector::{write_features_geojson, write_kml, Feature};
+use airattack_io::vector::{write_features_geojson, write_kml, Feature, Style};
 use serde_json::json;
 use std::path::Path;
 
@@ -231,18 +232,32 @@ fn write_tracks(
         write_kml(&out.join("tracks.kml"), &s.name, &features)?;
         files.push((
             "tracks.geojson".into(),
-            "aircraft tracks and drop lines, WGS84".into(),
+            "aircraft tracks (with their times) and drop lines, WGS84".into(),
         ));
-        files.push(("tracks.kml".into(), "the same for Google Earth".into()));
+        files.push((
+            "tracks.kml".into(),
+            "the same for Google Earth, tracks timed for its time slider".into(),
+        ));
         track_plots(out, drop_w)?;
     }
     Ok(files)
 }
 
-/// A sortie's track and its drop lines (200 m along the run, at the target cell's ground
-/// height) as WGS84 features.
+/// A sortie's track (a time per point, for Google Earth's time slider) and its drop lines
+/// (200 m along the run, at the target cell's ground height, shown from their release) as WGS84
+/// features, each with a description of the aircraft, the times and the load.
 fn sortie_features(fire: &FireWorld, so: &Sortie) -> Vec<Feature> {
     let name = &so.spec.name;
+    let airframe = match so.spec.airframe {
+        AirframeKind::Helicopter => "helicopter",
+        AirframeKind::Airtanker => "airtanker",
+    };
+    let (t0, t1) = (
+        so.track.first().map_or(0.0, |t| t.t_s),
+        so.track.last().map_or(0.0, |t| t.t_s),
+    );
+    let water0 = so.track.first().map_or(0.0, |t| t.water_kg);
+    let released = so.track.last().map_or(0.0, |t| t.released_kg);
     let mut features = vec![Feature {
         name: format!("{name} track"),
         coords: so
@@ -253,7 +268,15 @@ fn sortie_features(fire: &FireWorld, so: &Sortie) -> Vec<Feature> {
                 (lon, lat, t.pos_enu_m.z)
             })
             .collect(),
-        properties: json!({"kind": "track", "aircraft": name}),
+        times_s: so.track.iter().map(|t| t.t_s).collect(),
+        begin_s: None,
+        style: Style::Track,
+        description: format!(
+            "{name} ({airframe}): flown from {t0:.0} s to {t1:.0} s of run time; water {water0:.0} kg at the start, {released:.0} kg released in {} drops",
+            so.drops.len()
+        ),
+        properties: json!({"kind": "track", "aircraft": name, "airframe": airframe, "start_time_s": t0, "end_time_s": t1,
+                           "water_at_start_kg": water0, "released_kg": released}),
     }];
     for d in &so.drops {
         let p0 = (
@@ -269,10 +292,27 @@ fn sortie_features(fire: &FireWorld, so: &Sortie) -> Vec<Feature> {
             let (lat, lon) = lat_lon(fire, p.0, p.1);
             (lon, lat, z)
         };
+        let released = match d.released_s {
+            Some(r) => format!("released at {r:.0} s"),
+            None => "never released".into(),
+        };
         features.push(Feature {
             name: format!("{name} drop {}", d.index + 1),
             coords: vec![ll(p0), ll(p1)],
-            properties: json!({"kind": "drop line", "scheduled_s": d.scheduled_s, "released_s": d.released_s, "released_kg": d.released_kg, "cells_put_out": d.cells_put_out}),
+            times_s: vec![],
+            begin_s: d.released_s,
+            style: Style::DropLine,
+            description: format!(
+                "{name} ({airframe}) drop {}: scheduled at {:.0} s, {released}; {:.0} kg released, {:.0} kg on the fire grid, {:.0} kg off it; {} burning cells put out",
+                d.index + 1,
+                d.scheduled_s,
+                d.released_kg,
+                d.on_grid_kg,
+                d.missed_kg,
+                d.cells_put_out
+            ),
+            properties: json!({"kind": "drop line", "aircraft": name, "scheduled_s": d.scheduled_s, "released_s": d.released_s, "released_kg": d.released_kg,
+                               "on_grid_kg": d.on_grid_kg, "missed_kg": d.missed_kg, "cells_put_out": d.cells_put_out}),
         });
     }
     features

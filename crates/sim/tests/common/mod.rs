@@ -141,3 +141,111 @@ pub fn shared_data(sub: &str, marker: &str) -> Option<PathBuf> {
     );
     None
 }
+
+/// What [`check_perimeters`] measured on one perimeter feature.
+#[derive(Debug)]
+pub struct PerimeterFigures {
+    /// The feature's map time, s.
+    pub time_s: f64,
+    /// Polygons and rings in it.
+    pub polygons: usize,
+    /// Rings in it.
+    pub rings: usize,
+    /// Area it encloses in the run's plane, m^2.
+    pub area_m2: f64,
+    /// Cells burnt by then times the cell area, m^2.
+    pub burnt_m2: f64,
+}
+
+/// A run's `perimeters.geojson` (`gj`) held against its arrival-time raster (`arrival`, south
+/// row first, `nodata` for never burnt, on `geo`): every vertex put back on the run's plane (the
+/// transverse Mercator about `lat0`, `lon0`) lies within 1 % of a cell of a cell corner; snapped
+/// there, every unit step of every ring has a cell burnt by the feature's time on its left and
+/// one not burnt (or the grid's edge) on its right, and `airattack_io::polygon_check` finds no
+/// invalidity. Panics naming the feature and the problem; returns the figures per feature.
+pub fn check_perimeters(
+    gj: &serde_json::Value,
+    lat0: f64,
+    lon0: f64,
+    geo: &airattack_io::ascii_grid::GridGeo,
+    arrival: &[f64],
+    nodata: f64,
+) -> Vec<PerimeterFigures> {
+    use airattack_io::polygon_check::{check_multipolygon, multipolygon_area};
+    let plane = airattack_io::proj::MapCrs::parse(&format!(
+        "+proj=tmerc +lat_0={lat0} +lon_0={lon0} +k=1 +x_0=0 +y_0=0 +datum=WGS84 +units=m"
+    ))
+    .unwrap();
+    let (nx, ny, a) = (geo.ncols as i64, geo.nrows as i64, geo.cell_m);
+    assert_eq!(gj["type"], "FeatureCollection");
+    let mut figures = Vec::new();
+    for feat in gj["features"].as_array().unwrap() {
+        let t = feat["properties"]["time_s"].as_f64().unwrap();
+        assert_eq!(feat["geometry"]["type"], "MultiPolygon");
+        let burnt = |i: i64, j: i64| {
+            (0..nx).contains(&i) && (0..ny).contains(&j) && {
+                let v = arrival[(j * nx + i) as usize];
+                v != nodata && v <= t
+            }
+        };
+        let mut polys: Vec<Vec<Vec<(f64, f64)>>> = Vec::new();
+        for poly in feat["geometry"]["coordinates"].as_array().unwrap() {
+            let mut rings = Vec::new();
+            for ring in poly.as_array().unwrap() {
+                let mut corners = Vec::new();
+                for pt in ring.as_array().unwrap() {
+                    let (lon, lat) = (pt[0].as_f64().unwrap(), pt[1].as_f64().unwrap());
+                    let (e, n) = plane.forward(lat, lon);
+                    let (c, r) = ((e - geo.xll_m) / a, (n - geo.yll_m) / a);
+                    assert!(
+                        (c - c.round()).abs() < 0.01 && (r - r.round()).abs() < 0.01,
+                        "t = {t} s: vertex {pt} at ({c}, {r}) cells is not a cell corner"
+                    );
+                    corners.push((c.round() as i64, r.round() as i64));
+                }
+                for w in corners.windows(2) {
+                    let (p0, p1) = (w[0], w[1]);
+                    let (dx, dy) = ((p1.0 - p0.0).signum(), (p1.1 - p0.1).signum());
+                    assert!(dx == 0 || dy == 0, "t = {t} s: diagonal edge {p0:?} {p1:?}");
+                    let mut p = p0;
+                    while p != p1 {
+                        let (left, right) = match (dx, dy) {
+                            (1, 0) => ((p.0, p.1), (p.0, p.1 - 1)),
+                            (-1, 0) => ((p.0 - 1, p.1 - 1), (p.0 - 1, p.1)),
+                            (0, 1) => ((p.0 - 1, p.1), (p.0, p.1)),
+                            _ => ((p.0, p.1 - 1), (p.0 - 1, p.1 - 1)),
+                        };
+                        assert!(
+                            burnt(left.0, left.1) && !burnt(right.0, right.1),
+                            "t = {t} s: the edge from corner {p:?} along ({dx}, {dy}) does not part burnt (left) from unburnt (right)"
+                        );
+                        p = (p.0 + dx, p.1 + dy);
+                    }
+                }
+                rings.push(
+                    corners
+                        .iter()
+                        .map(|&(c, r)| (geo.xll_m + c as f64 * a, geo.yll_m + r as f64 * a))
+                        .collect(),
+                );
+            }
+            polys.push(rings);
+        }
+        let bad = check_multipolygon(&polys);
+        assert!(
+            bad.is_empty(),
+            "t = {t} s: {} invalid: {:?}",
+            bad.len(),
+            bad.iter().take(10).map(|b| b.to_string()).collect::<Vec<_>>()
+        );
+        let burnt_m2 = arrival.iter().filter(|&&v| v != nodata && v <= t).count() as f64 * a * a;
+        figures.push(PerimeterFigures {
+            time_s: t,
+            polygons: polys.len(),
+            rings: polys.iter().map(Vec::len).sum(),
+            area_m2: multipolygon_area(&polys),
+            burnt_m2,
+        });
+    }
+    figures
+}
