@@ -15,7 +15,11 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = PathBuf::from(std::env::args().nth(1).ok_or("usage: perimeter_check OUT_DIR")?);
+    let dir = PathBuf::from(
+        std::env::args()
+            .nth(1)
+            .ok_or("usage: perimeter_check OUT_DIR")?,
+    );
     let tif = read_geotiff(&dir.join("arrival_time_s.tif"))?;
     let double = |k: u16| match tif.keys.get(&k) {
         Some(GeoKey::Double(v)) => v.first().copied().ok_or("empty GeoKey"),
@@ -35,10 +39,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             v
         }
     };
-    println!("time_s  polygons  rings  orientation_errors  other_errors  area_ha  burnt_ha  area/burnt");
+    println!(
+        "time_s  polygons  rings  orientation_errors  other_errors  area_ha  burnt_ha  area/burnt"
+    );
     for f in gj["features"].as_array().ok_or("no features")? {
         let p = &f["properties"];
-        let t = p["time_s"].as_f64().or(p["t_s"].as_f64()).ok_or("no time")?;
+        let t = p["time_s"]
+            .as_f64()
+            .or(p["t_s"].as_f64())
+            .ok_or("no time")?;
         let polys: Vec<Vec<Vec<(f64, f64)>>> = f["geometry"]["coordinates"]
             .as_array()
             .ok_or("no coordinates")?
@@ -52,7 +61,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                             .into_iter()
                             .flatten()
                             .map(|pt| {
-                                let (lon, lat) = (pt[0].as_f64().unwrap_or(f64::NAN), pt[1].as_f64().unwrap_or(f64::NAN));
+                                let (lon, lat) = (
+                                    pt[0].as_f64().unwrap_or(f64::NAN),
+                                    pt[1].as_f64().unwrap_or(f64::NAN),
+                                );
                                 let (e, n) = plane.forward(lat, lon);
                                 (snap(e, g.xll_m), snap(n, g.yll_m))
                             })
@@ -68,7 +80,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .filter(|b| matches!(b, Invalid::WrongOrientation(..)))
             .count();
         let mut kinds: BTreeMap<String, usize> = BTreeMap::new();
-        for b in bad.iter().filter(|b| !matches!(b, Invalid::WrongOrientation(..))) {
+        for b in bad
+            .iter()
+            .filter(|b| !matches!(b, Invalid::WrongOrientation(..)))
+        {
             let name = format!("{b:?}");
             let name = name.split('(').next().unwrap_or("").to_string();
             *kinds.entry(name).or_default() += 1;

@@ -68,14 +68,20 @@ impl fmt::Display for Invalid {
         match self {
             Invalid::NotClosed(a) => write!(f, "{}: not closed", at(a)),
             Invalid::TooFewPoints(a, n) => write!(f, "{}: {n} points (at least 4)", at(a)),
-            Invalid::RepeatedPoint(a, k) => write!(f, "{}: point {k} repeats the one before", at(a)),
+            Invalid::RepeatedPoint(a, k) => {
+                write!(f, "{}: point {k} repeats the one before", at(a))
+            }
             Invalid::ZeroArea(a) => write!(f, "{}: zero area", at(a)),
             Invalid::WrongOrientation(a, s) => write!(
                 f,
                 "{}: signed area {s} ({} must be {})",
                 at(a),
                 if a.ring == 0 { "a shell" } else { "a hole" },
-                if a.ring == 0 { "counter-clockwise" } else { "clockwise" }
+                if a.ring == 0 {
+                    "counter-clockwise"
+                } else {
+                    "clockwise"
+                }
             ),
             Invalid::SelfIntersection(a, p) => write!(f, "{}: self-intersection at {p:?}", at(a)),
             Invalid::Crossing(a, b, p) => write!(f, "{} crosses {} at {p:?}", at(a), at(b)),
@@ -83,7 +89,10 @@ impl fmt::Display for Invalid {
                 write!(f, "{} and {} share a segment at {p:?}", at(a), at(b))
             }
             Invalid::DisconnectedInterior(k, p) => {
-                write!(f, "polygon {k}: interior disconnected (rings touch in a cycle at {p:?})")
+                write!(
+                    f,
+                    "polygon {k}: interior disconnected (rings touch in a cycle at {p:?})"
+                )
             }
             Invalid::HoleOutsideShell(a) => write!(f, "{}: hole outside its shell", at(a)),
             Invalid::NestedHole(a, b) => write!(f, "{} lies inside hole {}", at(a), at(b)),
@@ -223,7 +232,12 @@ fn meet(s: &Seg, t: &Seg) -> Meet {
 
 fn bbox(r: &[Pt]) -> (f64, f64, f64, f64) {
     r.iter().fold(
-        (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+        (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ),
         |b, p| (b.0.min(p.0), b.1.min(p.1), b.2.max(p.0), b.3.max(p.1)),
     )
 }
@@ -240,7 +254,10 @@ pub fn check_multipolygon(polys: &[Vec<Vec<Pt>>]) -> Vec<Invalid> {
     let mut segs = Vec::new();
     for (pi, p) in polys.iter().enumerate() {
         for (ri, r) in p.iter().enumerate() {
-            let at = At { polygon: pi, ring: ri };
+            let at = At {
+                polygon: pi,
+                ring: ri,
+            };
             if r.len() < 4 {
                 bad.push(Invalid::TooFewPoints(at, r.len()));
                 continue;
@@ -259,13 +276,18 @@ pub fn check_multipolygon(polys: &[Vec<Vec<Pt>>]) -> Vec<Invalid> {
                 bad.push(Invalid::WrongOrientation(at, s));
             }
             let n = r.len() - 1;
-            segs.extend(r.windows(2).enumerate().filter(|(_, w)| w[0] != w[1]).map(|(k, w)| Seg {
-                at,
-                k,
-                n,
-                a: w[0],
-                b: w[1],
-            }));
+            segs.extend(
+                r.windows(2)
+                    .enumerate()
+                    .filter(|(_, w)| w[0] != w[1])
+                    .map(|(k, w)| Seg {
+                        at,
+                        k,
+                        n,
+                        a: w[0],
+                        b: w[1],
+                    }),
+            );
         }
     }
     // Every pair of segments whose x ranges overlap (a sweep along x).
@@ -362,7 +384,10 @@ pub fn check_multipolygon(polys: &[Vec<Vec<Pt>>]) -> Vec<Invalid> {
             continue;
         }
         for (hi, h) in p.iter().enumerate().skip(1) {
-            let at = At { polygon: pi, ring: hi };
+            let at = At {
+                polygon: pi,
+                ring: hi,
+            };
             if let Some(q) = point_off(h, &[&p[0]]) {
                 if !strictly_inside(q, &p[0]) {
                     bad.push(Invalid::HoleOutsideShell(at));
@@ -371,7 +396,13 @@ pub fn check_multipolygon(polys: &[Vec<Vec<Pt>>]) -> Vec<Invalid> {
             for (oi, o) in p.iter().enumerate().skip(1).filter(|&(oi, _)| oi != hi) {
                 if let Some(q) = point_off(h, &[o]) {
                     if strictly_inside(q, o) {
-                        bad.push(Invalid::NestedHole(at, At { polygon: pi, ring: oi }));
+                        bad.push(Invalid::NestedHole(
+                            at,
+                            At {
+                                polygon: pi,
+                                ring: oi,
+                            },
+                        ));
                     }
                 }
             }
@@ -389,7 +420,8 @@ pub fn check_multipolygon(polys: &[Vec<Vec<Pt>>]) -> Vec<Invalid> {
             }
             let rings: Vec<&[Pt]> = q.iter().map(|r| r.as_slice()).collect();
             if let Some(x) = point_off(&p[0], &rings) {
-                let in_q = strictly_inside(x, &q[0]) && !q[1..].iter().any(|h| strictly_inside(x, h));
+                let in_q =
+                    strictly_inside(x, &q[0]) && !q[1..].iter().any(|h| strictly_inside(x, h));
                 if in_q && !bad.contains(&Invalid::Overlap(qi, pi)) {
                     bad.push(Invalid::Overlap(pi, qi));
                 }
@@ -404,7 +436,13 @@ mod tests {
     use super::*;
 
     fn sq(x0: f64, y0: f64, s: f64) -> Vec<Pt> {
-        vec![(x0, y0), (x0 + s, y0), (x0 + s, y0 + s), (x0, y0 + s), (x0, y0)]
+        vec![
+            (x0, y0),
+            (x0 + s, y0),
+            (x0 + s, y0 + s),
+            (x0, y0 + s),
+            (x0, y0),
+        ]
     }
 
     fn rev(mut r: Vec<Pt>) -> Vec<Pt> {
@@ -423,12 +461,20 @@ mod tests {
         let p = vec![vec![rev(sq(0.0, 0.0, 3.0)), sq(1.0, 1.0, 1.0)]];
         let bad = check_multipolygon(&p);
         assert_eq!(bad.len(), 2, "{bad:?}");
-        assert!(bad.iter().all(|b| matches!(b, Invalid::WrongOrientation(..))));
+        assert!(bad
+            .iter()
+            .all(|b| matches!(b, Invalid::WrongOrientation(..))));
     }
 
     #[test]
     fn a_bow_tie_crosses_itself() {
-        let p = vec![vec![vec![(0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0), (0.0, 0.0)]]];
+        let p = vec![vec![vec![
+            (0.0, 0.0),
+            (2.0, 2.0),
+            (2.0, 0.0),
+            (0.0, 2.0),
+            (0.0, 0.0),
+        ]]];
         assert!(check_multipolygon(&p)
             .iter()
             .any(|b| matches!(b, Invalid::SelfIntersection(_, (x, y)) if *x == 1.0 && *y == 1.0)));
@@ -437,9 +483,23 @@ mod tests {
     #[test]
     fn a_ring_touching_itself_at_a_vertex_is_a_self_intersection() {
         // Two squares joined at the corner (1, 1) as one ring.
-        let r = vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0), (1.0, 1.0), (0.0, 1.0), (0.0, 0.0)];
+        let r = vec![
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (2.0, 1.0),
+            (2.0, 2.0),
+            (1.0, 2.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (0.0, 0.0),
+        ];
         let bad = check_multipolygon(&[vec![r]]);
-        assert!(bad.iter().any(|b| matches!(b, Invalid::SelfIntersection(..))), "{bad:?}");
+        assert!(
+            bad.iter()
+                .any(|b| matches!(b, Invalid::SelfIntersection(..))),
+            "{bad:?}"
+        );
     }
 
     #[test]
@@ -455,10 +515,22 @@ mod tests {
     #[test]
     fn a_hole_touching_its_shell_once_is_valid_twice_cuts_the_interior() {
         // Hole with a corner on the shell's bottom edge.
-        let once = vec![vec![sq(0.0, 0.0, 4.0), rev(vec![(1.0, 0.0), (2.0, 1.0), (1.0, 2.0), (1.0, 0.0)])]];
+        let once = vec![vec![
+            sq(0.0, 0.0, 4.0),
+            rev(vec![(1.0, 0.0), (2.0, 1.0), (1.0, 2.0), (1.0, 0.0)]),
+        ]];
         assert_eq!(check_multipolygon(&once), vec![]);
         // A hole from the bottom edge to the top edge.
-        let twice = vec![vec![sq(0.0, 0.0, 4.0), rev(vec![(1.0, 0.0), (2.0, 2.0), (1.0, 4.0), (0.5, 2.0), (1.0, 0.0)])]];
+        let twice = vec![vec![
+            sq(0.0, 0.0, 4.0),
+            rev(vec![
+                (1.0, 0.0),
+                (2.0, 2.0),
+                (1.0, 4.0),
+                (0.5, 2.0),
+                (1.0, 0.0),
+            ]),
+        ]];
         assert!(check_multipolygon(&twice)
             .iter()
             .any(|b| matches!(b, Invalid::DisconnectedInterior(0, _))));
@@ -467,15 +539,27 @@ mod tests {
     #[test]
     fn holes_outside_or_inside_one_another_and_overlapping_polygons_are_found() {
         let outside = vec![vec![sq(0.0, 0.0, 2.0), rev(sq(5.0, 5.0, 1.0))]];
-        assert!(check_multipolygon(&outside).contains(&Invalid::HoleOutsideShell(At { polygon: 0, ring: 1 })));
-        let nested = vec![vec![sq(0.0, 0.0, 9.0), rev(sq(1.0, 1.0, 6.0)), rev(sq(2.0, 2.0, 1.0))]];
+        assert!(
+            check_multipolygon(&outside).contains(&Invalid::HoleOutsideShell(At {
+                polygon: 0,
+                ring: 1
+            }))
+        );
+        let nested = vec![vec![
+            sq(0.0, 0.0, 9.0),
+            rev(sq(1.0, 1.0, 6.0)),
+            rev(sq(2.0, 2.0, 1.0)),
+        ]];
         assert!(check_multipolygon(&nested)
             .iter()
             .any(|b| matches!(b, Invalid::NestedHole(..))));
         let overlap = vec![vec![sq(0.0, 0.0, 4.0)], vec![sq(1.0, 1.0, 1.0)]];
         assert!(check_multipolygon(&overlap).contains(&Invalid::Overlap(1, 0)));
         // An island in a hole is fine.
-        let island = vec![vec![sq(0.0, 0.0, 9.0), rev(sq(1.0, 1.0, 6.0))], vec![sq(2.0, 2.0, 1.0)]];
+        let island = vec![
+            vec![sq(0.0, 0.0, 9.0), rev(sq(1.0, 1.0, 6.0))],
+            vec![sq(2.0, 2.0, 1.0)],
+        ];
         assert_eq!(check_multipolygon(&island), vec![]);
     }
 
@@ -483,14 +567,38 @@ mod tests {
     fn degenerate_rings_are_reported() {
         let p = vec![
             vec![vec![(0.0, 0.0), (1.0, 0.0), (0.0, 0.0)]],
-            vec![vec![(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 0.0)]],
+            vec![vec![
+                (0.0, 0.0),
+                (1.0, 0.0),
+                (1.0, 0.0),
+                (1.0, 1.0),
+                (0.0, 0.0),
+            ]],
             vec![vec![(5.0, 5.0), (6.0, 5.0), (7.0, 5.0), (5.0, 5.0)]],
             vec![vec![(9.0, 9.0), (10.0, 9.0), (10.0, 10.0), (9.0, 10.0)]],
         ];
         let bad = check_multipolygon(&p);
-        assert!(bad.contains(&Invalid::TooFewPoints(At { polygon: 0, ring: 0 }, 3)));
-        assert!(bad.contains(&Invalid::RepeatedPoint(At { polygon: 1, ring: 0 }, 2)));
-        assert!(bad.contains(&Invalid::ZeroArea(At { polygon: 2, ring: 0 })));
-        assert!(bad.contains(&Invalid::NotClosed(At { polygon: 3, ring: 0 })));
+        assert!(bad.contains(&Invalid::TooFewPoints(
+            At {
+                polygon: 0,
+                ring: 0
+            },
+            3
+        )));
+        assert!(bad.contains(&Invalid::RepeatedPoint(
+            At {
+                polygon: 1,
+                ring: 0
+            },
+            2
+        )));
+        assert!(bad.contains(&Invalid::ZeroArea(At {
+            polygon: 2,
+            ring: 0
+        })));
+        assert!(bad.contains(&Invalid::NotClosed(At {
+            polygon: 3,
+            ring: 0
+        })));
     }
 }

@@ -311,7 +311,10 @@ mod tests {
         for r in polys.iter().flatten() {
             for w in r.windows(2) {
                 let lat = |p: (f64, f64)| {
-                    let (i, j) = ((p.0 - geo.xll_m) / geo.cell_m, (p.1 - geo.yll_m) / geo.cell_m);
+                    let (i, j) = (
+                        (p.0 - geo.xll_m) / geo.cell_m,
+                        (p.1 - geo.yll_m) / geo.cell_m,
+                    );
                     if i.fract() != 0.0 || j.fract() != 0.0 {
                         return Err(format!("{p:?} is not a cell corner"));
                     }
@@ -422,7 +425,13 @@ mod tests {
         let mut rest = s;
         while let Some(lt) = rest.find('<') {
             let text = &rest[..lt];
-            if text.contains('>') || text.replace("&amp;", "").replace("&lt;", "").replace("&gt;", "").contains('&') {
+            if text.contains('>')
+                || text
+                    .replace("&amp;", "")
+                    .replace("&lt;", "")
+                    .replace("&gt;", "")
+                    .contains('&')
+            {
                 return Err(format!("stray markup in text {text:?}"));
             }
             let gt = rest[lt..].find('>').ok_or("unclosed tag")? + lt;
@@ -444,7 +453,11 @@ mod tests {
                 "gx:Track" => tracks.push((0, 0)),
                 "when" | "gx:coord" if stack.last().map(String::as_str) == Some("gx:Track") => {
                     let t = tracks.last_mut().ok_or("no track")?;
-                    if name == "when" { t.0 += 1 } else { t.1 += 1 }
+                    if name == "when" {
+                        t.0 += 1
+                    } else {
+                        t.1 += 1
+                    }
                 }
                 _ => {}
             }
@@ -464,7 +477,11 @@ mod tests {
         let dir = tmp_dir.path();
         let track = Feature {
             name: "heli <1>".into(),
-            coords: vec![(102.0, 28.6, 2000.0), (102.01, 28.61, 2050.0), (102.02, 28.62, 2060.0)],
+            coords: vec![
+                (102.0, 28.6, 2000.0),
+                (102.01, 28.61, 2050.0),
+                (102.02, 28.62, 2060.0),
+            ],
             times_s: vec![0.0, 1.0, 2.0],
             begin_s: None,
             style: Style::Track,

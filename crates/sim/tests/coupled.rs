@@ -131,6 +131,34 @@ fn a_coupled_run_writes_maps_that_show_the_fire_the_track_and_the_water() {
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
+    // The KML plays on Google Earth's time slider: the track a `gx:Track` with a time per
+    // point, the drop lines in their own style, as many as the GeoJSON's.
+    let kml = std::fs::read_to_string(out.join("tracks.kml")).unwrap();
+    assert_eq!(kml.matches("<gx:Track>").count(), 1);
+    let whens = kml.matches("<when>").count();
+    assert!(
+        whens > 100 && whens == kml.matches("<gx:coord>").count(),
+        "{whens} times for {} points",
+        kml.matches("<gx:coord>").count()
+    );
+    let gj: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tracks.geojson")).unwrap())
+            .unwrap();
+    let drop_lines = gj["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["properties"]["kind"] == "drop line")
+        .count();
+    assert!(drop_lines >= 1);
+    assert_eq!(
+        kml.matches("<styleUrl>#drop</styleUrl>").count(),
+        drop_lines
+    );
+    assert_eq!(
+        kml.matches("<Placemark>").count(),
+        kml.matches("</Placemark>").count()
+    );
     let curves = Picture::read(&out.join("burning_cells.png"));
     let (drops, none) = (
         curves.count_exact([200, 30, 20]),

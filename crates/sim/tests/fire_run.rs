@@ -197,7 +197,10 @@ fn gis_outputs_read_back_independently_and_perimeters_sit_on_the_rasters() {
             f.burnt_m2
         );
         let ha = feat["properties"]["area_ha"].as_f64().unwrap();
-        assert!((ha * 1e4 - f.burnt_m2).abs() <= 1e-6 * f.burnt_m2, "{ha} ha");
+        assert!(
+            (ha * 1e4 - f.burnt_m2).abs() <= 1e-6 * f.burnt_m2,
+            "{ha} ha"
+        );
     }
 
     // GDAL, where installed, reads the same CRS and origin.

@@ -236,7 +236,10 @@ pub fn check_perimeters(
             bad.is_empty(),
             "t = {t} s: {} invalid: {:?}",
             bad.len(),
-            bad.iter().take(10).map(|b| b.to_string()).collect::<Vec<_>>()
+            bad.iter()
+                .take(10)
+                .map(|b| b.to_string())
+                .collect::<Vec<_>>()
         );
         let burnt_m2 = arrival.iter().filter(|&&v| v != nodata && v <= t).count() as f64 * a * a;
         figures.push(PerimeterFigures {
