@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let (lon0, lat0) = (double(3080)?, double(3081)?);
     let plane = MapCrs::domain_plane(lat0, lon0);
-    let g = tif.geo.clone();
+    let g = tif.geo;
     let arrival = &tif.bands[0];
     let text = std::fs::read_to_string(dir.join("perimeters.geojson"))?;
     let gj: serde_json::Value = serde_json::from_str(&text)?;

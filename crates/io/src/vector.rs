@@ -417,9 +417,12 @@ mod tests {
         assert_eq!(kml_time(366.0 * 86_400.0), "2001-01-01T00:00:00Z");
     }
 
+    /// Element names, and (`when`s, `gx:coord`s) per `gx:Track`.
+    type KmlShape = (Vec<String>, Vec<(usize, usize)>);
+
     /// Element names with their `when` and `gx:coord` counts per `gx:Track`, if the document's
     /// tags balance and its text has no stray markup.
-    fn kml_structure(s: &str) -> Result<(Vec<String>, Vec<(usize, usize)>), String> {
+    fn kml_structure(s: &str) -> Result<KmlShape, String> {
         let mut stack: Vec<String> = Vec::new();
         let (mut names, mut tracks) = (Vec::new(), Vec::new());
         let mut rest = s;
