@@ -7,7 +7,9 @@ use crate::world::fire_world::FireWorld;
 use airattack_core::geo::GeoOrigin;
 use airattack_io::ascii_grid::write_ascii_grid;
 use airattack_io::geotiff::{write_geotiff, Crs};
-use airattack_io::vector::{perimeters, write_features_geojson, write_perimeters_geojson, Feature};
+use airattack_io::vector::{
+    perimeters, write_features_geojson, write_perimeters_geojson, Feature, Style,
+};
 use airattack_io::write_atomic;
 use serde_json::json;
 use std::path::Path;
@@ -126,6 +128,13 @@ pub fn write_spot_fires(path: &Path, w: &FireWorld) -> Result<(), SimError> {
             Feature {
                 name: format!("spot fire at {:.0} s", sp.t_s),
                 coords: vec![(lon, lat, z)],
+                times_s: Vec::new(),
+                begin_s: Some(sp.t_s as f64),
+                style: Style::Marker,
+                description: format!(
+                    "spot fire at {:.0} s, {:.0} m from its source cell ({}, {})",
+                    sp.t_s, sp.distance_m, sp.source.0, sp.source.1
+                ),
                 properties: json!({
                     "kind": "spot fire",
                     "time_s": sp.t_s,
