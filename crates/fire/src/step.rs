@@ -1153,6 +1153,15 @@ struct Crowning {
 /// wind and dead fine moisture, and the rate factor that makes the cell's wavelet run at it
 /// (the crown head rate over the cell's surface head rate). The canopy burns at the cell's heat
 /// of combustion q. None where the cell has no canopy.
+///
+/// The initiation test reads the cell's surface *head* fire (its head rate, `CellWind::head()`
+/// x ros0, or the local normal speed where that is larger), as FlamMap's fire-type map does,
+/// not the local normal speed alone: in a strong wind Alexander's ellipse is a needle (LB 7.9
+/// at 75 km/h), so on 60-m cells no neighbour of a crowning cell lies within the head's few
+/// degrees, every neighbour it ignites would see a flank's normal speed, and the crown run
+/// would die one cell from where it started (tubbs-2017 stalled for 5 h this way). The factor
+/// scales the cell's whole wavelet, so a crowning cell's flanks and back run on the crown
+/// fire's ellipse. The stored intensity is the local one (normal speed x factor).
 #[inline]
 fn crowning(
     fuel: &FuelBed,
@@ -1164,8 +1173,9 @@ fn crowning(
 ) -> Option<Crowning> {
     let cb = fuel.canopy.as_ref().filter(|cb| cb.has_canopy(k))?;
     let wind = sc.wind(k);
-    let out = crown_outcome(&cb.cell(k), r_surface_mps as f64, wind.u10_eff_mps as f64);
     let surface_head = (wind.head() * sc.ros0_mps(k, p)) as f64;
+    let r_head = surface_head.max(r_surface_mps as f64);
+    let out = crown_outcome(&cb.cell(k), r_head, wind.u10_eff_mps as f64);
     let factor = if out.fire_type.is_crown() && surface_head > 0.0 {
         (out.crown_head_mps / surface_head).max(1.0)
     } else {

@@ -207,11 +207,14 @@ pub fn map_png(
                     .map_err(|e| enc_err(path, e))?;
             }
         }
-        for (pts, c) in lines {
+        // Lines drawn earlier are drawn wider (up to 6 px), so one that runs on top of another
+        // (two twins flying the same path) leaves the one beneath visible at its edges.
+        for (n, (pts, c)) in lines.iter().enumerate() {
+            let width = 2 + 2 * (lines.len() - 1 - n).min(2) as u32;
             chart
                 .draw_series(LineSeries::new(
                     pts.iter().copied(),
-                    RGBColor(c[0], c[1], c[2]).stroke_width(2),
+                    RGBColor(c[0], c[1], c[2]).stroke_width(width),
                 ))
                 .map_err(|e| enc_err(path, e))?;
         }
