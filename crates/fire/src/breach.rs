@@ -98,6 +98,8 @@ pub fn midflame_wind_mps(law: BedWind, u10_mps: f32) -> f32 {
     match law {
         BedWind::Crown => u10_mps,
         BedWind::Rothermel { waf, .. } => waf * u10_mps,
+        // A burning building's flames stand above its roof, in the open wind.
+        BedWind::Structure(_) => u10_mps,
     }
 }
 

@@ -26,8 +26,8 @@
 //!               spot fires ([`spotting`]: Albini 1979, ELMFIRE's lognormal, Schroeder 1969)
 //! ```
 
-pub mod crown;
 pub mod breach;
+pub mod crown;
 pub mod energy;
 pub mod factors;
 pub mod fuel;
@@ -98,6 +98,16 @@ pub enum FireError {
         c: f32,
         /// Rothermel's wind exponent B.
         b: f32,
+    },
+    /// A built-up cell's Hamada description is out of range.
+    #[error("structure fuel {field} = {value}: allowed {allowed}")]
+    Structure {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f32,
+        /// What is allowed.
+        allowed: &'static str,
     },
     /// A state value became NaN or infinite.
     #[error("non-finite fire state at cell ({i}, {j}) at t = {t_s} s")]

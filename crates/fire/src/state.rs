@@ -45,6 +45,8 @@ pub enum FireType {
     /// An active crown fire: the canopy burns as a continuous front. A hand-set crown fuel bed
     /// (no canopy description, the crown bed the model is calibrated on) burns this way.
     Active = 3,
+    /// Buildings burning building to building (Hamada's law, [`crate::hamada`]).
+    Structure = 4,
 }
 
 impl FireType {
@@ -55,6 +57,7 @@ impl FireType {
             1 => FireType::Surface,
             2 => FireType::Passive,
             3 => FireType::Active,
+            4 => FireType::Structure,
             _ => FireType::None,
         }
     }
@@ -180,14 +183,15 @@ impl State {
         CellState::from_u8(self.cell[k])
     }
 
-    /// Cells ignited so far by fire type: [surface, passive, active].
-    pub fn fire_type_counts(&self) -> [usize; 3] {
-        let mut c = [0usize; 3];
+    /// Cells ignited so far by fire type: [surface, passive, active, structure].
+    pub fn fire_type_counts(&self) -> [usize; 4] {
+        let mut c = [0usize; 4];
         for &t in &self.fire_type {
             match FireType::from_u8(t) {
                 FireType::Surface => c[0] += 1,
                 FireType::Passive => c[1] += 1,
                 FireType::Active => c[2] += 1,
+                FireType::Structure => c[3] += 1,
                 FireType::None => {}
             }
         }

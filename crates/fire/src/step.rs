@@ -3,8 +3,8 @@
 //! the state at the start of the step and applied in row order (deterministic for any thread
 //! count).
 
-use crate::crown::crown_outcome;
 use crate::breach::with_breach;
+use crate::crown::crown_outcome;
 use crate::energy::{burn, cool, heat, wet};
 use crate::factors::{
     burnout_time_eq9, crossing_time_eq14, flame_power_eq10, k_slope, k_wind, phi_rho, phi_wt,
@@ -315,12 +315,14 @@ struct Update {
 }
 
 /// How cell `k` burns when it ignites: a hand-set crown fuel bed ([`BedWind::Crown`], the bed
-/// the model is calibrated on) burns as an active crown fire, any other bed as a surface fire.
+/// the model is calibrated on) burns as an active crown fire, a built-up cell as a structure
+/// fire, any other bed as a surface fire.
 #[inline]
 fn ignition_type(fuel: &FuelBed, k: usize) -> FireType {
     match fuel.wind_law[k] {
         BedWind::Crown => FireType::Active,
-        _ => FireType::Surface,
+        BedWind::Structure(_) => FireType::Structure,
+        BedWind::Rothermel { .. } => FireType::Surface,
     }
 }
 

@@ -1029,7 +1029,7 @@ pub fn crown_linkage_stand(cbd_kg_m3: f32, effm_pct: f32) -> crate::crown::Canop
 /// [`crown_linkage_stand`] in a 10-m wind of `u10_kmh` toward the east, measured like
 /// [`wind_fire`]; with the fire types of the cells ignited by the end ([surface, passive,
 /// active]).
-pub fn crown_linkage_fire(cbd_kg_m3: f32, effm_pct: f32, u10_kmh: f32) -> (f64, [usize; 3]) {
+pub fn crown_linkage_fire(cbd_kg_m3: f32, effm_pct: f32, u10_kmh: f32) -> (f64, [usize; 4]) {
     let params = Params::default();
     let stand = crown_linkage_stand(cbd_kg_m3, effm_pct);
     let (surface, law) = crown_linkage_surface();
@@ -1103,7 +1103,7 @@ fn case_crown_linkage() -> CaseOutcome {
             }
         }
     }
-    let runs: Vec<(f64, [usize; 3])> = grid
+    let runs: Vec<(f64, [usize; 4])> = grid
         .par_iter()
         .map(|&(cbd, effm, u)| crown_linkage_fire(cbd, effm, u))
         .collect();

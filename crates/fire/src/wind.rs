@@ -43,6 +43,34 @@ pub enum BedWind {
         /// Rothermel's wind exponent B, > 0.
         b: f32,
     },
+    /// A built-up cell burning building to building by Hamada's (1951) law
+    /// ([`crate::hamada`]). The cell's no-wind rate (eq 14, fitted by the landscape) is
+    /// Hamada's calm rate across the wind, `R0 = (a' + d') / t_s(0)`; under a wind U the head
+    /// factor is `1 + (V_d(U) / R0 - 1) s` and the ellipse's eccentricity
+    /// `(V_d - V_u) / (V_d + V_u) s`, with `s = min(1, U / 1 m/s)`: Hamada's fit has a downwind
+    /// rate 2.2 times the calm one even at V = 0 (its 1.5 and 25 + 2.5 V constants), which the
+    /// ramp joins continuously to the calm, isotropic fire. The head is then Hamada's downwind
+    /// rate and the back his upwind rate for winds above 1 m/s.
+    Structure(crate::hamada::Hamada),
+}
+
+/// Wind speed (m/s) over which Hamada's wind dependence ramps in from the calm fire
+/// ([`BedWind::Structure`]).
+const HAMADA_RAMP_MPS: f32 = 1.0;
+
+/// Head factor and eccentricity of a built-up cell under the 10-m wind `u_mps`
+/// ([`BedWind::Structure`]).
+fn hamada_factor_ecc(h: &crate::hamada::Hamada, u_mps: f32) -> (f32, f32) {
+    use crate::hamada::Heading;
+    let s = (u_mps / HAMADA_RAMP_MPS).clamp(0.0, 1.0);
+    let r0 = h.ros_mps(Heading::Sideways, 0.0);
+    let (down, up) = (
+        h.ros_mps(Heading::Downwind, u_mps),
+        h.ros_mps(Heading::Upwind, u_mps),
+    );
+    let factor = 1.0 + (down / r0 - 1.0).max(0.0) * s;
+    let ecc = ((down - up) / (down + up)).clamp(0.0, 0.999) * s;
+    (factor, ecc)
 }
 
 impl BedWind {
@@ -70,6 +98,12 @@ impl BedWind {
                 let u_ft_min = (waf * u10_mps).max(0.0) as f64 / M_PER_FT * 60.0;
                 let phi = c as f64 * u_ft_min.powf(b as f64);
                 ((1.0 + phi).ln() / k_w_s_m as f64) as f32
+            }
+            BedWind::Structure(h) => {
+                if k_w_s_m <= 0.0 {
+                    return 0.0;
+                }
+                hamada_factor_ecc(&h, u10_mps).0.ln() / k_w_s_m
             }
         }
     }
@@ -99,6 +133,23 @@ impl BedWind {
                 let u_ft_min = (phi / c as f64).powf(1.0 / b as f64);
                 Some((u_ft_min * M_PER_FT / 60.0 / waf as f64) as f32)
             }
+            BedWind::Structure(h) => {
+                // The factor grows monotonically with U: bisect over 0-100 m/s.
+                let want = factor.max(1.0);
+                if hamada_factor_ecc(&h, 100.0).0 <= want {
+                    return Some(100.0);
+                }
+                let (mut lo, mut hi) = (0.0f32, 100.0f32);
+                for _ in 0..40 {
+                    let mid = 0.5 * (lo + hi);
+                    if hamada_factor_ecc(&h, mid).0 < want {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                Some(0.5 * (lo + hi))
+            }
         }
     }
 
@@ -106,6 +157,14 @@ impl BedWind {
     pub fn validate(&self) -> Result<(), crate::FireError> {
         match *self {
             BedWind::Crown => Ok(()),
+            BedWind::Structure(h) => {
+                h.check()
+                    .map_err(|(field, value, allowed)| crate::FireError::Structure {
+                        field,
+                        value,
+                        allowed,
+                    })
+            }
             BedWind::Rothermel { waf, c, b } => {
                 let ok = |v: f32, lo: f32, strict: bool| {
                     v.is_finite() && if strict { v > lo } else { v >= lo }
@@ -185,7 +244,10 @@ impl CellWind {
         } else {
             (kw, u, v, speed, u10)
         };
-        let ecc = eccentricity(alexander_lb(u10_eff as f64 * 3.6)) as f32;
+        let ecc = match law {
+            BedWind::Structure(h) => hamada_factor_ecc(&h, u10_eff).1,
+            _ => eccentricity(alexander_lb(u10_eff as f64 * 3.6)) as f32,
+        };
         Self {
             u_mps: u,
             v_mps: v,
@@ -255,6 +317,42 @@ mod tests {
         let crown = CellWind::new(&p, BedWind::Crown, 3.0, 4.0, 0.0, 0.0);
         assert_eq!(crown.ecc, w.ecc);
         assert!((crown.speed_mps - v).abs() > 0.1 * v);
+    }
+
+    const HOMES: crate::hamada::Hamada = crate::hamada::Hamada {
+        side_m: 15.0,
+        separation_m: 10.0,
+        fire_resistant: 0.0,
+    };
+
+    #[test]
+    fn structure_cells_run_at_hamadas_downwind_and_upwind_rates() {
+        use crate::hamada::Heading;
+        let p = Params::default();
+        let law = BedWind::Structure(HOMES);
+        let r0 = HOMES.ros_mps(Heading::Sideways, 0.0);
+        for u in [2.0f32, 6.0, 12.0] {
+            let w = CellWind::new(&p, law, u, 0.0, 0.0, 0.0);
+            let head = w.head() * r0;
+            let back = w.head_1me / (1.0 + w.ecc) * r0;
+            let (down, up) = (
+                HOMES.ros_mps(Heading::Downwind, u),
+                HOMES.ros_mps(Heading::Upwind, u),
+            );
+            assert!((head - down).abs() < 1e-3 * down, "{u}: {head} vs {down}");
+            assert!((back - up).abs() < 1e-3 * up, "{u}: {back} vs {up}");
+            // The inverse finds the wind again.
+            let back_u = law.u10_for_factor_mps(w.head(), p.k_w_s_m, p.wind_adjustment);
+            assert!((back_u.unwrap() - u).abs() < 1e-3 * u, "{back_u:?} vs {u}");
+        }
+        // Calm: isotropic at the calm rate.
+        let calm = CellWind::new(&p, law, 0.0, 0.0, 0.0, 0.0);
+        assert!((calm.head() - 1.0).abs() < 1e-6 && calm.ecc == 0.0);
+        let bad = BedWind::Structure(crate::hamada::Hamada {
+            side_m: -1.0,
+            ..HOMES
+        });
+        assert!(bad.validate().is_err());
     }
 
     #[test]

@@ -122,7 +122,13 @@ pub enum FuelClass {
     Burnable(SurfaceModel),
     /// Non-burnable ground, with the reason.
     NonBurnable(&'static str),
+    /// Buildings burning building to building (Hamada's law), with the combustible mass per
+    /// unit of ground, kg/m^2.
+    Structure(airattack_fire::hamada::Hamada, f64),
 }
+
+/// LANDFIRE's built-up codes: NB1 urban or suburban development (91) and structures (256).
+pub const URBAN_CODES: [i32; 2] = [91, 256];
 
 /// A row of the Scott & Burgan table: code, name, 1-h, 10-h, 100-h, live herb, live woody loads
 /// (t/ac), depth (ft), dead extinction moisture (%), heat content (BTU/lb), dynamic, and the
@@ -811,8 +817,27 @@ pub fn surface_calibration(
     if bed.load_kg_m2 <= 0.0 {
         return None;
     }
-    let target = roth.r0_mps;
-    let ros = |h: f64| fire_model_ros0(params, cell_m, h, bed.load_kg_m2, bed.moisture);
+    let (h, load_scale) = fit_thickness(roth.r0_mps, bed.load_kg_m2, bed.moisture, cell_m, params);
+    Some(SurfaceFit {
+        thickness_m: h,
+        load_scale,
+        ros0_mps: roth.r0_mps,
+        rothermel: roth,
+    })
+}
+
+/// The fire-model bed thickness h_t (by bisection) and load scale that give a bed of load `rho`
+/// and moisture `h_mu` on cells of `cell_m` the no-wind rate `target_mps` (see
+/// [`surface_calibration`]): (h_t m, load scale).
+pub fn fit_thickness(
+    target_mps: f64,
+    rho: f64,
+    h_mu: f64,
+    cell_m: f64,
+    params: &airattack_fire::Params,
+) -> (f64, f64) {
+    let target = target_mps;
+    let ros = |h: f64| fire_model_ros0(params, cell_m, h, rho, h_mu);
     let (mut lo, mut hi) = (0.0, 1e-3);
     while ros(hi) < target {
         lo = hi;
@@ -836,13 +861,7 @@ pub fn surface_calibration(
     } else {
         (hi, r_hi)
     };
-    let load_scale = r / target;
-    Some(SurfaceFit {
-        thickness_m: h,
-        load_scale,
-        rothermel: roth,
-        ros0_mps: r / load_scale,
-    })
+    (h, r / target)
 }
 
 /// Feet per minute in one metre per second.

@@ -771,7 +771,12 @@ fn surface_beds_spread_at_rothermel_head_rates() {
                 ny,
                 cell_m: a,
                 terrain: TerrainShape::Flat { base_m: 0.0 },
-                params: p.clone(),
+                // The radiation front against Rothermel's head rate: a hand-set bed with the
+                // crown law counts as crown fire and would loft embers ahead of it.
+                params: airattack_fire::Params {
+                    spotting: false,
+                    ..p.clone()
+                },
                 u10_kmh: v * 3.6 / p.wind_adjustment,
                 wind_toward_deg: 0.0,
                 ignition: (2.5 * a as f32, 4.5 * a as f32),

@@ -42,7 +42,9 @@ use crate::fuel_models::CellLoads;
 use crate::fuel_models::FuelClass;
 use crate::fuel_models::Moistures;
 use crate::fuel_models::U10_OVER_U20FT;
+use crate::fuel_models::{fit_thickness, URBAN_CODES};
 use crate::scenario::landscape::LandscapeSpec;
+use crate::scenario::landscape::UrbanBurns;
 use crate::scenario::Domain;
 use crate::scenario::Scenario;
 use airattack_core::units::{KG_M3_PER_LB_FT3, M_PER_FT};
@@ -70,6 +72,8 @@ pub struct Landscape {
     /// Fraction of domain cells with canopy fuel over their surface fuel (the fuel bed's
     /// [`airattack_fire::CanopyBed`]).
     pub crown_fraction: f64,
+    /// Fraction of domain cells built up and burning as structures (`[landscape.urban]`).
+    pub structure_fraction: f64,
     /// Domain cells per fuel code.
     pub code_counts: BTreeMap<i32, usize>,
     /// The rasters' CRS.
@@ -99,9 +103,27 @@ impl Landscape {
         let a = self.fuel.cell_m as f64;
         let mut fits = BTreeMap::new();
         let mut notes = Vec::new();
+        let mut structure_fit = None;
         for j in 0..d.ny {
             for i in 0..d.nx {
                 let k = d.idx(i, j);
+                if let BedWind::Structure(h) = self.wind_law[k] {
+                    // Eq 14's no-wind rate set to Hamada's calm rate (any direction is across
+                    // a calm wind), by the bed's thickness as for the surface fuels.
+                    let load = self.fuel.load0_kg_m2[k] as f64;
+                    let (h_t, scale) = *structure_fit.get_or_insert_with(|| {
+                        let r0 = h.ros_mps(airattack_fire::hamada::Heading::Sideways, 0.0) as f64;
+                        let fit = fit_thickness(r0, load, STRUCTURE_MOISTURE as f64, a, params);
+                        notes.push(format!(
+                            "structures (Hamada, building {} m, gap {} m, {:.0} % fire-resistant): calm rate {:.2} m/min; fire-model bed h_t {:.2} m, load x {:.3}",
+                            h.side_m, h.separation_m, 100.0 * h.fire_resistant, r0 * 60.0, fit.0, fit.1
+                        ));
+                        fit
+                    });
+                    self.fuel.thickness_m[k] = h_t as f32;
+                    self.fuel.load0_kg_m2[k] *= scale as f32;
+                    continue;
+                }
                 let BedWind::Rothermel { waf, .. } = self.wind_law[k] else {
                     continue;
                 };
@@ -163,6 +185,7 @@ impl Landscape {
             "nodata_fraction": self.nodata_fraction,
             "non_burnable_fraction": self.non_burnable_fraction,
             "crown_fraction": self.crown_fraction,
+            "structure_fraction": self.structure_fraction,
             "fuel_codes": self.code_counts.iter().map(|(k, v)| (k.to_string(), *v)).collect::<BTreeMap<_, _>>(),
             "notes": self.notes,
         })
@@ -434,10 +457,11 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
     };
     notes.insert(0, format!("{src}; CRS {}", crs.describe()));
     notes.push(format!(
-        "landscape: {:.2} % of the domain is nodata (non-burnable); {:.1} % cannot burn in all; {:.1} % has canopy fuel; {} fuel codes ({:?} table)",
+        "landscape: {:.2} % of the domain is nodata (non-burnable); {:.1} % cannot burn in all; {:.1} % has canopy fuel; {:.1} % is built-up and burns as structures; {} fuel codes ({:?} table)",
         100.0 * nodata as f64 / nf,
         100.0 * nonburn as f64 / nf,
         100.0 * crown as f64 / nf,
+        100.0 * built.structures as f64 / nf,
         code_counts.len(),
         spec.fuel_codes
     ));
@@ -448,6 +472,7 @@ pub fn load(spec: &LandscapeSpec, s: &Scenario, file: &str) -> Result<Landscape,
         nodata_fraction: nodata as f64 / nf,
         non_burnable_fraction: nonburn as f64 / nf,
         crown_fraction: crown as f64 / nf,
+        structure_fraction: built.structures as f64 / nf,
         code_counts,
         crs,
         notes,
@@ -597,7 +622,9 @@ fn fuel_classes(
     let mut unknown = Vec::new();
     for &c in code_counts.keys() {
         let base = lookup(spec.fuel_codes, c);
+        let urban = spec.urban.burns == UrbanBurns::Structures && URBAN_CODES.contains(&c);
         let class = match spec.fuel_override.get(&c.to_string()) {
+            None if urban => FuelClass::Structure(spec.urban.hamada(), spec.urban.fuel_load_kg_m2),
             Some(o) => o.apply(c, base.as_ref()).map_err(|missing| {
                 SimError::config(
                     file,
@@ -645,6 +672,7 @@ struct BuiltBed {
     nodata: usize,
     nonburn: usize,
     crown: usize,
+    structures: usize,
 }
 
 /// Build the fuel bed from the samples: terrain (cells without elevation take the nearest
@@ -667,6 +695,7 @@ fn build_bed(
     let mut wind_law = vec![BedWind::Crown; dims.len()];
     let mut canopy_bed = airattack_fire::CanopyBed::empty(dims.len());
     let (mut nodata, mut nonburn, mut crown) = (0usize, 0usize, 0usize);
+    let mut structures = 0usize;
     for j in 0..d.ny {
         for i in 0..d.nx {
             let c = j * d.nx + i;
@@ -677,6 +706,13 @@ fn build_bed(
             };
             match &classes[&code] {
                 FuelClass::NonBurnable(_) => nonburn += 1,
+                FuelClass::Structure(h, load) => {
+                    // Thickness and load are fitted to Hamada's calm rate with the surface
+                    // fuels ([`Landscape::calibrate_surface`]); dry building timber.
+                    structures += 1;
+                    bed.set(i, j, structure_fuel(*load));
+                    wind_law[dims.idx(i, j)] = BedWind::Structure(*h);
+                }
                 FuelClass::Burnable(m) => {
                     // The surface fuel bed; the canopy above it rides on the bed's
                     // `CanopyBed` for the crown-fire linkage at ignition.
@@ -740,6 +776,22 @@ fn build_bed(
         nodata,
         nonburn,
         crown,
+        structures,
+    }
+}
+
+/// Moisture of building timber, kg/kg: kiln-dried and indoor wood sits at 8-12 % (Forest
+/// Products Laboratory Wood Handbook, ch. 4).
+const STRUCTURE_MOISTURE: f32 = 0.10;
+
+/// The fuel of a built-up cell of combustible mass `load_kg_m2` per unit of ground before its
+/// fit to Hamada's calm rate: a two-storey (6-m) bed of wood at 18.6 MJ/kg.
+fn structure_fuel(load_kg_m2: f64) -> CellFuel {
+    CellFuel {
+        thickness_m: 6.0,
+        load_kg_m2: load_kg_m2 as f32,
+        moisture: STRUCTURE_MOISTURE,
+        heat_j_kg: 1.86e7,
     }
 }
 

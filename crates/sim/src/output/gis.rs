@@ -161,23 +161,25 @@ pub const MAP_LEGEND: [([u8; 3], &str); 5] = [
 ];
 
 /// Legend of [`FireWorld::fire_type_image`].
-pub const FIRE_TYPE_LEGEND: [([u8; 3], &str); 5] = [
+pub const FIRE_TYPE_LEGEND: [([u8; 3], &str); 6] = [
     ([235, 200, 40], "surface fire"),
     ([240, 120, 20], "passive crown fire"),
     ([150, 10, 10], "active crown fire"),
+    ([120, 60, 160], "structure fire"),
     ([200, 225, 190], "unburnt fuel"),
     ([165, 150, 130], "no fuel"),
 ];
 
-/// Cells burnt by fire type as a summary table: `{"surface", "passive", "active"}` cell counts
-/// and the crown (passive + active) fraction of the cells burnt.
+/// Cells burnt by fire type as a summary table: surface, passive, active and structure cell
+/// counts and the crown (passive + active) fraction of the cells burnt.
 pub fn fire_type_summary(w: &FireWorld) -> serde_json::Value {
-    let [s, p, a] = w.state.fire_type_counts();
-    let all = (s + p + a).max(1) as f64;
+    let [s, p, a, b] = w.state.fire_type_counts();
+    let all = (s + p + a + b).max(1) as f64;
     json!({
         "surface_cells": s,
         "passive_crown_cells": p,
         "active_crown_cells": a,
+        "structure_cells": b,
         "crown_fraction": (p + a) as f64 / all,
     })
 }

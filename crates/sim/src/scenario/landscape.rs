@@ -85,6 +85,65 @@ pub struct LandscapeSpec {
     /// Wagner's 1977 crown-fire examples use).
     #[serde(default = "d_foliar")]
     pub foliar_moisture_pct: f64,
+    /// Built-up cells (LANDFIRE's NB1 urban code 91 and structure code 256) and how they burn.
+    #[serde(default)]
+    pub urban: Urban,
+}
+
+/// How a landscape's built-up cells (codes 91 and 256) burn.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Urban {
+    /// `structures` (default): building to building by Hamada's (1951) law
+    /// (`airattack_fire::hamada`), lit by the wildland fire beside them and by embers;
+    /// `non_burnable`: a wall, as LANDFIRE's codes say.
+    pub burns: UrbanBurns,
+    /// Mean plan side of a building a', m. Default 15: a 200-250 m^2 single-family house
+    /// (the Tubbs fire's Coffey Park and Fountaingrove).
+    pub building_side_m: f64,
+    /// Mean separation between buildings d', m. Default 10: suburban lots of 700-1000 m^2.
+    pub building_separation_m: f64,
+    /// Fraction of fire-resistant (masonry, sprinklered) buildings c'. Default 0: wood-frame
+    /// houses.
+    pub fire_resistant_fraction: f64,
+    /// Combustible mass per unit of ground, kg/m^2. Default 15: a dwelling's fire load of
+    /// 780 MJ/m^2 of floor (EN 1991-1-2 Annex E, mean) at 18.6 MJ/kg over the built fraction
+    /// a'^2 / (a' + d')^2 = 0.36.
+    pub fuel_load_kg_m2: f64,
+}
+
+/// Whether built-up cells burn.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum UrbanBurns {
+    /// Building to building by Hamada's law.
+    #[default]
+    Structures,
+    /// Not at all.
+    NonBurnable,
+}
+
+impl Default for Urban {
+    fn default() -> Self {
+        Self {
+            burns: UrbanBurns::Structures,
+            building_side_m: 15.0,
+            building_separation_m: 10.0,
+            fire_resistant_fraction: 0.0,
+            fuel_load_kg_m2: 15.0,
+        }
+    }
+}
+
+impl Urban {
+    /// Hamada's description of the built-up area.
+    pub fn hamada(&self) -> airattack_fire::hamada::Hamada {
+        airattack_fire::hamada::Hamada {
+            side_m: self.building_side_m as f32,
+            separation_m: self.building_separation_m as f32,
+            fire_resistant: self.fire_resistant_fraction as f32,
+        }
+    }
 }
 
 fn d_m1() -> f64 {
@@ -243,6 +302,35 @@ impl LandscapeSpec {
             self.foliar_moisture_pct,
             30.0,
             300.0,
+        )?;
+        let u = &self.urban;
+        check_range(
+            file,
+            "landscape.urban.building_side_m",
+            u.building_side_m,
+            1.0,
+            200.0,
+        )?;
+        check_range(
+            file,
+            "landscape.urban.building_separation_m",
+            u.building_separation_m,
+            0.0,
+            100.0,
+        )?;
+        check_range(
+            file,
+            "landscape.urban.fire_resistant_fraction",
+            u.fire_resistant_fraction,
+            0.0,
+            1.0,
+        )?;
+        check_range(
+            file,
+            "landscape.urban.fuel_load_kg_m2",
+            u.fuel_load_kg_m2,
+            0.5,
+            200.0,
         )?;
         for (code, o) in &self.fuel_override {
             let field = format!("landscape.fuel_override.{code}");

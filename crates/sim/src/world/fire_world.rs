@@ -433,8 +433,9 @@ impl FireWorld {
                     fire::FireType::Surface => legend[0].0,
                     fire::FireType::Passive => legend[1].0,
                     fire::FireType::Active => legend[2].0,
-                    fire::FireType::None if self.fuel.burnable(k) => legend[3].0,
-                    fire::FireType::None => legend[4].0,
+                    fire::FireType::Structure => legend[3].0,
+                    fire::FireType::None if self.fuel.burnable(k) => legend[4].0,
+                    fire::FireType::None => legend[5].0,
                 };
                 img.set(i, d.ny - 1 - j, c);
             }
