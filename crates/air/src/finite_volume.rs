@@ -46,7 +46,7 @@ pub fn face_flux(
 /// The flux of [`face_flux`] from the face's velocity `u`, its correction weight
 /// `h` = (1 - c) / 2 and the four stencil values. Branch-free, so lines of faces vectorise.
 #[inline(always)]
-fn limited_flux(u: f32, h: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
+pub(crate) fn limited_flux(u: f32, h: f32, m2: f32, m1: f32, p0: f32, p1: f32) -> f32 {
     let pos = u >= 0.0;
     let up = if pos { m1 } else { p0 };
     let far = if pos { m2 } else { p1 };

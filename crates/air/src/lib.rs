@@ -48,6 +48,7 @@ pub mod finite_volume;
 pub mod forces;
 pub mod grid;
 pub mod inputs;
+pub mod momentum;
 pub mod params;
 pub mod projection;
 pub mod sampler;

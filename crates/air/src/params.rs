@@ -79,6 +79,24 @@ pub enum Advection {
     /// values it was interpolated from (no new extrema). Second order; about 2.5x the cost.
     #[default]
     MacCormack,
+    /// Flux form on the staggered control volumes ([`crate::momentum`]): each box side carries
+    /// the advecting velocity times the limited upwind value of the component (the scheme of
+    /// `finite_volume` applied to u, v, w), in substeps of summed Courant number below 0.8, so
+    /// the momentum one box loses its neighbour gains: a one-cell push keeps its impulse over
+    /// a step (the back-trace keeps about 0.75 of it at the default 4-s air step). With
+    /// `ScalarAdvection::SameAsVelocity` the scalars take MacCormack.
+    FiniteVolume,
+}
+
+impl Advection {
+    /// The back-trace the scalars take when they follow the velocity's scheme
+    /// (`ScalarAdvection::SameAsVelocity`): the scheme itself, MacCormack for the flux form.
+    pub fn back_trace(self) -> Advection {
+        match self {
+            Advection::FiniteVolume => Advection::MacCormack,
+            a => a,
+        }
+    }
 }
 
 /// How temperature and gases are advected.

@@ -44,6 +44,9 @@ pub struct Scratch {
     nu_max: f32,
     nu_layer_max: Vec<f32>,
     face: [Vec<f32>; 4],
+    /// The velocity the previous step's projection left, the flux form's carrier (empty for
+    /// the back-trace).
+    carrier: [Vec<f32>; 3],
 }
 
 impl Scratch {
@@ -65,6 +68,7 @@ impl Scratch {
             nu_max: 0.0,
             nu_layer_max: Vec::new(),
             face: Default::default(),
+            carrier: Default::default(),
         }
     }
 
@@ -99,6 +103,9 @@ pub struct StepReport {
     pub boundary_inflow_mol: [f64; NS],
     /// Advection substeps of the scalars (flux form; zero for the back-trace).
     pub scalar_substeps: usize,
+    /// Advection substeps of the velocity (flux form, `Advection::FiniteVolume`; zero for the
+    /// back-trace).
+    pub velocity_substeps: usize,
     /// Red-black iterations of the velocity's diffusion (each component the same; 0: skipped).
     pub velocity_diffusion_iterations: usize,
     /// Red-black iterations of the scalars' diffusion (0: skipped).
@@ -277,7 +284,7 @@ pub fn step_observed<O: Observer>(
         || scalar_half(&mut half, p, inp, dt, o),
     );
     half.put_back(s, w);
-    report.projection = velocity.map_err(nonfinite)?;
+    (report.projection, report.velocity_substeps) = velocity.map_err(nonfinite)?;
     (report.heat, report.scalar_diffusion_iterations) = scalars;
     // The scalars' boundary constraint needs the new velocity: after both halves.
     o.stage(Stage::DiffuseScalars, || s.apply_scalar_boundary(p));
@@ -314,18 +321,21 @@ fn check_step(p: &Params, inp: &Inputs, dt: f64) -> Result<(), AirError> {
 }
 
 /// The velocity half of the step's second part: advection and the projection. Returns the
-/// projection's report, or the name of the field that went non-finite.
+/// projection's report and the velocity's advection substeps (flux form; 0 for the
+/// back-trace), or the name of the field that went non-finite.
 fn velocity_half<O: Observer>(
     s: &mut State,
     p: &Params,
     w: &mut Scratch,
     dt: f64,
     o: &O,
-) -> Result<ProjectionReport, &'static str> {
-    if !o.stage(Stage::AdvectVelocity, || advect_velocity(s, p, w, dt)) {
+) -> Result<(ProjectionReport, usize), &'static str> {
+    let (substeps, ok) = o.stage(Stage::AdvectVelocity, || advect_velocity(s, p, w, dt));
+    if !ok {
         return Err("velocity");
     }
     o.stage(Stage::Projection, || project(s, p, w))
+        .map(|r| (r, substeps))
 }
 
 /// What the scalar half of the step's second part takes out of the state and the work arrays
@@ -443,6 +453,14 @@ fn gas_chemistry(s: &mut State, p: &Params) -> Option<f64> {
 /// on, eq 29's aircraft forces), the constraints again.
 fn add_forces(s: &mut State, p: &Params, inp: &Inputs, w: &mut Scratch, dt: f32) {
     s.apply_velocity_boundary(p);
+    if p.config().advection == Advection::FiniteVolume {
+        // The flux form's carrier: the velocity before this step's forces (see
+        // `advect_velocity_fv`).
+        for (c, f) in w.carrier.iter_mut().zip([&s.u, &s.v, &s.w]) {
+            c.resize(f.len(), 0.0);
+            c.copy_from_slice(f);
+        }
+    }
     let d = p.dims;
     let eps = p.config().vorticity_confinement_per_s as f32;
     let conf = if eps > 0.0 {
@@ -613,7 +631,7 @@ fn advect_group(
 ) -> bool {
     let n = fields.len();
     let hats = hat[..n].iter_mut().map(|v| v.as_mut_slice()).collect();
-    match scheme {
+    match scheme.back_trace() {
         Advection::SemiLagrangian => {
             let ok = semi_lagrangian(d, off, range, vel, s, fields, hats, None);
             for k in 0..n {
@@ -621,7 +639,7 @@ fn advect_group(
             }
             ok
         }
-        Advection::MacCormack => {
+        Advection::MacCormack | Advection::FiniteVolume => {
             // The forward pass also records each result's stencil bounds (in `out`, then in
             // `bounds`), so the correction pass need not trace forward again.
             while bounds.len() < 2 * n {
@@ -647,9 +665,19 @@ fn advect_group(
     }
 }
 
-/// The velocity's advection (the back-trace of eq 24), then its boundary constraints. False
+/// The velocity's advection (eq 24's -(u . grad) u: the back-trace, or the flux form), then
+/// its boundary constraints. Returns the flux form's substeps (0 for the back-trace) and false
 /// on a non-finite value (the constraints then skipped).
-fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool {
+fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> (usize, bool) {
+    if p.config().advection == Advection::FiniteVolume {
+        return advect_velocity_fv(s, p, w, dt);
+    }
+    (0, advect_velocity_sl(s, p, w, dt))
+}
+
+/// The velocity's back-trace (semi-Lagrangian or MacCormack), then its boundary constraints.
+/// False on a non-finite value (the constraints then skipped).
+fn advect_velocity_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool {
     let d = p.dims;
     w.ensure(d, NS + 1);
     let scheme = p.config().advection;
@@ -695,6 +723,75 @@ fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool 
     ok
 }
 
+/// The velocity's flux-form advection ([`crate::momentum`]), in substeps of summed Courant
+/// number below `finite_volume::COURANT_MAX`, the boundary constraints applied to the advected
+/// field after each. Returns the substeps and false on a non-finite value.
+///
+/// The carrier is the velocity the previous step's projection left (kept by `add_forces`
+/// before this step's forces), the advected field the velocity after the forces and the
+/// diffusion: the carrier is solenoidal, so the flux form conserves each component's sum over
+/// its boxes (the divergence term vanishes), where the forced velocity, not yet projected,
+/// carries divergence (the forces' dt div f) whose term would take momentum out of a pushed
+/// jet as it moves (measured: 0.82 of a push kept in a 6 m/s background instead of 0.99).
+/// The forced velocity moves by the velocity of the step's start, as an explicit projection
+/// method advects by u^n (Bridson 2015, ch. 2); the back-trace traces in the forced velocity.
+/// Both split the step to first order in time.
+fn advect_velocity_fv(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> (usize, bool) {
+    let d = p.dims;
+    w.ensure(d, NS + 1);
+    let carrier = &w.carrier;
+    let m = |f: &[f32]| crate::grid::max_abs(f) as f64;
+    let vmax = [
+        m(&carrier[0]),
+        if p.is_2d() { 0.0 } else { m(&carrier[1]) },
+        m(&carrier[2]),
+    ];
+    let n = crate::finite_volume::substeps(dt / p.cell_m(), vmax);
+    let sub = (dt / p.cell_m() / n as f64) as f32;
+    let ranges = face_ranges(p);
+    // The advected field moves between `out` and `hat`.
+    let [o0, o1, o2, ..] = &mut w.out[..] else {
+        unreachable!("ensure gave NS + 1 >= 3 arrays")
+    };
+    let [h0, h1, h2, ..] = &mut w.hat[..] else {
+        unreachable!("ensure gave NS + 1 >= 3 arrays")
+    };
+    let (mut cur, mut next) = ([o0, o1, o2], [h0, h1, h2]);
+    let mut ok = true;
+    for i in 0..n {
+        let vel = Vel {
+            u: &carrier[0],
+            v: &carrier[1],
+            w: &carrier[2],
+            has_v: !p.is_2d(),
+        };
+        let src: [&[f32]; 3] = if i == 0 {
+            [&s.u, &s.v, &s.w]
+        } else {
+            [&cur[0][..], &cur[1][..], &cur[2][..]]
+        };
+        let [a, b, c] = &mut next;
+        ok &= crate::momentum::substep(
+            d,
+            vel,
+            sub,
+            ranges,
+            src,
+            [&mut a[..], &mut b[..], &mut c[..]],
+        );
+        if !ok {
+            return (n, false);
+        }
+        let [a, b, c] = &mut next;
+        crate::boundary::velocity_fields(a, b, c, p);
+        std::mem::swap(&mut cur, &mut next);
+    }
+    std::mem::swap(&mut s.u, cur[0]);
+    std::mem::swap(&mut s.v, cur[1]);
+    std::mem::swap(&mut s.w, cur[2]);
+    (n, true)
+}
+
 /// The scalars' advection by the velocity's scheme (the paper's back-trace), smoke at its
 /// fraction of the air velocity. False on a non-finite value.
 fn advect_scalars_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool {
@@ -722,7 +819,7 @@ fn advect_scalars_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> boo
         let n = group.len();
         ok = advect_group(
             d,
-            cfg.advection,
+            cfg.advection.back_trace(),
             CENTRE,
             r,
             vel,
@@ -737,7 +834,7 @@ fn advect_scalars_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> boo
         let (hat, out) = (&mut w.hat[n..n + 1], &mut w.out[n..n + 1]);
         ok &= advect_group(
             d,
-            cfg.advection,
+            cfg.advection.back_trace(),
             CENTRE,
             r,
             vel,

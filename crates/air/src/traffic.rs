@@ -24,7 +24,7 @@ pub fn stage_bytes(p: &Params, r: &StepReport, w: &Scratch) -> [u64; 9] {
             // arrays written.
             Stage::EddyViscosity => bytes(p.dims, 3 + 1 + 1 + 3) + p.dims.len() as u64,
             Stage::DiffuseVelocity => diffuse_velocity(p, r.velocity_diffusion_iterations),
-            Stage::AdvectVelocity => advect_velocity(p),
+            Stage::AdvectVelocity => advect_velocity(p, r.velocity_substeps),
             Stage::Projection if p.projected() => w.projection().last_traffic_bytes(),
             Stage::Projection | Stage::FireSources => 0,
             Stage::DiffuseScalars => diffuse_scalars(p.dims, r.scalar_diffusion_iterations),
@@ -60,11 +60,18 @@ fn velocity_streams(p: &Params) -> usize {
 /// reads and writes u and v and reads the three force arrays (10). The aircraft's few cells
 /// are not counted.
 fn forces(p: &Params) -> u64 {
-    if (p.config().vorticity_confinement_per_s as f32) > 0.0 {
-        bytes(p.dims, 7 + 7) + bytes(p.dims, 10)
+    // The flux form's carrier: u, v, w read and copied.
+    let carrier = if p.config().advection == Advection::FiniteVolume {
+        bytes(p.dims, 6)
     } else {
-        bytes(p.dims, 3)
-    }
+        0
+    };
+    carrier
+        + if (p.config().vorticity_confinement_per_s as f32) > 0.0 {
+            bytes(p.dims, 7 + 7) + bytes(p.dims, 10)
+        } else {
+            bytes(p.dims, 3)
+        }
 }
 
 /// Each diffused component over `it` red-black iterations: per half-sweep the component and
@@ -81,15 +88,23 @@ fn diffuse_velocity(p: &Params, it: usize) -> u64 {
 /// correction, which also reads the forward results and their stencil bounds).
 fn advect_group(p: &Params, n: usize) -> u64 {
     let (d, v) = (p.dims, velocity_streams(p));
-    match p.config().advection {
+    match p.config().advection.back_trace() {
         Advection::SemiLagrangian => bytes(d, v + 2 * n),
-        Advection::MacCormack => bytes(d, v + 4 * n) + bytes(d, v + 5 * n),
+        Advection::MacCormack | Advection::FiniteVolume => {
+            bytes(d, v + 4 * n) + bytes(d, v + 5 * n)
+        }
     }
 }
 
-/// Each advected velocity component on its own.
-fn advect_velocity(p: &Params) -> u64 {
+/// Each advected velocity component on its own: by the back-trace, or in flux form the speed
+/// scan (u, v, w read) and per substep each component's pass (the carrier read, the component
+/// read and written) and the boundary constraints (not counted: ghost faces only).
+fn advect_velocity(p: &Params, substeps: usize) -> u64 {
     let components = face_ranges(p).iter().flatten().count() as u64;
+    if p.config().advection == Advection::FiniteVolume {
+        let v = velocity_streams(p);
+        return bytes(p.dims, 3) + substeps as u64 * components * bytes(p.dims, v + 2);
+    }
     components * advect_group(p, 1)
 }
 

@@ -4,8 +4,8 @@ use crate::atmosphere::Atmosphere;
 use crate::chemistry::{
     element_totals, wood_atoms_per_carbon, AirComposition, Chemistry, Species, NS,
 };
-use crate::inputs::Inputs;
-use crate::params::{AirConfig, Formulation, Lateral, Params};
+use crate::inputs::{CellForce, Inputs};
+use crate::params::{Advection, AirConfig, Formulation, Lateral, Params};
 use crate::sampler::sample;
 use crate::state::State;
 use crate::step::{step, Scratch, StepReport};
@@ -61,6 +61,11 @@ pub fn validation_cases() -> Vec<Case> {
             name: "air/heskestad",
             reference: "Heskestad plume centreline, Q_c = 1000 kW, D = 1 m, z = 3 m: dT0 = 476.327 K, u0 = 7.4003 m/s (VALIDATION.md)",
             run: heskestad,
+        },
+        Case {
+            name: "air/jet-impulse",
+            reference: "momentum conservation: a one-cell push (eq 29) keeps its impulse F dt over one 4-s air step on 20-m cells, less what the projection passes to the boundaries (issue: MacCormack keeps ~0.75)",
+            run: jet_impulse,
         },
         Case {
             name: "air/strong-fire",
@@ -900,6 +905,131 @@ fn fig9() -> CaseOutcome {
              written out in the case; bounds are f64 rounding. The paper's figure gives no numbers, so the \
              case checks the reaction path it describes."
         ),
+    }
+}
+
+/// Momentum of the air's departure from the ambient along x, N s: rho_amb (u - u_amb) a^3
+/// summed over the x-faces between interior cells.
+fn x_impulse_ns(s: &State, p: &Params) -> f64 {
+    let d = p.dims;
+    let vol = p.cell_m().powi(3);
+    let mut m = 0.0;
+    for pk in 1..=d.nz {
+        let (rho, ua) = (p.ambient.rho_kg_m3[pk] as f64, p.ambient.u_mps[pk] as f64);
+        for pj in 1..=d.ny {
+            for pi in 2..=d.nx {
+                m += rho * (s.u[d.pidx(pi, pj, pk)] as f64 - ua) * vol;
+            }
+        }
+    }
+    m
+}
+
+/// The fraction of F dt a one-cell push keeps over one whole step of `dt` (forces, diffusion,
+/// advection, projection) with velocity advection `scheme` in a uniform background of
+/// `background_mps` along x, and the fraction of that the jet keeps over the next step: the
+/// aircraft's 20 kN of drag (the air pushed +x) in one cell 70 m above the ground of a
+/// 40 x 40 x 6 grid of 20-m cells. `only_transport`: no eddy viscosity and no vorticity
+/// confinement, whose stages are not momentum-conserving either (a force; an implicit
+/// diffusion stopped at its tolerance), so that the advection and the projection are measured.
+fn kept_impulse(
+    scheme: Advection,
+    background_mps: f64,
+    dt: f64,
+    only_transport: bool,
+) -> Result<(f64, f64), String> {
+    let mut cfg = AirConfig {
+        nx: 40,
+        ny: 40,
+        nz: 6,
+        cell_m: 20.0,
+        inflow_speed_mps: background_mps,
+        advection: scheme,
+        ..AirConfig::default()
+    };
+    if only_transport {
+        cfg.vorticity_confinement_per_s = 0.0;
+        cfg.eddy_viscosity = crate::EddyViscosity::Constant { m2_s: 0.0 };
+    }
+    let p = Params::new(cfg, None).map_err(|e| e.to_string())?;
+    let mut s = State::ambient(&p);
+    let m0 = x_impulse_ns(&s, &p);
+    let mut inp = Inputs::calm(p.dims.horizontal());
+    let force_n = 2.0e4;
+    inp.forces.push(CellForce {
+        cell: [20, 19, 3],
+        force_n: [force_n as f32, 0.0, 0.0],
+    });
+    let mut w = Scratch::new(&p);
+    step(&mut s, &p, &inp, &mut w, dt).map_err(|e| e.to_string())?;
+    let m1 = x_impulse_ns(&s, &p) - m0;
+    inp.forces.clear();
+    step(&mut s, &p, &inp, &mut w, dt).map_err(|e| e.to_string())?;
+    let m2 = x_impulse_ns(&s, &p) - m0;
+    Ok((m1 / (force_n * dt), m2 / m1))
+}
+
+/// A one-cell jet's impulse over one air step, flux form against the back-trace.
+fn jet_impulse() -> CaseOutcome {
+    let dt = 4.0;
+    let mut checks = Vec::new();
+    let fv = Advection::FiniteVolume;
+    let mc = Advection::MacCormack;
+    // (scheme, background, only transport, band of the push's step, band of the next step);
+    // no band: reported. The flux form's bands are the conservation asked for (>= 0.98; the
+    // projection passes under 1 % to the open boundaries); MacCormack's are bands around what
+    // it achieves (the defect, measured: 0.774, 0.944; 0.555, 0.858).
+    type Band = Option<[f64; 2]>;
+    let rows: [(Advection, f64, bool, Band, Band); 6] = [
+        (fv, 0.0, true, Some([0.98, 1.0]), Some([0.98, 1.01])),
+        (fv, 6.0, true, Some([0.98, 1.0]), Some([0.98, 1.01])),
+        (mc, 0.0, true, Some([0.72, 0.82]), Some([0.90, 0.98])),
+        (mc, 6.0, true, Some([0.50, 0.60]), Some([0.82, 0.90])),
+        (fv, 0.0, false, None, None),
+        (mc, 0.0, false, None, None),
+    ];
+    for (scheme, u0, only, band_push, band_next) in rows {
+        let (push, next) = match kept_impulse(scheme, u0, dt, only) {
+            Ok(g) => g,
+            Err(e) => return failed("jet-impulse", e),
+        };
+        let label = format!(
+            "{scheme:?}, {}, {}",
+            if u0 > 0.0 { "6 m/s background" } else { "calm" },
+            if only {
+                "advection + projection"
+            } else {
+                "default step"
+            }
+        );
+        for (what, got, b) in [
+            (
+                "fraction of F dt kept over the push's step",
+                push,
+                band_push,
+            ),
+            ("fraction kept over the next step", next, band_next),
+        ] {
+            let q = format!("{label}: {what}");
+            checks.push(match b {
+                Some([lo, hi]) => band(q, 1.0, got, lo, hi),
+                None => Check::report(q, 1.0, got),
+            });
+        }
+    }
+    CaseOutcome {
+        checks,
+        note: "20 kN of drag on the air of one 20-m cell 70 m up (eq 29) over one 4-s step (the default \
+               run's air_dt_s), 40 x 40 x 6 cells, calm or in a uniform 6 m/s, then a step without \
+               the force: the x-momentum of the departure from the ambient over the interior faces \
+               against F dt, and against itself over the next step. The flux form (Advection::FiniteVolume) \
+               moves momentum between its staggered boxes; MacCormack's back-trace does not (the jet's \
+               leading faces trace back into still air). The judged rows switch off the eddy viscosity \
+               and the vorticity confinement, which are not momentum-conserving either: the default-step \
+               rows show them (with the eddy viscosity the push's step keeps 0.962 instead of 0.993). \
+               The flux form carries by the velocity of the step's start, so in calm air the push \
+               does not move in its own step; the next-step rows measure the jet carrying itself."
+            .into(),
     }
 }
 

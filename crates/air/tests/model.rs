@@ -1,7 +1,8 @@
 //! Whole-model behaviour of the air model on small grids.
 
 use airattack_air::{
-    sample, step, AirConfig, AirError, Formulation, Inputs, Params, Scratch, Species, State, NS,
+    sample, step, Advection, AirConfig, AirError, Formulation, Inputs, Params, Scratch, Species,
+    State, NS,
 };
 use airattack_core::terrain::TerrainShape;
 use airattack_core::{Dims2, Terrain};
@@ -30,13 +31,14 @@ fn burn(inp: &mut Inputs, cells: &[(usize, usize)], t_k: f32, fuel: f32) {
     }
 }
 
-fn fire_run(threads: usize) -> State {
+fn fire_run(threads: usize, advection: Advection) -> State {
     let cfg = AirConfig {
         nx: 20,
         ny: 16,
         nz: 10,
         cell_m: 20.0,
         inflow_speed_mps: 5.0,
+        advection,
         ..AirConfig::default()
     };
     let p = Params::new(cfg, Some(&hill(20, 16, 20.0, 60.0))).unwrap();
@@ -58,23 +60,31 @@ fn fire_run(threads: usize) -> State {
 
 #[test]
 fn results_are_bit_identical_whatever_the_thread_count() {
-    let a = fire_run(1);
-    let b = fire_run(2);
-    let c = fire_run(3);
-    for (x, y) in [(&a, &b), (&a, &c)] {
-        assert!(x.u == y.u && x.v == y.v && x.w == y.w, "velocity differs");
-        assert!(x.theta == y.theta, "temperature differs");
-        for k in 0..NS {
-            assert!(x.gas[k] == y.gas[k], "gas {k} differs");
+    for scheme in [Advection::MacCormack, Advection::FiniteVolume] {
+        let a = fire_run(1, scheme);
+        let b = fire_run(2, scheme);
+        let c = fire_run(3, scheme);
+        for (x, y) in [(&a, &b), (&a, &c)] {
+            assert!(
+                x.u == y.u && x.v == y.v && x.w == y.w,
+                "{scheme:?}: velocity differs"
+            );
+            assert!(x.theta == y.theta, "{scheme:?}: temperature differs");
+            for k in 0..NS {
+                assert!(x.gas[k] == y.gas[k], "{scheme:?}: gas {k} differs");
+            }
         }
+        // And the fire did something.
+        assert!(a.w.iter().any(|&w| w > 0.5), "{scheme:?}");
     }
-    // And the fire did something.
-    assert!(a.w.iter().any(|&w| w > 0.5));
 }
 
 #[test]
 fn resting_air_over_a_hill_stays_at_rest_and_the_paper_formulation_falls() {
-    for f in [Formulation::Projected, Formulation::PaperNoProjection] {
+    let cases = [Formulation::Projected, Formulation::PaperNoProjection]
+        .into_iter()
+        .flat_map(|f| [Advection::MacCormack, Advection::FiniteVolume].map(|a| (f, a)));
+    for (f, advection) in cases {
         let cfg = AirConfig {
             nx: 12,
             ny: 10,
@@ -82,6 +92,7 @@ fn resting_air_over_a_hill_stays_at_rest_and_the_paper_formulation_falls() {
             cell_m: 20.0,
             inflow_speed_mps: 0.0,
             formulation: f,
+            advection,
             ..AirConfig::default()
         };
         let p = Params::new(cfg, Some(&hill(12, 10, 20.0, 50.0))).unwrap();

@@ -65,5 +65,6 @@ cases! {
     bent_over_plume_rise_stays_on_its_bands_against_briggs => "air/briggs",
     fig9_combustion_follows_the_stoichiometry => "air/fig9-combustion",
     heskestad_plume_centreline_stays_on_its_bands => "air/heskestad",
+    a_one_cell_jet_keeps_its_impulse_in_flux_form => "air/jet-impulse",
     a_strong_fire_at_large_steps_stays_finite_and_bounded => "air/strong-fire",
 }
