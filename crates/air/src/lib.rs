@@ -17,7 +17,9 @@
 //! - velocities live on cell faces (a MAC grid), so the projection is exact ([`state`]);
 //! - diffusion coefficients are eddy values (Smagorinsky, [`turbulence`]) and act on the
 //!   departure from the ambient state, so an undisturbed inflow profile is a steady solution;
-//! - MacCormack advection of the velocity is the default, the paper's plain back-trace an option;
+//! - MacCormack advection of the velocity is the default, the paper's plain back-trace an option,
+//!   and a flux form on the staggered boxes ([`momentum`]) another, in which an aircraft's push
+//!   keeps its impulse (MacCormack keeps about 0.77 of it over a 4-s step) ([`Advection`]);
 //! - temperature and gases move in flux form ([`finite_volume`]) and diffuse in flux form, so
 //!   gas amounts and heat are conserved exactly; the paper's back-trace loses or creates tens of
 //!   percent of the fire's gas next to the ground ([`ScalarAdvection`] keeps it selectable);

@@ -77,6 +77,8 @@ pub enum Advection {
     /// MacCormack correction of the semi-Lagrangian step (Selle et al. 2008): a forward and a
     /// backward trace estimate the error and remove half of it, with the result clamped to the
     /// values it was interpolated from (no new extrema). Second order; about 2.5x the cost.
+    /// Not in conservation form: a one-cell push keeps about 0.77 of its impulse over a 4-s
+    /// step (the `air/jet-impulse` check).
     #[default]
     MacCormack,
     /// Flux form on the staggered control volumes ([`crate::momentum`]): each box side carries
@@ -84,7 +86,11 @@ pub enum Advection {
     /// `finite_volume` applied to u, v, w), in substeps of summed Courant number below 0.8, so
     /// the momentum one box loses its neighbour gains: a one-cell push keeps its impulse over
     /// a step (the back-trace keeps about 0.75 of it at the default 4-s air step). With
-    /// `ScalarAdvection::SameAsVelocity` the scalars take MacCormack.
+    /// `ScalarAdvection::SameAsVelocity` the scalars take MacCormack, and so does the velocity
+    /// with `Formulation::PaperNoProjection` (no solenoidal carrier). On a grown 128 x 128 x 32
+    /// plume at the default 4-s step the air step took 11-16 % longer than with MacCormack
+    /// (alternated, one sitting). Not the default: it lowers the `air/briggs` plume rise at
+    /// 500 m from 0.91 to 0.78 of Briggs's (more smearing of the rising momentum).
     FiniteVolume,
 }
 

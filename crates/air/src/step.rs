@@ -433,6 +433,14 @@ fn advect_scalars(
     }
 }
 
+/// Whether the velocity moves in flux form (`Advection::FiniteVolume` with the projection: the
+/// flux form's carrier is the last projection's solenoidal velocity; without one, the paper's
+/// formulation, whose resting air falls at g, the velocity takes MacCormack, as the scalars
+/// take the back-trace).
+pub(crate) fn velocity_in_flux_form(p: &Params) -> bool {
+    p.config().advection == Advection::FiniteVolume && p.projected()
+}
+
 /// Whether the scalars move in flux form (else by the velocity's back-trace).
 pub(crate) fn scalars_in_flux_form(p: &Params) -> bool {
     p.config().scalar_advection == ScalarAdvection::FiniteVolume && p.projected()
@@ -453,7 +461,7 @@ fn gas_chemistry(s: &mut State, p: &Params) -> Option<f64> {
 /// on, eq 29's aircraft forces), the constraints again.
 fn add_forces(s: &mut State, p: &Params, inp: &Inputs, w: &mut Scratch, dt: f32) {
     s.apply_velocity_boundary(p);
-    if p.config().advection == Advection::FiniteVolume {
+    if velocity_in_flux_form(p) {
         // The flux form's carrier: the velocity before this step's forces (see
         // `advect_velocity_fv`).
         for (c, f) in w.carrier.iter_mut().zip([&s.u, &s.v, &s.w]) {
@@ -669,7 +677,7 @@ fn advect_group(
 /// its boundary constraints. Returns the flux form's substeps (0 for the back-trace) and false
 /// on a non-finite value (the constraints then skipped).
 fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> (usize, bool) {
-    if p.config().advection == Advection::FiniteVolume {
+    if velocity_in_flux_form(p) {
         return advect_velocity_fv(s, p, w, dt);
     }
     (0, advect_velocity_sl(s, p, w, dt))
@@ -680,7 +688,7 @@ fn advect_velocity(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> (usiz
 fn advect_velocity_sl(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> bool {
     let d = p.dims;
     w.ensure(d, NS + 1);
-    let scheme = p.config().advection;
+    let scheme = p.config().advection.back_trace();
     let sc = (dt / p.cell_m()) as f32;
     let ranges = face_ranges(p);
     let offs = [U_FACE, V_FACE, W_FACE];

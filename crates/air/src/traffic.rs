@@ -9,7 +9,8 @@
 use crate::chemistry::NS;
 use crate::params::{Advection, Params};
 use crate::step::{
-    diffusion_ranges, face_ranges, scalars_in_flux_form, Scratch, Stage, StepReport,
+    diffusion_ranges, face_ranges, scalars_in_flux_form, velocity_in_flux_form, Scratch, Stage,
+    StepReport,
 };
 use airattack_core::Dims3;
 
@@ -61,7 +62,7 @@ fn velocity_streams(p: &Params) -> usize {
 /// are not counted.
 fn forces(p: &Params) -> u64 {
     // The flux form's carrier: u, v, w read and copied.
-    let carrier = if p.config().advection == Advection::FiniteVolume {
+    let carrier = if velocity_in_flux_form(p) {
         bytes(p.dims, 6)
     } else {
         0
@@ -101,7 +102,7 @@ fn advect_group(p: &Params, n: usize) -> u64 {
 /// read and written) and the boundary constraints (not counted: ghost faces only).
 fn advect_velocity(p: &Params, substeps: usize) -> u64 {
     let components = face_ranges(p).iter().flatten().count() as u64;
-    if p.config().advection == Advection::FiniteVolume {
+    if velocity_in_flux_form(p) {
         let v = velocity_streams(p);
         return bytes(p.dims, 3) + substeps as u64 * components * bytes(p.dims, v + 2);
     }

@@ -75,7 +75,8 @@ fn default_profile() -> InflowProfile {
 pub struct AirModelOptions {
     /// Momentum equation (`projected` or `paper_no_projection`).
     pub formulation: Formulation,
-    /// Velocity advection (`mac_cormack` or `semi_lagrangian`).
+    /// Velocity advection (`mac_cormack`, `finite_volume`: the momentum-conserving flux form, or
+    /// `semi_lagrangian`).
     pub advection: air::Advection,
     /// Scalar advection (`finite_volume` or `same_as_velocity`).
     pub scalar_advection: air::ScalarAdvection,
