@@ -1027,10 +1027,15 @@ pub fn crown_linkage_stand(cbd_kg_m3: f32, effm_pct: f32) -> crate::crown::Canop
 
 /// Head rate (m/min) of a point-ignition fire on [`crown_linkage_surface`] under the canopy
 /// [`crown_linkage_stand`] in a 10-m wind of `u10_kmh` toward the east, measured like
-/// [`wind_fire`]; with the fire types of the cells ignited by the end ([surface, passive,
-/// active]).
+/// [`wind_fire`], without spotting; with the fire types of the cells ignited by the end
+/// ([surface, passive, active, structure]).
 pub fn crown_linkage_fire(cbd_kg_m3: f32, effm_pct: f32, u10_kmh: f32) -> (f64, [usize; 4]) {
-    let params = Params::default();
+    // The radiation front against Cruz's rates: embers from the torching and crowning cells
+    // would start spot fires ahead of it.
+    let params = Params {
+        spotting: false,
+        ..Params::default()
+    };
     let stand = crown_linkage_stand(cbd_kg_m3, effm_pct);
     let (surface, law) = crown_linkage_surface();
     let head_est = crown_linkage_want(cbd_kg_m3, effm_pct, u10_kmh).0.max(1.0) / 60.0;

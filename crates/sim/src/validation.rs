@@ -20,6 +20,11 @@ pub fn validation_cases() -> Vec<Case> {
             run: case_behave_crown,
         },
         Case {
+            name: "sim/hamada-structures",
+            reference: "Hamada (1951) building-to-building spread (as in WIRC firebench Hamada_1): downwind and upwind rates of a suburb of 15-m houses 10 m apart",
+            run: case_hamada,
+        },
+        Case {
             name: "sim/van-wagner-1977",
             reference: "Van Wagner (1977) eq 4 worked example: CBH 6 m, FMC 100 % -> (0.010 x 6 x 3050)^1.5 = 2475.6 kW/m",
             run: case_van_wagner,
@@ -163,4 +168,103 @@ fn case_van_wagner() -> CaseOutcome {
         ],
         note: "0.010 x 6 x (460 + 25.9 x 100) = 183; 183^1.5 = 2475.6 kW/m (the 2,459 kW/m sometimes quoted does not follow from the formula); R'_a = 3.0 / CBD.".into(),
     }
+}
+
+/// The fire model on a built-up bed fitted as a landscape fits it (eq 14's no-wind rate at
+/// Hamada's calm rate, [`crate::fuel_models::fit_thickness`]) with the structure wind law: the
+/// head and the back of a fire from a point, measured on the arrival times, against Hamada's
+/// downwind and upwind rates at 3 and 8 m/s.
+fn case_hamada() -> CaseOutcome {
+    use airattack_core::{terrain::TerrainShape, Dims2, Terrain};
+    use airattack_fire::hamada::{Hamada, Heading};
+    use airattack_fire::metrics::ros_between;
+    use airattack_fire::validation::Experiment;
+    use airattack_fire::{BedWind, CellFuel, FuelBed, Params};
+    let homes = Hamada {
+        side_m: 15.0,
+        separation_m: 10.0,
+        fire_resistant: 0.0,
+    };
+    let p = Params {
+        spotting: false,
+        ..Params::default()
+    };
+    let (a, load, moisture) = (20.0, 15.0, 0.10);
+    let r0 = homes.ros_mps(Heading::Sideways, 0.0) as f64;
+    let (h_t, scale) = crate::fuel_models::fit_thickness(r0, load, moisture, a, &p);
+    let mut checks = Vec::new();
+    let mut note = format!(
+        "calm rate {:.2} m/min; bed h_t {h_t:.2} m, load x {scale:.3};",
+        r0 * 60.0
+    );
+    for u in [3.0f32, 8.0] {
+        let (down, up) = (
+            homes.ros_mps(Heading::Downwind, u) as f64,
+            homes.ros_mps(Heading::Upwind, u) as f64,
+        );
+        let (nx, ny) = (60, 15);
+        let ig = (20.5 * a as f32, 7.5 * a as f32);
+        let e = Experiment {
+            nx,
+            ny,
+            cell_m: a,
+            terrain: TerrainShape::Flat { base_m: 0.0 },
+            params: p.clone(),
+            u10_kmh: u * 3.6,
+            wind_toward_deg: 0.0,
+            ignition: ig,
+            ignition_radius_m: 0.0,
+            duration_s: (32.0 * a / down).max(8.0 * a / up),
+            dt_s: 10.0,
+        };
+        let mut fuel = FuelBed::uniform(
+            &Terrain::synthetic(Dims2::new(nx, ny), a, &e.terrain),
+            CellFuel {
+                thickness_m: h_t as f32,
+                load_kg_m2: (load * scale) as f32,
+                moisture: moisture as f32,
+                heat_j_kg: 1.86e7,
+            },
+        );
+        for j in 0..ny {
+            for i in 0..nx {
+                fuel.set_wind_law(i, j, BedWind::Structure(homes))
+                    .expect("a valid structure law on the grid");
+            }
+        }
+        let st = e.run_on(&fuel, None);
+        let (r1, r2) = (3.0 * a as f32, 15.0 * a as f32);
+        let head = ros_between(&fuel, &st.arrival_s, ig, 0.0, r1, r2).unwrap_or(f32::NAN) as f64;
+        let back = ros_between(
+            &fuel,
+            &st.arrival_s,
+            ig,
+            std::f32::consts::PI,
+            r1,
+            6.0 * a as f32,
+        )
+        .unwrap_or(f32::NAN) as f64;
+        note.push_str(&format!(
+            " {u} m/s: head {:.2} (Hamada {:.2}), back {:.2} (Hamada {:.2}) m/min;",
+            head * 60.0,
+            down * 60.0,
+            back * 60.0,
+            up * 60.0
+        ));
+        checks.push(Check::within(
+            &format!("head rate at {u} m/s (m/min)"),
+            down * 60.0,
+            head * 60.0,
+            0.85 * down * 60.0,
+            1.15 * down * 60.0,
+        ));
+        checks.push(Check::within(
+            &format!("back rate at {u} m/s (m/min)"),
+            up * 60.0,
+            back * 60.0,
+            0.7 * up * 60.0,
+            1.3 * up * 60.0,
+        ));
+    }
+    CaseOutcome { checks, note }
 }
