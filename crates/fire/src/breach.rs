@@ -54,9 +54,9 @@
 
 use crate::fuel::FuelBed;
 use crate::params::Params;
+use crate::scratch::{Candidate, Scratch};
 use crate::spread_vector::directional;
 use crate::state::{CellState, FireType, State};
-use crate::step::{Candidate, Scratch};
 use crate::wind::{BedWind, CellWind};
 use airattack_core::consts::{G0, SIGMA};
 
@@ -71,10 +71,7 @@ pub const THOMAS_FLAME_COEFF: f32 = 0.0266;
 pub const THOMAS_FLAME_EXP: f32 = 2.0 / 3.0;
 /// Nelson & Adkins (1986) flame tilt: `tan(tilt) = 1.4 U / sqrt(g L)`, U the midflame wind.
 pub const TILT_COEFF: f32 = 1.4;
-/// Farthest a breach is searched, cells (100 m on 20-m cells): a gap this wide is beyond any
-/// flame's reach here (a 100 MW/m crown fire's flame is 57 m long) and is the spotting
-/// stage's to cross.
-pub const SEARCH_CELLS: usize = 5;
+pub use crate::gaps::SEARCH_CELLS;
 
 /// Flame length of a fire of Byram intensity `intensity_kw_m`: Thomas (1963) for crown fires,
 /// Byram (1959) for surface fires (and cells not yet typed), m.
@@ -230,37 +227,6 @@ pub fn gap_m(fuel: &FuelBed, from: (usize, usize), to: (usize, usize)) -> Option
     } else {
         a * std::f32::consts::FRAC_1_SQRT_2
     })
-}
-
-/// Per padded cell: true for a burnable cell with a non-fuel neighbour (ghosts, beyond the
-/// domain's edge, count as non-fuel), the only cells a breach can leave or reach.
-pub fn near_non_fuel(fuel: &FuelBed) -> Vec<bool> {
-    let d = fuel.dims;
-    let offsets = d.neighbour_offsets();
-    let mut flag = vec![false; d.len()];
-    for j in 0..d.ny {
-        for i in 0..d.nx {
-            let k = d.idx(i, j);
-            flag[k] = fuel.burnable(k)
-                && offsets
-                    .iter()
-                    .any(|&o| !fuel.burnable((k as isize + o) as usize));
-        }
-    }
-    flag
-}
-
-/// How many cells beyond the active cells' neighbours the sweep must cover for a breach to
-/// land: [`SEARCH_CELLS`] - 1 where the domain holds non-fuel cells, else 0 (the domain's edge
-/// alone breaks nothing a breach could cross).
-pub fn sweep_margin(fuel: &FuelBed) -> usize {
-    let d = fuel.dims;
-    let any = (0..d.ny).any(|j| (0..d.nx).any(|i| !fuel.burnable(d.idx(i, j))));
-    if any {
-        SEARCH_CELLS - 1
-    } else {
-        0
-    }
 }
 
 /// The ordinary front's candidate `front` for unburnt cell (i, j), or a breach's if the

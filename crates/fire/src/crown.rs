@@ -25,7 +25,7 @@
 //!   [`byram_flame_length_m`]) with its inverse.
 
 use crate::factors::cruz_2005_cros;
-use crate::state::FireType;
+use crate::fire_type::FireType;
 
 /// Van Wagner's (1977) critical surface fire intensity for crown ignition, kW/m, at canopy base
 /// height `cbh_m` (m) and foliar moisture content `fmc_pct` (%): `(0.010 CBH (460 + 25.9

@@ -28,12 +28,18 @@
 
 pub mod breach;
 pub mod crown;
+pub mod ember;
 pub mod energy;
 pub mod factors;
+pub mod fire_type;
 pub mod fuel;
+pub mod gaps;
 pub mod hamada;
+pub mod inputs;
 pub mod metrics;
 pub mod params;
+pub mod scratch;
+pub mod species;
 pub mod spotting;
 pub mod spread_vector;
 pub mod state;

@@ -126,7 +126,7 @@ pub struct Params {
     /// Diameter at breast height of the torching trees, m. 0.5 (20 in, BehavePlus's example).
     pub spot_torch_dbh_m: f32,
     /// Species of the torching trees (Albini's flame height and duration).
-    pub spot_torch_species: crate::spotting::TreeSpecies,
+    pub spot_torch_species: crate::species::TreeSpecies,
 }
 
 impl Default for Params {
@@ -162,7 +162,7 @@ impl Default for Params {
             spot_fine_moisture: 0.08,
             spot_torching_trees: 5.0,
             spot_torch_dbh_m: 0.5,
-            spot_torch_species: crate::spotting::TreeSpecies::DouglasFir,
+            spot_torch_species: crate::species::TreeSpecies::DouglasFir,
         }
     }
 }

@@ -21,96 +21,17 @@
 //! (seed, cell index, step index, ember index, draw), so a run is bit-identical for a given
 //! `seed` whatever the thread count or the order in which rows are computed.
 
+use crate::inputs::Inputs;
 use crate::params::Params;
 use crate::state::{CellState, FireType, State};
-use crate::step::Inputs;
 use airattack_core::units::{MPS_PER_MPH, M_PER_FT, U10_OVER_U20FT};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 /// Metres in one statute mile (5280 ft).
 const M_PER_MILE: f64 = 5280.0 * M_PER_FT;
 
-/// A spot fire: where and when an ember started a new fire, and where it came from.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpotFire {
-    /// Ignition time (the ember's landing time), s.
-    pub t_s: f64,
-    /// Landing point, east of the south-west corner, m.
-    pub x_m: f32,
-    /// Landing point, north of the south-west corner, m.
-    pub y_m: f32,
-    /// Interior cell (column, row) that launched the ember.
-    pub source: (usize, usize),
-    /// Straight-line distance from the source cell's centre to the landing point, m.
-    pub distance_m: f32,
-}
-
-/// An ember in flight (launched, not yet landed).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ember {
-    /// Landing time, s.
-    pub land_t_s: f64,
-    /// Landing point, east, m.
-    pub x_m: f32,
-    /// Landing point, north, m.
-    pub y_m: f32,
-    /// Source cell (column, row).
-    pub source: (usize, usize),
-    /// Distance flown, m.
-    pub distance_m: f32,
-    /// The ember's random-stream key (its ignition draw uses it).
-    pub key: u64,
-}
-
-/// Tree species of BehavePlus's torching-tree spotting model (Albini 1979, Table 1 and 2 as
-/// coded in firelab/behave `src/behave/spot.cpp`, `Spot::initializeMembers`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-#[allow(missing_docs)] // reason: the variants are the species' common names
-pub enum TreeSpecies {
-    EngelmannSpruce,
-    #[default]
-    DouglasFir,
-    SubalpineFir,
-    WesternHemlock,
-    PonderosaPine,
-    LodgepolePine,
-    WesternWhitePine,
-    GrandFir,
-    BalsamFir,
-    SlashPine,
-    LongleafPine,
-    PondPine,
-    ShortleafPine,
-    LoblollyPine,
-}
-
-impl TreeSpecies {
-    /// Steady flame height of one torching tree, z_F = a DBH^b (ft, DBH in inches).
-    fn flame_height_coeffs(self) -> (f64, f64) {
-        use TreeSpecies::*;
-        match self {
-            EngelmannSpruce | DouglasFir | SubalpineFir | WesternHemlock => (15.7, 0.451),
-            PonderosaPine | LodgepolePine | WesternWhitePine => (12.9, 0.453),
-            GrandFir | BalsamFir => (16.5, 0.515),
-            SlashPine | LongleafPine | PondPine | ShortleafPine | LoblollyPine => (2.71, 1.0),
-        }
-    }
-
-    /// Steady flame duration of one torching tree, t_F = a DBH^b (min, DBH in inches).
-    fn flame_duration_coeffs(self) -> (f64, f64) {
-        use TreeSpecies::*;
-        match self {
-            EngelmannSpruce | PonderosaPine | LodgepolePine => (12.6, -0.256),
-            DouglasFir | SubalpineFir | WesternWhitePine | GrandFir | BalsamFir => (10.7, -0.278),
-            WesternHemlock => (6.30, -0.249),
-            SlashPine | LongleafPine => (11.9, -0.389),
-            PondPine | ShortleafPine => (7.91, -0.344),
-            LoblollyPine => (13.5, -0.544),
-        }
-    }
-}
+pub use crate::ember::{Ember, SpotFire};
+pub use crate::species::TreeSpecies;
 
 /// Albini's (1979) maximum spot distance from torching trees over flat terrain, m
 /// ("Spot fire distance from burning trees — a predictive model", USDA FS GTR INT-56), as

@@ -6,69 +6,20 @@
 use crate::breach::with_breach;
 use crate::crown::crown_outcome;
 use crate::energy::{burn, cool, heat, wet};
-use crate::factors::{
-    burnout_time_eq9, crossing_time_eq14, flame_power_eq10, k_slope, k_wind, phi_rho, phi_wt,
-    slope_angle_eq18,
-};
+use crate::factors::{burnout_time_eq9, k_slope, k_wind, phi_rho, phi_wt, slope_angle_eq18};
 use crate::fuel::FuelBed;
+pub use crate::inputs::Inputs;
 use crate::params::{Params, Spread};
+pub use crate::scratch::Scratch;
+use crate::scratch::{Candidate, Update};
 use crate::spotting;
 use crate::spread_vector::directional;
 use crate::state::{CellState, FireType, State};
-use crate::view_factor::phi_ft;
 use crate::wind::{BedWind, CellWind};
 use crate::FireError;
 use airattack_core::consts::SIGMA;
 use airattack_core::grid::NEIGHBOUR_STEPS;
 use rayon::prelude::*;
-
-/// What the fire reads each step and does not own: the landscape's fuel bed and what other
-/// models provide (filled by `sim`'s exchanges).
-///
-/// The fuel bed rides here, borrowed, rather than in [`Params`]: `Params` is the fire's
-/// configuration (serialisable, a scenario's `[fire]` table), the fuel bed the landscape's data.
-#[derive(Clone, Copy, Debug)]
-pub struct Inputs<'a> {
-    /// The fuel bed and terrain (static; the [`Scratch`] and [`State`] were built for it).
-    pub fuel: &'a FuelBed,
-    /// 10-m open wind toward the east, per cell (padded), m/s. The fire turns it into each
-    /// cell's fuel-bed wind by the cell's law ([`FuelBed::wind_law`]).
-    pub wind_u10_mps: &'a [f32],
-    /// 10-m open wind toward the north, per cell (padded), m/s.
-    pub wind_v10_mps: &'a [f32],
-    /// Water landing on each cell during this step (padded), kg/m^2 (= L/m^2); None for none.
-    pub water_kg_m2: Option<&'a [f32]>,
-}
-
-impl Inputs<'_> {
-    /// Check that every field covers the fuel bed's padded grid.
-    pub fn check(&self) -> Result<(), FireError> {
-        let want = self.fuel.dims.len();
-        let sizes = [
-            ("wind_u10_mps", self.wind_u10_mps.len()),
-            ("wind_v10_mps", self.wind_v10_mps.len()),
-            ("water_kg_m2", self.water_kg_m2.map_or(want, <[f32]>::len)),
-        ];
-        for (field, len) in sizes {
-            if len != want {
-                return Err(FireError::InputSize { field, len, want });
-            }
-        }
-        Ok(())
-    }
-
-    /// The wind of padded cell `k` as the spread vector reads it.
-    fn cell_wind(&self, p: &Params, k: usize) -> CellWind {
-        CellWind::new(
-            p,
-            self.fuel.wind_law[k],
-            self.wind_u10_mps[k],
-            self.wind_v10_mps[k],
-            self.fuel.grad_x[k],
-            self.fuel.grad_y[k],
-        )
-    }
-}
 
 /// What one step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -85,234 +36,6 @@ pub struct StepReport {
 
 /// Temperature excess below which a cell counts as back at ambient, K.
 const COLD_K: f32 = 0.01;
-
-/// Derived per-cell constants and work buffers of the fire step.
-#[derive(Clone, Debug)]
-pub struct Scratch {
-    /// R = coeff * T^4 * K: rate of spread per unit radiation factor and T^4, from eq 14
-    /// (`sigma Phi_ft h_f / Q_ig`), (m/s)/K^4.
-    pub(crate) ros_coeff: Vec<f32>,
-    /// Flame height h_f0 = ratio * h_t, m.
-    pub(crate) flame_m: Vec<f32>,
-    /// Index of the cell's fuel thickness in the view-factor table.
-    level: Vec<u16>,
-    /// Phi_ft between a flame over fuel level l and a target of level m, at [l * n + m].
-    phi: Vec<f32>,
-    n_levels: usize,
-    /// rho_ext, kg/m^2.
-    load_ext: Vec<f32>,
-    /// Heat-loss coefficient h = k_h h_t (eq 6), W/(m^2 K).
-    loss: Vec<f32>,
-    /// Each cell's wind ([`CellWind`]) for the 10-m wind in `u10_seen`, `v10_seen`.
-    wind: Vec<CellWind>,
-    /// The 10-m wind (east, north) each cell's `wind` was computed from, m/s.
-    u10_seen: Vec<f32>,
-    v10_seen: Vec<f32>,
-    /// Updates computed for each row.
-    rows: Vec<Vec<Update>>,
-    /// Interior cells (i0, i1, j0, j1), inclusive, that may change; None when nothing can.
-    active: Option<(usize, usize, usize, usize)>,
-    /// Cells lit by [`ignite`] whose burning time waits for the wind of the next step
-    /// ([`settle_ignitions`]).
-    pending: Vec<usize>,
-    /// Burnable cells with a non-fuel neighbour: where a breach can start or land
-    /// ([`crate::breach::near_non_fuel`]).
-    pub(crate) near_non_fuel: Vec<bool>,
-    /// Extra cells the sweep covers beyond the active ones' neighbours so a breach can land
-    /// ([`crate::breach::sweep_margin`]); 0 on a bed without non-fuel inside the domain.
-    breach_margin: usize,
-}
-
-/// Fuel-thickness quantum of the view-factor table, m.
-const LEVEL_M: f32 = 0.5;
-
-impl Scratch {
-    /// Precompute the view factors (eq 12) and the per-cell constants for `fuel` and `p`. Build
-    /// it once the fuel bed is final: a later change of the bed's load, thickness or wind laws
-    /// ([`FuelBed::wind_law`]) needs a new scratch (the cell winds are refreshed only when the
-    /// 10-m wind changes).
-    pub fn new(fuel: &FuelBed, p: &Params) -> Self {
-        let d = fuel.dims;
-        let a = fuel.cell_m as f64;
-        let mut levels: Vec<u32> = (0..d.len())
-            .filter(|&k| fuel.burnable(k))
-            .map(|k| (fuel.thickness_m[k] / LEVEL_M).round().max(1.0) as u32)
-            .collect();
-        levels.sort_unstable();
-        levels.dedup();
-        let n = levels.len().max(1);
-        let h_of = |l: u32| l as f64 * LEVEL_M as f64;
-        let mut phi = vec![0.0f32; n * n];
-        for (li, &l) in levels.iter().enumerate() {
-            for (mi, &m) in levels.iter().enumerate() {
-                let hf = h_of(l) * p.flame_height_ratio as f64;
-                phi[li * n + mi] = phi_ft(a, hf, h_of(m), a / 2.0) as f32;
-            }
-        }
-        let mut level = vec![0u16; d.len()];
-        let mut ros_coeff = d.zeros();
-        let mut flame_m = d.zeros();
-        let mut load_ext = d.zeros();
-        let mut loss = d.zeros();
-        for k in 0..d.len() {
-            if !fuel.burnable(k) {
-                continue;
-            }
-            let l = (fuel.thickness_m[k] / LEVEL_M).round().max(1.0) as u32;
-            let li = levels.binary_search(&l).unwrap_or(0);
-            level[k] = li as u16;
-            let hf = fuel.thickness_m[k] * p.flame_height_ratio;
-            flame_m[k] = hf;
-            // Eq 2 with eq 14: R = a / t_a, t_a = Q_ig / (Phi_ft P_f) (eqs 10-13), stored per
-            // unit T_c^4 so a cooled flame radiates by its own temperature.
-            let q_ig = p.q_ignition_j_m2(fuel.load0_kg_m2[k], fuel.moisture0[k]) as f64;
-            let (a, t4) = (fuel.cell_m as f64, (p.t_flame_k as f64).powi(4));
-            let p_f = flame_power_eq10(p.t_flame_k as f64, a, hf as f64);
-            let t_a = crossing_time_eq14(a, q_ig, phi[li * n + li] as f64, p_f);
-            ros_coeff[k] = (a / t_a / t4) as f32;
-            load_ext[k] = p.residual_fraction * fuel.load0_kg_m2[k];
-            loss[k] = p.k_h_w_m3_k * fuel.thickness_m[k];
-        }
-        let wind = (0..d.len())
-            .map(|k| {
-                CellWind::new(
-                    p,
-                    fuel.wind_law[k],
-                    0.0,
-                    0.0,
-                    fuel.grad_x[k],
-                    fuel.grad_y[k],
-                )
-            })
-            .collect();
-        Self {
-            ros_coeff,
-            flame_m,
-            level,
-            phi,
-            n_levels: n,
-            load_ext,
-            loss,
-            wind,
-            u10_seen: d.zeros(),
-            v10_seen: d.zeros(),
-            rows: vec![Vec::new(); d.ny],
-            active: None,
-            pending: Vec::new(),
-            near_non_fuel: crate::breach::near_non_fuel(fuel),
-            breach_margin: crate::breach::sweep_margin(fuel),
-        }
-    }
-
-    /// The wind of padded cell `k` as last refreshed.
-    #[inline(always)]
-    pub(crate) fn wind(&self, k: usize) -> &CellWind {
-        &self.wind[k]
-    }
-
-    /// Recompute the wind of the cells in interior columns `i0..=i1`, rows `j0..=j1` whose
-    /// 10-m wind changed (bit for bit) since it was last computed. The check is a branch-free
-    /// pass over the rows; only rows that changed are recomputed, in parallel.
-    fn refresh_wind(
-        &mut self,
-        p: &Params,
-        inp: &Inputs<'_>,
-        (i0, i1, j0, j1): (usize, usize, usize, usize),
-    ) {
-        let d = inp.fuel.dims;
-        let stride = d.stride();
-        let (c0, c1) = (i0 + 1, i1 + 2);
-        let differs = |a: &[f32], b: &[f32]| {
-            a.iter()
-                .zip(b)
-                .fold(0u32, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
-                != 0
-        };
-        let row_changed = |pj: usize| {
-            let r = pj * stride + c0..pj * stride + c1;
-            differs(&inp.wind_u10_mps[r.clone()], &self.u10_seen[r.clone()])
-                || differs(&inp.wind_v10_mps[r.clone()], &self.v10_seen[r])
-        };
-        if !(j0 + 1..=j1 + 1).any(row_changed) {
-            return;
-        }
-        let rows = self
-            .wind
-            .par_chunks_mut(stride)
-            .zip(self.u10_seen.par_chunks_mut(stride))
-            .zip(self.v10_seen.par_chunks_mut(stride))
-            .enumerate();
-        rows.for_each(|(pj, ((wind, u_seen), v_seen))| {
-            if pj < j0 + 1 || pj > j1 + 1 {
-                return;
-            }
-            for pi in c0..c1 {
-                let k = pj * stride + pi;
-                let (u, v) = (inp.wind_u10_mps[k], inp.wind_v10_mps[k]);
-                if u.to_bits() != u_seen[pi].to_bits() || v.to_bits() != v_seen[pi].to_bits() {
-                    let (gx, gy) = (inp.fuel.grad_x[k], inp.fuel.grad_y[k]);
-                    wind[pi] = CellWind::new(p, inp.fuel.wind_law[k], u, v, gx, gy);
-                    (u_seen[pi], v_seen[pi]) = (u, v);
-                }
-            }
-        });
-    }
-
-    /// Phi_ft (eq 12) from the flame of cell `from` to the fuel of cell `to`.
-    #[inline(always)]
-    pub(crate) fn phi(&self, from: usize, to: usize) -> f32 {
-        self.phi[self.level[from] as usize * self.n_levels + self.level[to] as usize]
-    }
-
-    /// Head-free rate of spread of cell `k` on flat ground without wind (eq 2 with eq 14), m/s.
-    pub fn ros0_mps(&self, k: usize, p: &Params) -> f32 {
-        self.ros_coeff[k] * p.t_flame_k.powi(4)
-    }
-
-    /// Phi_ft of cell `k` radiating into fuel like its own.
-    pub fn phi_self(&self, k: usize) -> f32 {
-        self.phi(k, k)
-    }
-
-    /// The cells a step visits: the active box grown by one cell, and as far as a breach
-    /// reaches where the bed has breaks, clipped to the grid.
-    fn sweep_window(&self, d: airattack_core::Dims2) -> Option<(usize, usize, usize, usize)> {
-        let (i0, i1, j0, j1) = self.active?;
-        let m = 1 + self.breach_margin;
-        Some((
-            i0.saturating_sub(m),
-            (i1 + m).min(d.nx - 1),
-            j0.saturating_sub(m),
-            (j1 + m).min(d.ny - 1),
-        ))
-    }
-
-    fn widen(&mut self, i: usize, j: usize) {
-        self.active = Some(match self.active {
-            None => (i, i, j, j),
-            Some((i0, i1, j0, j1)) => (i0.min(i), i1.max(i), j0.min(j), j1.max(j)),
-        });
-    }
-}
-
-/// New values of one cell.
-#[derive(Clone, Copy, Debug)]
-struct Update {
-    k: u32,
-    cell: u8,
-    temp_k: f32,
-    moisture: f32,
-    load: f32,
-    src: (f32, f32, f32),
-    ignited_s: f32,
-    integrated_s: f32,
-    burn_rate: f32,
-    consumed: f32,
-    fire_type: u8,
-    intensity: f32,
-    rate_factor: f32,
-    spread: f32,
-}
 
 /// How cell `k` burns when it ignites: a hand-set crown fuel bed ([`BedWind::Crown`], the bed
 /// the model is calibrated on) burns as an active crown fire, a built-up cell as a structure
@@ -934,20 +657,6 @@ fn unburnt_candidate(
     j: usize,
 ) -> Option<Candidate> {
     with_breach(s, fuel, p, sc, i, j, front_candidate(s, fuel, p, sc, i, j))
-}
-
-/// The burning neighbour whose wavelet reaches a cell first.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Candidate {
-    pub(crate) from: usize,
-    pub(crate) src: (f32, f32, f32),
-    /// Unit vector from the virtual source to the cell, and the distance, m.
-    pub(crate) e: (f32, f32),
-    pub(crate) dist: f32,
-    /// When the front stands one cell from the cell's centre, s.
-    pub(crate) t_window: f32,
-    /// Radiation the cell receives, W/m^2 (eq 21 without lattice weights).
-    pub(crate) q_in: f32,
 }
 
 #[inline]

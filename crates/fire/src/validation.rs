@@ -4,9 +4,11 @@
 //! number the tests hold to their tolerance.
 
 use crate::factors::{alexander_lb, cruz_2005_cros, k_slope, k_wind};
+use crate::inputs::Inputs;
 use crate::metrics::{length_to_breadth, radius_at, ros_between};
 use crate::params::{Params, Wavelet};
-use crate::step::{ignite, step, Inputs, Scratch};
+use crate::scratch::Scratch;
+use crate::step::{ignite, step};
 use crate::view_factor::{opposed_rectangles_closed_form, phi_ft};
 use crate::{BedWind, CellFuel, FuelBed, State};
 use airattack_core::terrain::TerrainShape;

@@ -3,9 +3,10 @@
 
 mod common;
 
+use airattack_fire::BedWind;
 use airattack_io::geotiff::read_geotiff;
 use airattack_io::proj::MapCrs;
-use airattack_sim::fuel_models::{lookup, FuelClass, FuelCodes};
+use airattack_sim::fuel_models::{lookup, FuelClass, FuelCodes, URBAN_CODES};
 use airattack_sim::landscape::load;
 use airattack_sim::landscape::rasters::to_domain_xy;
 use airattack_sim::Scenario;
@@ -60,22 +61,33 @@ fn tubbs_landscape_loads_with_every_fuel_code_mapped() {
     let d = l.fuel.dims;
     // The landscape is complete: no nodata over the domain.
     assert_eq!(l.nodata_fraction, 0.0);
-    // Non-burnable codes are non-burnable cells and burnable codes carry fuel.
-    let mut burnable = 0;
+    // Non-burnable codes are non-burnable cells, burnable codes carry fuel, and the built-up
+    // codes (91, 256) burn as structures ([landscape.urban], on by default).
+    let (mut burnable, mut structures) = (0, 0);
     for j in 0..d.ny {
         for i in 0..d.nx {
             let code = l.codes[j * d.nx + i].unwrap();
             let k = d.idx(i, j);
-            match lookup(FuelCodes::Sb40, code) {
-                Some(FuelClass::NonBurnable(_)) => assert!(!l.fuel.burnable(k), "code {code}"),
-                Some(FuelClass::Burnable(_)) => {
+            match &l.classes[&code] {
+                FuelClass::NonBurnable(_) => assert!(!l.fuel.burnable(k), "code {code}"),
+                FuelClass::Burnable(_) => {
                     assert!(l.fuel.burnable(k), "code {code}");
                     burnable += 1;
                 }
-                None => unreachable!("checked above"),
+                FuelClass::Structure(..) => {
+                    assert!(URBAN_CODES.contains(&code), "code {code}");
+                    assert!(l.fuel.burnable(k), "code {code}");
+                    assert!(matches!(l.wind_law[k], BedWind::Structure(_)));
+                    burnable += 1;
+                    structures += 1;
+                }
             }
         }
     }
+    // 91 and 256 are 22.6 % of the domain (27.9 % could not burn before structures did).
+    let built = structures as f64 / d.cells() as f64;
+    assert!((built - l.structure_fraction).abs() < 1e-12);
+    assert!((0.2..0.25).contains(&built), "built-up fraction {built}");
     let frac = burnable as f64 / d.cells() as f64;
     println!(
         "burnable {:.1} %, crown {:.1} %, non-burnable {:.1} %",
@@ -105,12 +117,13 @@ fn tubbs_run_burns_only_burnable_land_and_writes_valid_perimeters_of_the_burnt_a
     let summary = airattack_sim::run::fire::run_fire(&s, FILE, &out, &mut |_| {}).unwrap();
     println!("run in {:.1} s: {summary}", t.elapsed().as_secs_f64());
     let burnt_ha = summary["burnt_area_ha"].as_f64().unwrap();
-    // 413.6 ha measured (40 min of the LANDFIRE fuels under the scenario's wind); the bound
-    // leaves room for small model changes, not for a fire that failed to spread or ran away.
-    // (Issue 13's wind-path fix changes surface-fuel spread: re-measure after it.)
+    // 118.4 ha measured (40 min of the LANDFIRE fuels under the scenario's wind; 413.6 ha while
+    // every canopy cell burnt as a crown bed, before surface fires had to reach Van Wagner's
+    // intensity to crown); the bound leaves room for small model changes, not for a fire that
+    // failed to spread or ran away.
     assert!(
-        (300.0..=530.0).contains(&burnt_ha),
-        "burnt area after 40 min {burnt_ha} ha, 413.6 ha measured"
+        (80.0..=180.0).contains(&burnt_ha),
+        "burnt area after 40 min {burnt_ha} ha, 118.4 ha measured"
     );
     assert_eq!(summary["nodata_fraction"].as_f64(), Some(0.0), "{summary}");
     let l = load(s.landscape.as_ref().unwrap(), &s, FILE).unwrap();

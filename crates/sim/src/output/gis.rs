@@ -160,15 +160,7 @@ pub const MAP_LEGEND: [([u8; 3], &str); 5] = [
     ([45, 80, 180], "water dropped"),
 ];
 
-/// Legend of [`FireWorld::fire_type_image`].
-pub const FIRE_TYPE_LEGEND: [([u8; 3], &str); 6] = [
-    ([235, 200, 40], "surface fire"),
-    ([240, 120, 20], "passive crown fire"),
-    ([150, 10, 10], "active crown fire"),
-    ([120, 60, 160], "structure fire"),
-    ([200, 225, 190], "unburnt fuel"),
-    ([165, 150, 130], "no fuel"),
-];
+pub use crate::world::fire_world::FIRE_TYPE_LEGEND;
 
 /// Cells burnt by fire type as a summary table: surface, passive, active and structure cell
 /// counts and the crown (passive + active) fraction of the cells burnt.

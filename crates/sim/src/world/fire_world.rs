@@ -420,12 +420,12 @@ impl FireWorld {
     }
 
     /// How each cell burnt, one pixel per cell, north up (legend
-    /// [`crate::output::gis::FIRE_TYPE_LEGEND`]): surface fire yellow, passive crown fire orange,
+    /// [`FIRE_TYPE_LEGEND`]): surface fire yellow, passive crown fire orange,
     /// active crown fire dark red; unburnt fuel pale green, no fuel grey-brown.
     pub fn fire_type_image(&self) -> Rgb {
         let d = self.fuel.dims;
         let mut img = Rgb::new(d.nx, d.ny, [255, 255, 255]);
-        let legend = &crate::output::gis::FIRE_TYPE_LEGEND;
+        let legend = &FIRE_TYPE_LEGEND;
         for j in 0..d.ny {
             for i in 0..d.nx {
                 let k = d.idx(i, j);
@@ -443,3 +443,13 @@ impl FireWorld {
         img
     }
 }
+
+/// Legend of [`FireWorld::fire_type_image`].
+pub const FIRE_TYPE_LEGEND: [([u8; 3], &str); 6] = [
+    ([235, 200, 40], "surface fire"),
+    ([240, 120, 20], "passive crown fire"),
+    ([150, 10, 10], "active crown fire"),
+    ([120, 60, 160], "structure fire"),
+    ([200, 225, 190], "unburnt fuel"),
+    ([165, 150, 130], "no fuel"),
+];
