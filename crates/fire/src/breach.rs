@@ -360,6 +360,7 @@ fn candidate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::gaps::near_non_fuel;
     use crate::validation::crown_fuel;
     use crate::CellFuel;
     use airattack_core::terrain::TerrainShape;

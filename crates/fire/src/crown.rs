@@ -57,9 +57,9 @@ pub fn passive_crown_ros_m_min(cros_a_m_min: f64, cbd_kg_m3: f64) -> f64 {
     cros_a_m_min * (-criterion_for_active_crowning(cros_a_m_min, cbd_kg_m3)).exp()
 }
 
-/// Crown fraction burned of a passive crown fire (FBP system, ST-X-3 eq 58): `1 - exp(-0.23 (R
-/// - RSO))` with the surface rate `r_m_min` and the critical surface rate `rso_m_min` (m/min);
-/// 0 below RSO, at most 1.
+/// Crown fraction burned of a passive crown fire (FBP system, ST-X-3 eq 58):
+/// `1 - exp(-0.23 (R - RSO))` with the surface rate `r_m_min` and the critical surface rate
+/// `rso_m_min` (m/min); 0 below RSO, at most 1.
 pub fn crown_fraction_burned(r_m_min: f64, rso_m_min: f64) -> f64 {
     (1.0 - (-0.23 * (r_m_min - rso_m_min)).exp()).clamp(0.0, 1.0)
 }

@@ -252,14 +252,14 @@ fn case_hamada() -> CaseOutcome {
             up * 60.0
         ));
         checks.push(Check::within(
-            &format!("head rate at {u} m/s (m/min)"),
+            format!("head rate at {u} m/s (m/min)"),
             down * 60.0,
             head * 60.0,
             0.85 * down * 60.0,
             1.15 * down * 60.0,
         ));
         checks.push(Check::within(
-            &format!("back rate at {u} m/s (m/min)"),
+            format!("back rate at {u} m/s (m/min)"),
             up * 60.0,
             back * 60.0,
             0.7 * up * 60.0,

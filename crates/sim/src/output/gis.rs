@@ -129,7 +129,7 @@ pub fn write_spot_fires(path: &Path, w: &FireWorld) -> Result<(), SimError> {
                 name: format!("spot fire at {:.0} s", sp.t_s),
                 coords: vec![(lon, lat, z)],
                 times_s: Vec::new(),
-                begin_s: Some(sp.t_s as f64),
+                begin_s: Some(sp.t_s),
                 style: Style::Marker,
                 description: format!(
                     "spot fire at {:.0} s, {:.0} m from its source cell ({}, {})",
