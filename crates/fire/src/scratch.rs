@@ -37,6 +37,12 @@ pub struct Scratch {
     pub(crate) rows: Vec<Vec<Update>>,
     /// Interior cells (i0, i1, j0, j1), inclusive, that may change; None when nothing can.
     pub(crate) active: Option<(usize, usize, usize, usize)>,
+    /// Per row, the first and last interior column of the cells that may change (empty where
+    /// first > last): scattered spot fires make the bounding box `active` mostly idle cells.
+    pub(crate) row_active: Vec<(u32, u32)>,
+    /// Per row, the columns a step visits (`row_active` of the rows within the sweep's margin,
+    /// grown by it), set by [`Scratch::set_spans`] at the start of each step.
+    pub(crate) spans: Vec<(u32, u32)>,
     /// Cells lit by [`crate::step::ignite`] whose burning time waits for the wind of the next step
     /// (the step's `settle_ignitions`).
     pub(crate) pending: Vec<usize>,
@@ -47,6 +53,9 @@ pub struct Scratch {
     /// ([`crate::gaps::sweep_margin`]); 0 on a bed without non-fuel inside the domain.
     pub(crate) breach_margin: usize,
 }
+
+/// A row span holding no column.
+pub(crate) const EMPTY_SPAN: (u32, u32) = (u32::MAX, 0);
 
 /// Fuel-thickness quantum of the view-factor table, m.
 const LEVEL_M: f32 = 0.5;
@@ -123,6 +132,8 @@ impl Scratch {
             v10_seen: d.zeros(),
             rows: vec![Vec::new(); d.ny],
             active: None,
+            row_active: vec![EMPTY_SPAN; d.ny],
+            spans: vec![EMPTY_SPAN; d.ny],
             pending: Vec::new(),
             near_non_fuel: near_non_fuel(fuel),
             breach_margin: sweep_margin(fuel),
@@ -153,6 +164,9 @@ impl Scratch {
                 .fold(0u32, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
                 != 0
         };
+        // The whole window, not the sweep's row spans: refreshing only the spans changed
+        // tubbs-2017's result (some cached wind outside them is read that was not traced), and
+        // the pass is a cheap bit comparison.
         let row_changed = |pj: usize| {
             let r = pj * stride + c0..pj * stride + c1;
             differs(&inp.wind_u10_mps[r.clone()], &self.u10_seen[r.clone()])
@@ -220,6 +234,31 @@ impl Scratch {
             None => (i, i, j, j),
             Some((i0, i1, j0, j1)) => (i0.min(i), i1.max(i), j0.min(j), j1.max(j)),
         });
+        let r = &mut self.row_active[j];
+        *r = (r.0.min(i as u32), r.1.max(i as u32));
+    }
+
+    /// Set each row's span of visited columns from the cells that may change: the union of
+    /// the rows within the sweep's margin (1 + the breach margin), grown by it, clipped.
+    pub(crate) fn set_spans(&mut self, d: airattack_core::Dims2) {
+        let m = 1 + self.breach_margin;
+        let ny = d.ny;
+        for j in 0..ny {
+            let (mut lo, mut hi) = EMPTY_SPAN;
+            for jj in j.saturating_sub(m)..=(j + m).min(ny - 1) {
+                let r = self.row_active[jj];
+                lo = lo.min(r.0);
+                hi = hi.max(r.1);
+            }
+            self.spans[j] = if lo <= hi {
+                (
+                    lo.saturating_sub(m as u32),
+                    (hi + m as u32).min(d.nx as u32 - 1),
+                )
+            } else {
+                EMPTY_SPAN
+            };
+        }
     }
 }
 

@@ -276,6 +276,7 @@ pub fn step(
     }
     // Every wind the sweep reads lies in its window: burning cells (whose wavelets it follows)
     // are active, and igniting cells are in the window.
+    scratch.set_spans(fuel.dims);
     if let Some(window) = scratch.sweep_window(fuel.dims) {
         scratch.refresh_wind(p, inputs, window);
     }
@@ -391,7 +392,11 @@ fn sweep(state: &State, p: &Params, inputs: &Inputs<'_>, scratch: &mut Scratch, 
         if j < j0 || j > j1 {
             return;
         }
-        for i in i0..=i1 {
+        let (lo, hi) = sc.spans[j];
+        if lo > hi {
+            return;
+        }
+        for i in (lo as usize).max(i0)..=(hi as usize).min(i1) {
             if let Some(u) = advance_cell(state, fuel, p, sc, i, j, t1, dt) {
                 out.push(u);
             }
@@ -911,17 +916,20 @@ fn apply_updates(
     dt: f32,
 ) -> Result<(), FireError> {
     let d = fuel.dims;
-    // Last step's consumption is replaced by this step's.
-    if let Some((i0, i1, j0, j1)) = sc.active {
+    // Last step's consumption is replaced by this step's: it lies on last step's burning
+    // cells, inside this step's spans.
+    if let Some((_, _, j0, j1)) = sc.active {
         for j in j0.saturating_sub(1)..=(j1 + 1).min(d.ny - 1) {
-            let (a, b) = (
-                d.idx(i0.saturating_sub(1), j),
-                d.idx((i1 + 1).min(d.nx - 1), j),
-            );
+            let (lo, hi) = sc.spans[j];
+            if lo > hi {
+                continue;
+            }
+            let (a, b) = (d.idx(lo as usize, j), d.idx(hi as usize, j));
             s.consumed_kg_m2[a..=b].fill(0.0);
             s.hrr_w_m2[a..=b].fill(0.0);
         }
     }
+    sc.row_active.fill(crate::scratch::EMPTY_SPAN);
     let rows = std::mem::take(&mut sc.rows);
     let mut active: Option<(usize, usize, usize, usize)> = None;
     for u in rows.iter().flatten() {
@@ -967,6 +975,8 @@ fn apply_updates(
                 None => (i, i, j, j),
                 Some((i0, i1, j0, j1)) => (i0.min(i), i1.max(i), j0.min(j), j1.max(j)),
             });
+            let r = &mut sc.row_active[j];
+            *r = (r.0.min(i as u32), r.1.max(i as u32));
         }
     }
     sc.rows = rows;
