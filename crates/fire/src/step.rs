@@ -133,6 +133,32 @@ pub fn ignite(
     Ok(())
 }
 
+/// The burnable neighbours of cell `k` seen from the point `(sx, sy)` inside it: each
+/// neighbour's flat index, its centre's distance from the point (m) and the unit vector toward
+/// it; neighbours whose centre is the point itself are left out.
+fn neighbours_from_point(
+    fuel: &FuelBed,
+    k: usize,
+    (sx, sy): (f32, f32),
+) -> impl Iterator<Item = (usize, f32, (f32, f32))> + '_ {
+    let d = fuel.dims;
+    let a = fuel.cell_m;
+    let (i, j) = d.ij(k).unwrap_or((0, 0));
+    NEIGHBOUR_STEPS.into_iter().filter_map(move |(di, dj)| {
+        let n = (k as isize + dj as isize * d.stride() as isize + di as isize) as usize;
+        if !fuel.burnable(n) {
+            return None;
+        }
+        let (xc, yc) = (
+            (i as f32 + di as f32 + 0.5) * a,
+            (j as f32 + dj as f32 + 0.5) * a,
+        );
+        let (dx, dy) = (xc - sx, yc - sy);
+        let dist = (dx * dx + dy * dy).sqrt();
+        (dist > 1e-3).then(|| (n, dist, (dx / dist, dy / dist)))
+    })
+}
+
 /// The time a point ignition's cell must burn: until its wavelet, leaving the ignition point,
 /// has reached the centre of every neighbour that can burn (at least eq 14's `a / R0`), s.
 ///
@@ -146,26 +172,12 @@ fn point_ignition_crossing_s(s: &State, fuel: &FuelBed, p: &Params, sc: &Scratch
     let coeff = sc.ros_coeff[k] * p.t_flame_k.powi(4);
     let a = fuel.cell_m;
     let mut t_a = a / coeff;
-    let Some((i, j)) = d.ij(k) else {
+    if d.ij(k).is_none() {
         return t_a;
-    };
-    let (sx, sy) = (s.src_x_m[k], s.src_y_m[k]);
+    }
     let (wind, gx, gy) = (sc.wind(k), fuel.grad_x[k], fuel.grad_y[k]);
-    for (di, dj) in NEIGHBOUR_STEPS {
-        let n = (k as isize + dj as isize * d.stride() as isize + di as isize) as usize;
-        if !fuel.burnable(n) {
-            continue;
-        }
-        let (xc, yc) = (
-            (i as f32 + di as f32 + 0.5) * a,
-            (j as f32 + dj as f32 + 0.5) * a,
-        );
-        let (dx, dy) = (xc - sx, yc - sy);
-        let dist = (dx * dx + dy * dy).sqrt();
-        if dist <= 1e-3 {
-            continue;
-        }
-        let ros = coeff * directional(p, dx / dist, dy / dist, wind, gx, gy).k;
+    for (_, dist, (ex, ey)) in neighbours_from_point(fuel, k, (s.src_x_m[k], s.src_y_m[k])) {
+        let ros = coeff * directional(p, ex, ey, wind, gx, gy).k;
         if ros > 0.0 && ros.is_finite() {
             t_a = t_a.max(dist / ros);
         }
@@ -179,29 +191,18 @@ fn point_ignition_crossing_s(s: &State, fuel: &FuelBed, p: &Params, sc: &Scratch
 /// opened, `a / R - dist / R` seconds of eq 21's flux (eq 5), so it ignites when the wavelet
 /// reaches its centre, as it does from a centre ignition.
 fn preheat_near_neighbours(state: &mut State, fuel: &FuelBed, p: &Params, sc: &Scratch, k: usize) {
-    let d = fuel.dims;
-    let Some((i, j)) = d.ij(k) else {
+    if fuel.dims.ij(k).is_none() {
         return;
-    };
+    }
     let a = fuel.cell_m;
     let (sx, sy, st) = (state.src_x_m[k], state.src_y_m[k], state.src_t_s[k]);
     let t4 = state.temp_k[k].powi(4);
     let (wind, gx, gy) = (sc.wind(k), fuel.grad_x[k], fuel.grad_y[k]);
-    for (di, dj) in NEIGHBOUR_STEPS {
-        let n = (k as isize + dj as isize * d.stride() as isize + di as isize) as usize;
-        if !fuel.burnable(n) || state.state(n) != CellState::Unburnt {
+    for (n, dist, (ex, ey)) in neighbours_from_point(fuel, k, (sx, sy)) {
+        if state.state(n) != CellState::Unburnt || dist >= a {
             continue;
         }
-        let (xc, yc) = (
-            (i as f32 + di as f32 + 0.5) * a,
-            (j as f32 + dj as f32 + 0.5) * a,
-        );
-        let (dx, dy) = (xc - sx, yc - sy);
-        let dist = (dx * dx + dy * dy).sqrt();
-        if dist >= a || dist <= 1e-3 {
-            continue;
-        }
-        let dir = directional(p, dx / dist, dy / dist, wind, gx, gy);
+        let dir = directional(p, ex, ey, wind, gx, gy);
         let ros = sc.ros_coeff[k] * t4 * dir.k;
         if ros <= 0.0
             || !ros.is_finite()
