@@ -60,10 +60,17 @@ pub(crate) fn limited_flux(u: f32, h: f32, m2: f32, m1: f32, p0: f32, p1: f32) -
     u * (up + h * lim)
 }
 
-/// Substeps needed for a step of `s` = dt / a with the largest face speeds `vmax`.
+/// Substeps needed for a step of `s` = dt / a with the largest face speeds `vmax`, each of
+/// summed Courant number at most [`COURANT_MAX`].
 pub fn substeps(s: f64, vmax: [f64; 3]) -> usize {
+    substeps_at(s, vmax, COURANT_MAX)
+}
+
+/// Substeps needed for a step of `s` = dt / a with the largest face speeds `vmax`, each of
+/// summed Courant number at most `courant_max` (in (0, 1]).
+pub fn substeps_at(s: f64, vmax: [f64; 3], courant_max: f64) -> usize {
     let c = s * (vmax[0] + vmax[1] + vmax[2]);
-    ((c / COURANT_MAX).ceil() as usize).clamp(1, 10_000)
+    ((c / courant_max).ceil() as usize).clamp(1, 10_000)
 }
 
 /// Layers per rayon task of [`substep`] for `nl` padded layers: one task per thread (at least

@@ -220,6 +220,12 @@ pub struct AirConfig {
     pub advection: Advection,
     /// Advection scheme of temperature and gases.
     pub scalar_advection: ScalarAdvection,
+    /// Largest summed Courant number of one substep of the flux-form transport (scalars, and
+    /// the velocity with `Advection::FiniteVolume`), in (0, 1]. Default 0.8
+    /// ([`crate::finite_volume::COURANT_MAX`]): the limited second-order fluxes are stable up
+    /// to 1; 0.8 leaves room for the speeds growing within a step. Smaller values only add
+    /// substeps (the convergence study refines it).
+    pub transport_courant_max: f64,
     /// Kind of the south and north boundaries.
     pub lateral: Lateral,
     /// Eddy viscosity nu of eq 24 (see `turbulence`; molecular viscosity, 1.5e-5 m^2/s, would
@@ -262,6 +268,7 @@ impl Default for AirConfig {
             formulation: Formulation::Projected,
             advection: Advection::MacCormack,
             scalar_advection: ScalarAdvection::FiniteVolume,
+            transport_courant_max: crate::finite_volume::COURANT_MAX,
             lateral: Lateral::Open,
             eddy_viscosity: EddyViscosity::default(),
             turbulent_prandtl: 0.5,
@@ -606,6 +613,7 @@ fn validate(c: &AirConfig) -> Result<(), AirError> {
         EddyViscosity::Constant { m2_s } => check("eddy_viscosity.m2_s", m2_s, 0.0, 1.0e4)?,
     }
     check("turbulent_prandtl", c.turbulent_prandtl, 0.1, 10.0)?;
+    check("transport_courant_max", c.transport_courant_max, 0.05, 1.0)?;
     check(
         "vorticity_confinement_per_s",
         c.vorticity_confinement_per_s,

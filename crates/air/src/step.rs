@@ -754,7 +754,8 @@ fn advect_velocity_fv(s: &mut State, p: &Params, w: &mut Scratch, dt: f64) -> (u
         if p.is_2d() { 0.0 } else { m(&carrier[1]) },
         m(&carrier[2]),
     ];
-    let n = crate::finite_volume::substeps(dt / p.cell_m(), vmax);
+    let n =
+        crate::finite_volume::substeps_at(dt / p.cell_m(), vmax, p.config().transport_courant_max);
     let sub = (dt / p.cell_m() / n as f64) as f32;
     let ranges = face_ranges(p);
     // The advected field moves between `out` and `hat`.
@@ -876,7 +877,8 @@ fn advect_scalars_fv(
     let d = p.dims;
     w.ensure(d, NS + 1);
     let vmax = max_speeds(s, p);
-    let n = crate::finite_volume::substeps(dt / p.cell_m(), vmax);
+    let n =
+        crate::finite_volume::substeps_at(dt / p.cell_m(), vmax, p.config().transport_courant_max);
     report.scalar_substeps = n;
     let sub = (dt / p.cell_m() / n as f64) as f32;
     let mut factor = vec![1.0f32; NS + 1];

@@ -9,6 +9,7 @@
 //! | aircraft -> air | [`aircraft_to_air`] | the reaction of the aircraft's aerodynamic force, eq 29 |
 //! | aircraft -> fire | [`aircraft_to_fire`] | the drop footprint as water on cells |
 
+use crate::scenario::coupled::FireWindMode;
 use crate::world::air_world::AirWorld;
 use crate::world::fire_world::FireWorld;
 use airattack_air as air;
@@ -53,20 +54,92 @@ pub fn fire_to_air(fire: &FireWorld, consumed_kg_m2: &[f32], a: &mut AirWorld) {
 /// wind law is calibrated on (Cruz et al. 2005's U10; 20-ft winds x 1.15 for Rothermel's fuels).
 pub const FIRE_WIND_HEIGHT_M: f64 = 10.0;
 
-/// Air -> fire: the 10-m wind of each cell in the air's window ([`wind_10m_above_ground`]),
-/// handed to the fire through [`FireWorld::set_wind_10m`] (the fire's fuel-bed wind law turns it
-/// into the wind at the bed). Cells outside the window keep the prescribed wind: the
-/// undisturbed inflow.
+/// Air -> fire: the wind the fire's spread law sees, per the air's [`crate::scenario::coupled::FireWindSpec`], handed to
+/// the fire through [`FireWorld::set_wind_10m`] for each cell of the air's window (the fire's
+/// fuel-bed wind law turns it into the wind at the bed). Cells outside the window keep the
+/// prescribed wind: the undisturbed inflow.
+///
+/// - [`FireWindMode::Resolved`]: each cell's [`wind_10m_above_ground`].
+/// - [`FireWindMode::Averaged`]: that wind averaged over the square of half-width
+///   `average_half_width_m` centred on the cell ([`box_average_10m`]), the part of the square
+///   outside the window counted at the fire's wind there (the prescribed inflow).
+/// - [`FireWindMode::Ambient`]: nothing is handed over; the fire keeps its prescribed or
+///   weather-stream wind.
 pub fn air_to_fire(a: &AirWorld, fire: &mut FireWorld) {
     let d = a.params.dims;
     let fd = fire.fuel.dims;
     let w = a.window;
-    for j in 0..d.ny {
-        for i in 0..d.nx {
-            let (u, v) = wind_10m_above_ground(a, i, j);
-            fire.set_wind_10m(fd.idx(w.i0 + i, w.j0 + j), u, v);
+    match a.fire_wind.mode {
+        FireWindMode::Ambient => {}
+        FireWindMode::Resolved => {
+            for j in 0..d.ny {
+                for i in 0..d.nx {
+                    let (u, v) = wind_10m_above_ground(a, i, j);
+                    fire.set_wind_10m(fd.idx(w.i0 + i, w.j0 + j), u, v);
+                }
+            }
+        }
+        FireWindMode::Averaged => {
+            let r = (a.fire_wind.average_half_width_m / a.params.cell_m()).round() as usize;
+            let (u, v) = box_average_10m(a, fire, r);
+            for j in 0..d.ny {
+                for i in 0..d.nx {
+                    fire.set_wind_10m(fd.idx(w.i0 + i, w.j0 + j), u[j * d.nx + i], v[j * d.nx + i]);
+                }
+            }
         }
     }
+}
+
+/// The resolved 10-m wind ([`wind_10m_above_ground`]) of each column of the air's window,
+/// averaged over the (2 `r` + 1)^2 columns centred on it, m/s (u east, v north; row-major over
+/// the window). Columns of the square outside the window count at the fire's current wind
+/// there (the prescribed inflow; beyond the domain, the fire's ghost ring). The sums are a
+/// summed-area table in f64, so the result does not depend on the thread count or the order.
+pub fn box_average_10m(a: &AirWorld, fire: &FireWorld, r: usize) -> (Vec<f32>, Vec<f32>) {
+    let d = a.params.dims;
+    let fd = fire.fuel.dims;
+    let w = a.window;
+    let (px, py) = (d.nx + 2 * r, d.ny + 2 * r);
+    let mut su = vec![0.0f64; (px + 1) * (py + 1)];
+    let mut sv = vec![0.0f64; (px + 1) * (py + 1)];
+    for pj in 0..py {
+        let (mut ru, mut rv) = (0.0f64, 0.0f64);
+        for pi in 0..px {
+            // Window-relative column of this padded cell.
+            let (wi, wj) = (pi as isize - r as isize, pj as isize - r as isize);
+            let (u, v) = if wi >= 0 && wj >= 0 && (wi as usize) < d.nx && (wj as usize) < d.ny {
+                wind_10m_above_ground(a, wi as usize, wj as usize)
+            } else {
+                // Fire-grid column, clamped to the ghost ring.
+                let fi = (w.i0 as isize + wi).clamp(-1, fd.nx as isize);
+                let fj = (w.j0 as isize + wj).clamp(-1, fd.ny as isize);
+                let k = fd.pidx((fi + 1) as usize, (fj + 1) as usize);
+                (fire.wind_u10_mps[k], fire.wind_v10_mps[k])
+            };
+            ru += u as f64;
+            rv += v as f64;
+            let o = (pj + 1) * (px + 1) + pi + 1;
+            su[o] = su[o - (px + 1)] + ru;
+            sv[o] = sv[o - (px + 1)] + rv;
+        }
+    }
+    let n = ((2 * r + 1) * (2 * r + 1)) as f64;
+    let mut u = vec![0.0f32; d.nx * d.ny];
+    let mut v = vec![0.0f32; d.nx * d.ny];
+    for j in 0..d.ny {
+        for i in 0..d.nx {
+            // Padded square [i, i + 2r] x [j, j + 2r].
+            let (x0, x1, y0, y1) = (i, i + 2 * r + 1, j, j + 2 * r + 1);
+            let sum = |s: &[f64]| {
+                s[y1 * (px + 1) + x1] - s[y0 * (px + 1) + x1] - s[y1 * (px + 1) + x0]
+                    + s[y0 * (px + 1) + x0]
+            };
+            u[j * d.nx + i] = (sum(&su) / n) as f32;
+            v[j * d.nx + i] = (sum(&sv) / n) as f32;
+        }
+    }
+    (u, v)
 }
 
 /// The air model's horizontal wind [`FIRE_WIND_HEIGHT_M`] above the ground of column (i, j) of

@@ -3,6 +3,8 @@
 //! BehavePlus's own test values (`firelab/behave`, `src/testBehave/testBehave.cpp`,
 //! `testFirelineIntensity`, `testCrownModuleRothermel`, `testCrownModuleScottAndReinhardt`).
 
+pub mod coupled;
+
 use crate::fuel_models::{
     crowning_index_mps, lookup, rothermel, torching_index_mps, wind_adjustment_factor, FuelClass,
     FuelCodes, Moistures, SurfaceModel, M_PER_FT,
@@ -23,6 +25,11 @@ pub fn validation_cases() -> Vec<Case> {
             name: "sim/hamada-structures",
             reference: "Hamada (1951) building-to-building spread (as in WIRC firebench Hamada_1): downwind and upwind rates of a suburb of 15-m houses 10 m apart",
             run: case_hamada,
+        },
+        Case {
+            name: "sim/coupled-crown-cruz",
+            reference: "Cruz, Alexander & Wakimoto (2005) active crown ROS, the fire in the coupled air (+-35 %, Cruz & Alexander 2013)",
+            run: coupled::case_coupled_crown_cruz,
         },
         Case {
             name: "sim/van-wagner-1977",

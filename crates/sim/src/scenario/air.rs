@@ -80,6 +80,8 @@ pub struct AirModelOptions {
     pub advection: air::Advection,
     /// Scalar advection (`finite_volume` or `same_as_velocity`).
     pub scalar_advection: air::ScalarAdvection,
+    /// Largest summed Courant number of a flux-form transport substep, in [0.05, 1].
+    pub transport_courant_max: f64,
     /// South/north boundaries in 3-D (`open` or `slip`).
     pub lateral: Lateral,
     /// Eddy viscosity.
@@ -107,6 +109,7 @@ impl Default for AirModelOptions {
             formulation: c.formulation,
             advection: c.advection,
             scalar_advection: c.scalar_advection,
+            transport_courant_max: c.transport_courant_max,
             lateral: c.lateral,
             eddy_viscosity: c.eddy_viscosity,
             turbulent_prandtl: c.turbulent_prandtl,
@@ -341,6 +344,7 @@ impl AirModelOptions {
             formulation: self.formulation,
             advection: self.advection,
             scalar_advection: self.scalar_advection,
+            transport_courant_max: self.transport_courant_max,
             lateral: self.lateral,
             eddy_viscosity: self.eddy_viscosity,
             turbulent_prandtl: self.turbulent_prandtl,

@@ -31,6 +31,77 @@ pub struct AtmosphereSpec {
     /// The part of the fire grid the air model covers (`[atmosphere.window]`).
     #[serde(default)]
     pub window: WindowSpec,
+    /// The wind the fire's spread law sees in the coupled air (`[atmosphere.fire_wind]`).
+    #[serde(default)]
+    pub fire_wind: FireWindSpec,
+}
+
+/// How the coupled air's wind reaches the fire's spread law (`[atmosphere.fire_wind]`).
+///
+/// The spread laws (Cruz et al. 2005 for crown fire, Rothermel 1972 with Albini & Baughman's
+/// wind adjustment for surface fuels) give the rate of spread from the *open* wind 10 m above
+/// the ground measured away from the fire: the wind of the weather station or the anemometer
+/// upwind of the experimental plot. The fires they were fitted on drew their own indraft, so
+/// the law already carries the effect of a fire's own near-field flow on its spread. The air
+/// model resolves that flow: at a burning cell of a 20-m grid, under the column of the
+/// updraft, the resolved 10-m wind is the ambient wind plus the convergence into the plume, and
+/// feeding it to the law counts the fire's own indraft a second time (it cut paper-5.4's burnt
+/// area by about 3x against the same fire in the prescribed wind).
+///
+/// What the law does not carry, and the coupled air adds, is the flow at scales beyond the
+/// fire's own near field: the terrain's steering of the wind, the indraft of a large fire on
+/// its distant flanks, a neighbouring fire's plume, a weather change arriving through the
+/// air. [`FireWindMode::Averaged`] (the default) separates the two by the shape of the near
+/// field: the fire's own inflow converges on its plume, so its induced horizontal velocity is
+/// odd about the front (toward the fire from ahead, toward it from behind) and cancels in an
+/// average over a box centred on the front that is wider than the flaming zone and the plume's
+/// base; flows of larger scale survive the average. The box's half-width is
+/// [`FireWindSpec::average_half_width_m`].
+///
+/// How others do it: WRF-SFIRE (Mandel et al. 2011, GMD 4:591) interpolates the resolved wind
+/// of the lowest levels to a fire wind height (6.1 m by default) with a log profile and feeds
+/// it, fire-induced part included, to Rothermel's law; ForeFire-MesoNH (Filippi et al. 2009,
+/// 2011) feeds the first level's resolved wind to Balbi's physical rate of spread, which was
+/// derived for the local wind at the flame; QUIC-Fire (Linn et al. 2020) has no empirical law:
+/// its energy packets move with the resolved 3-D wind, fire-induced flow included, on ~2-m
+/// cells. The first two are [`FireWindMode::Resolved`]; their authors note that an empirical
+/// law fitted to ambient winds then sees a wind it was not fitted on (Mandel et al. 2011,
+/// section 2; Coen 2018, Fire 1:6), which is the double count `Averaged` avoids.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FireWindSpec {
+    /// Which wind.
+    pub mode: FireWindMode,
+    /// Half-width of the averaging box of [`FireWindMode::Averaged`], m. Default 100 m: the
+    /// flaming zone of a crown fire is 30-80 m deep (1 m/s over a 30-80 s residence) and its
+    /// indraft converges within about a plume-base width of it; at 20-m cells the box spans 11
+    /// x 11 cells. The choice is the plateau of the coupled head rate at the Cruz calibration
+    /// point against this width (`sim/coupled-crown-cruz` reports it).
+    pub average_half_width_m: f64,
+}
+
+impl Default for FireWindSpec {
+    fn default() -> Self {
+        Self {
+            mode: FireWindMode::Averaged,
+            average_half_width_m: 100.0,
+        }
+    }
+}
+
+/// The wind the fire's spread law takes from the coupled air (see [`FireWindSpec`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FireWindMode {
+    /// The resolved 10-m wind over each cell, averaged over a box around it (the default).
+    #[default]
+    Averaged,
+    /// The resolved 10-m wind over each cell as it is (WRF-SFIRE's and ForeFire's practice):
+    /// the fire's own indraft included.
+    Resolved,
+    /// The prescribed or weather-stream wind, as in an uncoupled run: the fire heats the air
+    /// and the aircraft fly in it, but the air does not steer the fire.
+    Ambient,
 }
 
 fn default_air_dt() -> f64 {

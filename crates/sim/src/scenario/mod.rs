@@ -718,6 +718,13 @@ pub(crate) fn check_coupled(s: &Scenario, file: &str) -> Result<(), SimError> {
             ));
         }
         check_range(file, "atmosphere.air_dt_s", a.air_dt_s, 0.1, 30.0)?;
+        check_range(
+            file,
+            "atmosphere.fire_wind.average_half_width_m",
+            a.fire_wind.average_half_width_m,
+            0.0,
+            2000.0,
+        )?;
     }
     for (n, ac) in s.aircraft.iter().enumerate() {
         let f = |x: &str| format!("aircraft[{n}].{x}");

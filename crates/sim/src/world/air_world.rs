@@ -5,6 +5,7 @@
 use crate::error::SimError;
 use crate::landscape::weather::WeatherDriver;
 use crate::scenario::coupled::AtmosphereSpec;
+use crate::scenario::coupled::FireWindSpec;
 use crate::scenario::coupled::WindowSpec;
 use crate::world::fire_world::FireWorld;
 use crate::world::window::CellBox;
@@ -31,6 +32,8 @@ pub struct AirWorld {
     pub window: Window,
     /// How the window follows the fire.
     pub window_spec: WindowSpec,
+    /// The wind the fire's spread law takes from this air.
+    pub fire_wind: FireWindSpec,
     /// Times the window grew.
     pub regrows: usize,
     /// Impulse of the aircraft forces given to the air, N s (magnitude summed per air step).
@@ -94,6 +97,7 @@ impl AirWorld {
             base_m: base,
             window,
             window_spec: spec.window.clone(),
+            fire_wind: spec.fire_wind.clone(),
             regrows: 0,
             force_applied_ns: 0.0,
             force_outside_ns: 0.0,
