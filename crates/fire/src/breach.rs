@@ -338,7 +338,18 @@ fn candidate(
             if ros <= 0.0 || !ros.is_finite() {
                 continue;
             }
-            let t_arr = st + (dist - gap).max(0.0) / ros;
+            let centre_n = fuel.centre(ni, nj);
+            let t_arr = crate::step::wavelet_arrival_s(
+                s,
+                fuel,
+                p,
+                sc,
+                n,
+                centre_n,
+                (dist - gap).max(0.0),
+                ros,
+                1.0,
+            );
             let q_in = SIGMA as f32 * t4 * dir.k * sc.phi(n, k) * sc.flame_m[n] / a;
             let c = Candidate {
                 from: n,
