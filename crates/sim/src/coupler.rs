@@ -49,8 +49,8 @@ impl FireExtent {
         let a = fire.fuel.cell_m as f64;
         let cell = |x: f64, n: usize| ((x / a).floor().max(0.0) as usize).min(n - 1);
         let mut bb: Option<CellBox> = None;
-        for g in &s.ignition {
-            let (i, j) = (cell(g.x_m, d.nx), cell(g.y_m, d.ny));
+        for (x, y) in s.ignition_points() {
+            let (i, j) = (cell(x, d.nx), cell(y, d.ny));
             bb = Some(bb.map_or((i, i, j, j), |b| {
                 (b.0.min(i), b.1.max(i), b.2.min(j), b.3.max(j))
             }));
@@ -191,7 +191,7 @@ impl World {
         let d = fire.fuel.dims;
         let to = (from + 180.0).to_radians();
         Ok(Self {
-            origin: s.ignition.first().map_or((0.0, 0.0), |g| (g.x_m, g.y_m)),
+            origin: s.first_ignition_point().unwrap_or((0.0, 0.0)),
             water_pending: d.zeros(),
             consumed_pending: d.zeros(),
             fire,

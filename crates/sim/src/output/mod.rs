@@ -1,5 +1,6 @@
 //! Writers shared by the run drivers: GIS layers of the fire ([`gis`]) and the coupled run's
-//! products ([`coupled`]). Every file goes through `airattack_io`'s atomic writes.
+//! products ([`coupled`]); the head front along the wind from an ignition line ([`front`]). Every file goes through `airattack_io`'s atomic writes.
 
 pub mod coupled;
+pub mod front;
 pub mod gis;

@@ -123,11 +123,44 @@ pub fn run_coupled(
         )?;
         t.maps.push(file);
     }
-    crate::output::coupled::write_coupled_outputs(
+    let mut summary = crate::output::coupled::write_coupled_outputs(
         s,
         out,
         &twins,
         t_branch,
         wall.elapsed().as_secs_f64(),
-    )
+    )?;
+    let front =
+        crate::output::front::write_head_front(s, &twins[0].world.fire, out, "head_front.csv")?;
+    if r.twin == crate::scenario::TwinKind::Prescribed {
+        summary["prescribed"] = run_prescribed_twin(s, file, out)?;
+    }
+    if let Some(front) = front {
+        summary["head_front"] = front;
+    }
+    if summary.get("head_front").is_some() || summary.get("prescribed").is_some() {
+        airattack_io::table::write_json(&out.join("summary.json"), &summary)?;
+    }
+    Ok(summary)
+}
+
+/// `[run] twin = "prescribed"`: the same scenario without `[atmosphere]`, the fire in the
+/// prescribed wind, run into `out/prescribed/` (its own summary, maps and `head_front.csv`);
+/// returns its summary for the coupled run's.
+fn run_prescribed_twin(
+    s: &Scenario,
+    file: &str,
+    out: &Path,
+) -> Result<serde_json::Value, SimError> {
+    let mut p = s.clone();
+    p.atmosphere = None;
+    if let Some(r) = p.run.as_mut() {
+        r.twin = crate::scenario::TwinKind::NoDrops;
+    }
+    let dir = out.join("prescribed");
+    std::fs::create_dir_all(&dir).map_err(|source| airattack_io::IoError::Write {
+        path: dir.clone(),
+        source,
+    })?;
+    crate::run::fire::run_fire(&p, file, &dir, &mut |_| {})
 }

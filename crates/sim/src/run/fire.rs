@@ -38,7 +38,10 @@ pub fn run_fire(
     };
     let gis = write_fire_products(s, out, &w, &r, &mut rec)?;
     let wall_s = wall.elapsed().as_secs_f64();
-    let summary = fire_summary(s, &w, &rec, head_ros, gis, wall_s);
+    let mut summary = fire_summary(s, &w, &rec, head_ros, gis, wall_s);
+    if let Some(front) = crate::output::front::write_head_front(s, &w, out, "head_front.csv")? {
+        summary["head_front"] = front;
+    }
     write_json(&out.join("summary.json"), &summary)?;
     write_fire_report(s, out, &w, &rec, &summary, head_ros, wall_s)?;
     Ok(summary)
@@ -73,11 +76,7 @@ fn run_to_end(
     r: &RunSpec,
     progress: &mut dyn FnMut(f64),
 ) -> Result<FireRecord, SimError> {
-    let first = s
-        .ignition
-        .first()
-        .map(|g| (g.x_m, g.y_m))
-        .unwrap_or((0.0, 0.0));
+    let first = s.first_ignition_point().unwrap_or((0.0, 0.0));
     let mut maps: Vec<f64> = r.map_times_s.clone();
     maps.sort_by(f64::total_cmp);
     let mut rec = FireRecord {

@@ -11,7 +11,9 @@ use airattack_fire as fire;
 pub mod air;
 pub mod coupled;
 pub mod flight;
+pub mod ignition;
 pub mod landscape;
+pub mod surface;
 pub mod weather;
 
 use crate::error::{check_range, SimError};
@@ -61,6 +63,9 @@ pub struct Scenario {
     /// Ignitions.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub ignition: Vec<IgnitionSpec>,
+    /// Line ignitions lit by walkers at a lighting speed (`[[ignition_line]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ignition_line: Vec<crate::scenario::ignition::IgnitionLineSpec>,
     /// Run control and outputs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run: Option<RunSpec>,
@@ -171,13 +176,22 @@ impl TerrainSpec {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct FuelSpec {
-    /// Fuel-bed thickness h_t (mean tree height), m.
+    /// Fuel-bed thickness h_t (mean tree height), m (left out, 0, with `[fuel.surface]`).
+    #[serde(default)]
     pub thickness_m: f64,
-    /// Dry fuel load rho, kg/m^2.
+    /// Dry fuel load rho, kg/m^2 (left out, 0, with `[fuel.surface]`).
+    #[serde(default)]
     pub load_kg_m2: f64,
-    /// Moisture H_mu, kg water per kg dry fuel.
+    /// Moisture H_mu, kg water per kg dry fuel (left out, 0, with `[fuel.surface]`).
+    #[serde(default)]
     pub moisture: f64,
-    /// Heat of combustion q, J/kg.
+    /// A Rothermel surface fuel model on every fuel cell instead of the hand-set bed
+    /// (`[fuel.surface]`: a standard model by name or a measured one), fitted to the fire model
+    /// as a landscape's surface fuels are; patches stay hand-set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface: Option<crate::scenario::surface::SurfaceFuelSpec>,
+    /// Heat of combustion q, J/kg (of the hand-set bed and of patches; a `[fuel.surface]`
+    /// bed takes its model's heat content).
     #[serde(default = "default_heat")]
     pub heat_j_kg: f64,
     /// Rectangles with other fuel (or none), applied in order.
@@ -302,6 +316,9 @@ pub enum TwinKind {
     /// The same flights in the constant boundary wind instead of the air model's (paper 5.3,
     /// Figs. 17-24); needs `[atmosphere]`.
     ConstantWind,
+    /// The same fire without the air model, in the scenario's prescribed wind (the uncoupled
+    /// run beside the coupled one); needs `[atmosphere]` and no `[[aircraft]]`.
+    Prescribed,
 }
 
 fn default_fire_dt() -> f64 {
@@ -365,7 +382,10 @@ impl Scenario {
                 ));
             }
         }
-        let has_fire = self.fuel.is_some() || self.landscape.is_some() || !self.ignition.is_empty();
+        let has_fire = self.fuel.is_some()
+            || self.landscape.is_some()
+            || !self.ignition.is_empty()
+            || !self.ignition_line.is_empty();
         if has_fire {
             for (table, present) in [
                 ("air", self.air.is_some()),
@@ -493,12 +513,12 @@ impl Scenario {
                 _ => {}
             }
         }
-        if self.ignition.is_empty() {
+        if self.ignition.is_empty() && self.ignition_line.is_empty() {
             return Err(SimError::config(
                 file,
                 "ignition",
                 "(none)",
-                "at least one [[ignition]] inside the domain",
+                "at least one [[ignition]] or [[ignition_line]] inside the domain",
             ));
         }
         let r = self.run.as_ref().ok_or_else(|| {
@@ -554,7 +574,30 @@ impl Scenario {
                 r.duration_s,
             )?;
         }
+        for (n, l) in self.ignition_line.iter().enumerate() {
+            l.check(file, n, w, h, r.duration_s)?;
+        }
         Ok(())
+    }
+
+    /// The points that anchor the fire's first extent: every `[[ignition]]` point and the ends
+    /// of every `[[ignition_line]]`, m from the south-west corner.
+    pub fn ignition_points(&self) -> Vec<(f64, f64)> {
+        let mut v: Vec<(f64, f64)> = self.ignition.iter().map(|g| (g.x_m, g.y_m)).collect();
+        for l in &self.ignition_line {
+            v.push((l.x0_m, l.y0_m));
+            v.push((l.x1_m, l.y1_m));
+        }
+        v
+    }
+
+    /// Where the fire starts: the first `[[ignition]]` point, else the first line's lighting
+    /// start.
+    pub fn first_ignition_point(&self) -> Option<(f64, f64)> {
+        self.ignition
+            .first()
+            .map(|g| (g.x_m, g.y_m))
+            .or_else(|| self.ignition_line.first().map(|l| l.start_point()))
     }
 
     /// The scenario as TOML a user can copy and edit.
@@ -565,9 +608,35 @@ impl Scenario {
 
 /// Range checks of a `[fuel]` table.
 fn check_fuel(f: &FuelSpec, file: &str) -> Result<(), SimError> {
-    check_range(file, "fuel.thickness_m", f.thickness_m, 0.1, 120.0)?;
-    check_range(file, "fuel.load_kg_m2", f.load_kg_m2, 0.01, 50.0)?;
-    check_range(file, "fuel.moisture", f.moisture, 0.0, 3.0)?;
+    if let Some(sf) = &f.surface {
+        for (field, v) in [
+            ("fuel.thickness_m", f.thickness_m),
+            ("fuel.load_kg_m2", f.load_kg_m2),
+            ("fuel.moisture", f.moisture),
+        ] {
+            if v != 0.0 {
+                return Err(SimError::config(
+                    file,
+                    field,
+                    v,
+                    "left out with [fuel.surface] (the surface model and its fit set the bed)",
+                ));
+            }
+        }
+        if f.canopy.is_some() {
+            return Err(SimError::config(
+                file,
+                "fuel.canopy",
+                "(a table)",
+                "left out with [fuel.surface] (a canopy over a fitted surface bed is a landscape's)",
+            ));
+        }
+        sf.check(file)?;
+    } else {
+        check_range(file, "fuel.thickness_m", f.thickness_m, 0.1, 120.0)?;
+        check_range(file, "fuel.load_kg_m2", f.load_kg_m2, 0.01, 50.0)?;
+        check_range(file, "fuel.moisture", f.moisture, 0.0, 3.0)?;
+    }
     check_range(file, "fuel.heat_j_kg", f.heat_j_kg, 1e6, 3e7)?;
     if let Some(c) = &f.canopy {
         check_range(file, "fuel.canopy.cover_pct", c.cover_pct, 0.0, 100.0)?;
@@ -672,6 +741,18 @@ pub fn check_file_name(file: &str, field: &str, name: &str) -> Result<(), SimErr
 }
 
 pub(crate) fn check_coupled(s: &Scenario, file: &str) -> Result<(), SimError> {
+    if s.run
+        .as_ref()
+        .is_some_and(|r| r.twin == TwinKind::Prescribed)
+        && (s.atmosphere.is_none() || !s.aircraft.is_empty())
+    {
+        return Err(SimError::config(
+            file,
+            "run.twin",
+            "prescribed",
+            "a scenario with [atmosphere] and no [[aircraft]] (it runs the same fire without the air model beside the coupled run)",
+        ));
+    }
     if s.atmosphere.is_none() && s.aircraft.is_empty() {
         if s.run
             .as_ref()

@@ -58,6 +58,33 @@ pub fn apply(w: &mut FireWorld, s: &Scenario, file: &str, t_s: f64) -> Result<()
     Ok(())
 }
 
+/// Which scenario entry an ignition comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Source {
+    /// `[[ignition]]` number n.
+    Point(usize),
+    /// A cell of `[[ignition_line]]` number n.
+    Line(usize),
+}
+
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Source::Point(n) => write!(f, "ignition[{n}]"),
+            Source::Line(n) => write!(f, "ignition_line[{n}]"),
+        }
+    }
+}
+
+/// An ignition not yet lit: the point, its time and its source.
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    x_m: f64,
+    y_m: f64,
+    t_s: f64,
+    source: Source,
+}
+
 /// Everything the fire model needs, built from a scenario.
 #[derive(Clone)]
 pub struct FireWorld {
@@ -76,8 +103,8 @@ pub struct FireWorld {
     pub wind_v10_mps: Vec<f32>,
     /// Geographic position of the domain centre.
     pub centre: GeoOrigin,
-    /// Ignitions not yet lit: (x, y, t, index in the scenario).
-    pending: Vec<(f64, f64, f64, usize)>,
+    /// Ignitions not yet lit, by time.
+    pending: Vec<Pending>,
     /// The scenario's weather stream, loaded by [`apply`] on its first call.
     pub weather: Option<crate::landscape::weather::WeatherDriver>,
     /// A landscape's fuel loads by moisture class (padded), for the weather stream.
@@ -107,15 +134,25 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
                 .unwrap_or(TerrainSpec::Flat { base_m: 0.0 })
                 .shape();
             let terrain = Terrain::synthetic(dims, d.cell_m, &shape);
-            FuelBed::uniform(
-                &terrain,
-                CellFuel {
-                    thickness_m: f.thickness_m as f32,
-                    load_kg_m2: f.load_kg_m2 as f32,
-                    moisture: f.moisture as f32,
-                    heat_j_kg: f.heat_j_kg as f32,
-                },
-            )
+            match &f.surface {
+                None => FuelBed::uniform(
+                    &terrain,
+                    CellFuel {
+                        thickness_m: f.thickness_m as f32,
+                        load_kg_m2: f.load_kg_m2 as f32,
+                        moisture: f.moisture as f32,
+                        heat_j_kg: f.heat_j_kg as f32,
+                    },
+                ),
+                Some(sf) => {
+                    let b = sf.bed(file, d.cell_m, &params)?;
+                    let u10 = s.wind.as_ref().map_or(0.0, |w| w.speed_10m_mps);
+                    eprintln!("{}", b.note(u10));
+                    let mut bed = FuelBed::uniform(&terrain, b.cell);
+                    bed.wind_law = vec![b.wind_law; dims.len()];
+                    bed
+                }
+            }
         }
         (None, None) => return Err(missing("fuel")),
     };
@@ -132,6 +169,8 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
                 let (x, y) = ((i as f64 + 0.5) * d.cell_m, (j as f64 + 0.5) * d.cell_m);
                 if x >= p.x0_m && x < p.x1_m && y >= p.y0_m && y < p.y1_m {
                     fuel.set(i, j, cf);
+                    // A patch is a hand-set bed: the crown bed's wind law.
+                    fuel.wind_law[dims.idx(i, j)] = fire::BedWind::Crown;
                 }
             }
         }
@@ -144,25 +183,55 @@ pub fn build_fire(s: &Scenario, file: &str) -> Result<FireWorld, SimError> {
     let state = fire::State::new(&fuel, &params);
     let scratch = fire::Scratch::new(&fuel, &params);
     let (wind_u10_mps, wind_v10_mps) = wind_10m(s, file, dims)?;
-    let mut pending: Vec<(f64, f64, f64, usize)> = s
+    let mut pending: Vec<Pending> = s
         .ignition
         .iter()
         .enumerate()
-        .map(|(n, g)| (g.x_m, g.y_m, g.t_s, n))
+        .map(|(n, g)| Pending {
+            x_m: g.x_m,
+            y_m: g.y_m,
+            t_s: g.t_s,
+            source: Source::Point(n),
+        })
         .collect();
-    pending.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.3.cmp(&b.3)));
-    for &(x, y, _, n) in &pending {
-        if let Some((i, j)) = fuel.cell_at(x, y) {
+    for &Pending {
+        x_m, y_m, source, ..
+    } in &pending
+    {
+        if let Some((i, j)) = fuel.cell_at(x_m, y_m) {
             if !fuel.burnable(dims.idx(i, j)) {
                 return Err(SimError::config(
                     file,
-                    &format!("ignition[{n}]"),
-                    format!("({x}, {y})"),
+                    &source.to_string(),
+                    format!("({x_m}, {y_m})"),
                     "a point on a cell with fuel",
                 ));
             }
         }
     }
+    for (n, l) in s.ignition_line.iter().enumerate() {
+        let lit: Vec<Pending> = l
+            .cells(d.nx, d.ny, d.cell_m)
+            .into_iter()
+            .filter(|&(i, j, ..)| fuel.burnable(dims.idx(i, j)))
+            .map(|(_, _, x_m, y_m, t_s)| Pending {
+                x_m,
+                y_m,
+                t_s,
+                source: Source::Line(n),
+            })
+            .collect();
+        if lit.is_empty() {
+            return Err(SimError::config(
+                file,
+                &format!("ignition_line[{n}]"),
+                format!("({}, {}) to ({}, {})", l.x0_m, l.y0_m, l.x1_m, l.y1_m),
+                "a segment crossing at least one cell with fuel",
+            ));
+        }
+        pending.extend(lit);
+    }
+    pending.sort_by(|a, b| a.t_s.total_cmp(&b.t_s).then(a.source.cmp(&b.source)));
     let w = FireWorld {
         wind_u10_mps,
         wind_v10_mps,
@@ -302,11 +371,25 @@ impl FireWorld {
 
     /// Light every ignition due by `t_s`.
     pub fn light_due(&mut self, t_s: f64, file: &str) -> Result<(), SimError> {
-        while let Some(&(x, y, t, n)) = self.pending.first() {
-            if t > t_s + 1e-9 {
-                break;
+        let due = self
+            .pending
+            .iter()
+            .position(|p| p.t_s > t_s + 1e-9)
+            .unwrap_or(self.pending.len());
+        let lit: Vec<Pending> = self.pending.drain(..due).collect();
+        for Pending {
+            x_m: x,
+            y_m: y,
+            t_s: t,
+            source,
+        } in lit
+        {
+            if let (Source::Line(_), Some((i, j))) = (source, self.fuel.cell_at(x, y)) {
+                // A walker does not relight a cell the fire has already reached.
+                if self.state.arrival_s[self.fuel.dims.idx(i, j)].is_finite() {
+                    continue;
+                }
             }
-            self.pending.remove(0);
             ignite(
                 &mut self.state,
                 &self.params,
@@ -320,7 +403,7 @@ impl FireWorld {
                 FireError::IgnitionOutside { .. } | FireError::IgnitionNotBurnable { .. } => {
                     SimError::config(
                         file,
-                        &format!("ignition[{n}]"),
+                        &source.to_string(),
                         format!("({x}, {y})"),
                         e.to_string(),
                     )
