@@ -25,6 +25,11 @@ pub fn validation_cases() -> Vec<Case> {
             run: case_hamada,
         },
         Case {
+            name: "sim/csiro-f19",
+            reference: "CSIRO grassland fire F19 (Cheney et al. 1993; Mell et al. 2007, Int. J. Wildland Fire 16:1-22; FDS Validation/CSIRO_Grassland_Fires, Case_F19_exp.csv): head front 80 m at 56 s, 120 m at 86 s, 200 m at 138 s from the ignition line; coupled within +-20 %, the prescribed-wind run reported",
+            run: case_csiro_f19,
+        },
+        Case {
             name: "sim/van-wagner-1977",
             reference: "Van Wagner (1977) eq 4 worked example: CBH 6 m, FMC 100 % -> (0.010 x 6 x 3050)^1.5 = 2475.6 kW/m",
             run: case_van_wagner,
@@ -267,4 +272,106 @@ fn case_hamada() -> CaseOutcome {
         ));
     }
     CaseOutcome { checks, note }
+}
+
+/// F19's measured head front: (time s, m from the ignition strip's upwind edge).
+const F19_FRONT: [(f64, f64); 3] = [(56.0, 80.0), (86.0, 120.0), (138.0, 200.0)];
+
+/// The built-in `csiro-f19` scenario run coupled (the air model at its `[atmosphere]` defaults,
+/// whatever they are) and in its prescribed wind, the head front along the plot's centreline at
+/// the measured times against the measurements: coupled within +-20 %, prescribed reported.
+fn case_csiro_f19() -> CaseOutcome {
+    let mut checks = Vec::new();
+    let name = "csiro-f19";
+    let s = match crate::Scenario::load(name) {
+        Ok(s) => s,
+        Err(e) => {
+            return CaseOutcome {
+                checks: vec![Check::within("scenario loads", 1.0, f64::NAN, 1.0, 1.0)],
+                note: e.to_string(),
+            }
+        }
+    };
+    // Past the last time by a few cells' crossing (4-m cells at about 1 m/s), so the
+    // interpolation at 138 s has the next cell's arrival.
+    let t_end = F19_FRONT[2].0 + 12.0;
+    let coupled = f19_front_coupled(&s, t_end);
+    let mut prescribed_s = s.clone();
+    prescribed_s.atmosphere = None;
+    let prescribed = f19_front_prescribed(&prescribed_s, t_end);
+    let mut note =
+        String::from("head front (m from the strip's upwind edge) coupled / prescribed:");
+    for (k, &(t, want)) in F19_FRONT.iter().enumerate() {
+        let (c, p) = (
+            coupled.as_ref().map_or(f64::NAN, |v| v[k]),
+            prescribed.as_ref().map_or(f64::NAN, |v| v[k]),
+        );
+        note.push_str(&format!(" {t:.0} s: {c:.1} / {p:.1} (measured {want:.0});"));
+        checks.push(Check::within(
+            format!("coupled head front at {t:.0} s (m)"),
+            want,
+            c,
+            0.8 * want,
+            1.2 * want,
+        ));
+        checks.push(Check::report(
+            format!("prescribed-wind head front at {t:.0} s (m)"),
+            want,
+            p,
+        ));
+    }
+    for (label, r) in [("coupled", &coupled), ("prescribed", &prescribed)] {
+        if let Err(e) = r {
+            note.push_str(&format!(" {label} run failed: {e};"));
+        }
+    }
+    CaseOutcome { checks, note }
+}
+
+/// The head front at [`F19_FRONT`]'s times, measured from the fuel's upwind edge on the front
+/// ray (the ignition strip's upwind edge: the line runs along the strip's middle).
+fn f19_fronts(
+    s: &crate::Scenario,
+    w: &crate::world::fire_world::FireWorld,
+) -> Result<Vec<f64>, crate::SimError> {
+    use crate::output::front::{front_distance_m, front_ray};
+    let (origin, dir) = front_ray(s).ok_or_else(|| {
+        crate::SimError::Model("csiro-f19 has no [[ignition_line]] and [wind]".into())
+    })?;
+    // Back from the line to the first cell without fuel, in 1-cm steps.
+    let d = w.fuel.dims;
+    let mut back = 0.0;
+    while back < 1000.0 {
+        let (x, y) = (origin.0 - back * dir.0, origin.1 - back * dir.1);
+        match w.fuel.cell_at(x, y) {
+            Some((i, j)) if w.fuel.burnable(d.idx(i, j)) => back += 0.01,
+            _ => break,
+        }
+    }
+    Ok(F19_FRONT
+        .iter()
+        .map(|&(t, _)| back + front_distance_m(w, origin, dir, t))
+        .collect())
+}
+
+fn f19_front_coupled(s: &crate::Scenario, t_end: f64) -> Result<Vec<f64>, crate::SimError> {
+    let file = "built-in scenario `csiro-f19`";
+    let mut w = crate::coupler::World::new(s, file)?;
+    while w.t_s() < t_end - 1e-9 {
+        w.tick()?;
+    }
+    f19_fronts(s, &w.fire)
+}
+
+fn f19_front_prescribed(s: &crate::Scenario, t_end: f64) -> Result<Vec<f64>, crate::SimError> {
+    let file = "built-in scenario `csiro-f19` (prescribed wind)";
+    let mut w = crate::world::fire_world::build_fire(s, file)?;
+    let dt = s.run.as_ref().map_or(1.0, |r| r.fire_dt_s);
+    w.light_due(0.0, file)?;
+    while w.state.t_s < t_end - 1e-9 {
+        let t = w.state.t_s;
+        w.light_due(t + dt, file)?;
+        w.step(dt, None)?;
+    }
+    f19_fronts(s, &w)
 }

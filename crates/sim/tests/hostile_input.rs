@@ -126,3 +126,60 @@ fn spotting_settings_out_of_range_or_of_the_wrong_type_are_refused_by_name() {
     let p = s.fire.expect("[fire] given");
     assert_eq!((p.seed, p.spotting), (42, false));
 }
+
+/// The built-in F19 scenario with one edit.
+fn f19_with(from: &str, to: &str) -> String {
+    let text = airattack_sim::scenario::builtin_text("csiro-f19").expect("csiro-f19 is built in");
+    assert!(text.contains(from), "{from}");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn a_surface_fuel_model_that_does_not_exist_is_refused_with_the_names_allowed() {
+    let e = refusal(&f19_with(
+        "model = \"custom\"\ndead_1h_pct = 6.2\n\n[fuel.surface.custom]\nload_1h_kg_m2 = 0.311\ndepth_m = 0.51\nsavr_1h_per_m = 9770.0\ndead_extinction_pct = 15.0\n",
+        "model = \"GR99\"\ndead_1h_pct = 6.2\n",
+    ));
+    assert!(
+        e.contains("fuel.surface.model")
+            && e.contains("GR99")
+            && e.contains("GR4")
+            && e.contains("FM3"),
+        "{e}"
+    );
+    checked(&f19_with("model = \"custom\"", "model = \"custom\"")).expect("the built-in is valid");
+}
+
+#[test]
+fn an_ignition_line_outside_the_domain_or_with_a_non_positive_speed_is_refused() {
+    let e = refusal(&f19_with("y1_m = 249.0", "y1_m = 349.0"));
+    assert!(
+        e.contains("ignition_line[0].y1_m") && e.contains("349"),
+        "{e}"
+    );
+    for v in ["0.0", "-1.56"] {
+        let e = refusal(&f19_with(
+            "light_speed_mps = 1.56",
+            &format!("light_speed_mps = {v}"),
+        ));
+        assert!(e.contains("ignition_line[0].light_speed_mps"), "{e}");
+    }
+}
+
+#[test]
+fn a_hand_set_bed_beside_a_surface_model_is_refused() {
+    let e = refusal(&f19_with("[fuel]\n", "[fuel]\nload_kg_m2 = 3.0\n"));
+    assert!(
+        e.contains("fuel.load_kg_m2") && e.contains("[fuel.surface]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_prescribed_twin_needs_the_air_model() {
+    let e = refusal(&BASE.replace(
+        "duration_s = 900.0",
+        "duration_s = 900.0\ntwin = \"prescribed\"",
+    ));
+    assert!(e.contains("run.twin") && e.contains("prescribed"), "{e}");
+}
