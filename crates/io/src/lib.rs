@@ -10,6 +10,7 @@ pub mod atomic;
 pub mod geotiff;
 pub mod image;
 pub mod lcp;
+pub mod netcdf;
 pub mod plot;
 pub mod polygon_check;
 pub mod proj;
