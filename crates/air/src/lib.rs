@@ -45,6 +45,7 @@ pub mod advection;
 pub mod atmosphere;
 pub mod boundary;
 pub mod chemistry;
+pub mod diagnostics;
 pub mod diffusion;
 pub mod finite_volume;
 pub mod forces;
