@@ -414,4 +414,6 @@ pub struct Twin {
     pub world: World,
     /// Map files drawn so far.
     pub maps: Vec<String>,
+    /// `air_fields_*.nc` files written so far (name, time, bytes).
+    pub fields: Vec<(String, f64, u64)>,
 }

@@ -114,12 +114,35 @@ pub(crate) fn write_coupled_outputs(
         files.push((g.clone(), "GIS product of the run with drops".into()));
     }
     files.extend(write_tracks(s, out, drop_w)?);
+    for t in twins {
+        for (f, _, _) in &t.fields {
+            files.push((f.clone(), format!("the air's fields (CF NetCDF), {}", t.label.replace('_', " "))));
+        }
+    }
     let air_figs = match &drop_w.air {
         Some(a) => air_slices(out, a, &drop_w.fire)?,
         None => Vec::new(),
     };
     let totals = Totals::of(drop_w, base_w, &drops);
-    let summary = coupled_summary(s, twins, &totals, &drops, t_branch, wall_s);
+    let mut summary = coupled_summary(s, twins, &totals, &drops, t_branch, wall_s);
+    summary["air_fields"] = json!(twins
+        .iter()
+        .flat_map(|t| t.fields.iter().map(move |(f, time, bytes)| json!({"twin": t.label, "file": f, "time_s": time, "bytes": bytes})))
+        .collect::<Vec<_>>());
+    summary["plume"] = json!(twins
+        .iter()
+        .filter_map(|t| {
+            let a = t.world.air.as_ref()?;
+            let mut p = crate::output::air_fields::plume_summary(
+                &a.state,
+                &a.params,
+                heat_centroid(a, &t.world.fire),
+                &working_heights(s),
+            );
+            p["twin"] = json!(t.label);
+            Some(p)
+        })
+        .collect::<Vec<_>>());
     write_json(&out.join("summary.json"), &summary)?;
     write_report(
         &out.join("report.html"),
@@ -390,6 +413,41 @@ fn coupled_summary(
         "wall_time_s": wall_s,
         "model_wall_time": walls,
     })
+}
+
+/// The fire's heat centroid (the heat-release-weighted centre of the burning cells inside the
+/// air window), m from the window's south-west corner; None when nothing burns there.
+fn heat_centroid(a: &AirWorld, fire: &FireWorld) -> Option<[f64; 2]> {
+    let fd = fire.fuel.dims;
+    let (w, c) = (a.window, a.params.cell_m());
+    let (mut sx, mut sy, mut sw) = (0.0, 0.0, 0.0);
+    for j in 0..w.ny {
+        for i in 0..w.nx {
+            let h = fire.state.hrr_w_m2[fd.idx(w.i0 + i, w.j0 + j)] as f64;
+            if h > 0.0 {
+                sx += h * (i as f64 + 0.5) * c;
+                sy += h * (j as f64 + 0.5) * c;
+                sw += h;
+            }
+        }
+    }
+    (sw > 0.0).then(|| [sx / sw, sy / sw])
+}
+
+/// The aircraft's working heights above the ground: each one's drop and cruise heights, once
+/// each, in order (60 m, the smoke map's layer, without aircraft).
+fn working_heights(s: &Scenario) -> Vec<f64> {
+    let mut h: Vec<f64> = s
+        .aircraft
+        .iter()
+        .flat_map(|a| [a.drop_agl_m, a.cruise_agl_m])
+        .collect();
+    if h.is_empty() {
+        h.push(60.0);
+    }
+    h.sort_by(f64::total_cmp);
+    h.dedup();
+    h
 }
 
 /// The report's table: key figures, each drop, each twin's wall times.

@@ -1,5 +1,6 @@
 //! Writers shared by the run drivers: GIS layers of the fire ([`gis`]) and the coupled run's
 //! products ([`coupled`]). Every file goes through `airattack_io`'s atomic writes.
 
+pub mod air_fields;
 pub mod coupled;
 pub mod gis;

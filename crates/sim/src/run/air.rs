@@ -6,6 +6,7 @@
 //! vertical x-z slice: velocity (speed with arrows), temperature, smoke, visibility and each gas.
 
 use crate::error::SimError;
+use crate::output::air_fields;
 use crate::scenario::air::AirScenario;
 use crate::scenario::air::BandProfile;
 use airattack_air::{
@@ -103,6 +104,18 @@ pub fn run(
     let mut rows = vec![row(&st, &p, 0.0, &air::StepReport::default(), s.dt_s)];
     let mut books = Books::default();
     let mut pictures = Vec::new();
+    let mut fields = Vec::new();
+    let geo = air_fields::AirGeo {
+        x0_m: 0.0,
+        y0_m: 0.0,
+        plane: airattack_io::netcdf::NcPlane::Local,
+        attrs: vec![
+            ("title", "airattack air-only run: the air above a prescribed burning band".into()),
+            ("source", "airattack fire-scene air model (Liu, Liu & Tian 2024, section 3.2)".into()),
+            ("coordinates_note", "x, y: m east and north of the domain's south-west corner in a local frame with no geographic anchor; z: m above sea level".into()),
+        ],
+        numbers: Vec::new(),
+    };
     for n in 1..=steps {
         prescribe(s, &mut inp, st.time_s, s.dt_s);
         let rep = air::step(&mut st, &p, &inp, &mut scratch, s.dt_s)
@@ -111,8 +124,14 @@ pub fn run(
         if n % every == 0 || n == steps {
             rows.push(row(&st, &p, st.time_s, &rep, s.dt_s));
         }
-        if outputs.binary_search(&n).is_ok() {
+        let at_output = outputs.binary_search(&n).is_ok();
+        if at_output {
             pictures.extend(draw(s, &st, &p, out)?);
+        }
+        if at_output || s.fields_every_steps.is_some_and(|k| n % k == 0) {
+            let name = air_fields::file_name("", st.time_s);
+            let bytes = air_fields::write_air_fields(&out.join(&name), &st, &p, &geo)?;
+            fields.push(serde_json::json!({"file": name, "time_s": st.time_s, "bytes": bytes}));
         }
         if n % 20 == 0 || n == steps {
             progress(n as f64 / steps as f64);
@@ -148,11 +167,24 @@ pub fn run(
         "heat_added_j": books.heat_in,
         "projection": { "max_divergence": books.max_div, "mean_pcg_iterations": books.iters as f64 / steps as f64 },
         "outputs": pictures,
+        "air_fields": fields,
+        "plume": air_fields::plume_summary(&st, &p, band_centre(s), &PLUME_HEIGHTS_AGL_M),
     });
     let text =
         serde_json::to_string_pretty(&summary).map_err(|e| SimError::Model(e.to_string()))?;
     write_atomic(&out.join("summary.json"), text.as_bytes())?;
     Ok(summary)
+}
+
+/// Heights above the ground of the air-only summary's peak updrafts, m: the paper 5.4
+/// helicopter's drop and cruise heights and the coupled maps' working height.
+pub const PLUME_HEIGHTS_AGL_M: [f64; 3] = [30.0, 60.0, 90.0];
+
+/// Centre of the burning band, m from the south-west corner (None without a fire).
+fn band_centre(s: &AirScenario) -> Option<[f64; 2]> {
+    let f = s.fire.as_ref()?;
+    let (y0, y1) = (f.y0_m.unwrap_or(0.0), f.y1_m.unwrap_or(s.ny as f64 * s.cell_m));
+    Some([0.5 * (f.x0_m + f.x1_m), 0.5 * (y0 + y1)])
 }
 
 /// The steps after which the pictures are drawn: the scenario's output times and the last step,

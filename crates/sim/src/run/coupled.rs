@@ -36,10 +36,12 @@ pub fn run_coupled(
     maps.sort_by(f64::total_cmp);
     let has_twin = first_drop.is_some();
     let total = t_branch + (r.duration_s - t_branch) * if has_twin { 2.0 } else { 1.0 };
+    let fields_every = s.atmosphere.as_ref().and_then(|a| a.fields_every_steps);
     let mut shared = Twin {
         label: "drops",
         world,
         maps: Vec::new(),
+        fields: Vec::new(),
     };
     let f_shared = t_branch / total;
     run_until(
@@ -47,6 +49,7 @@ pub fn run_coupled(
         t_branch,
         r.series_dt_s,
         &maps,
+        fields_every,
         out,
         &s.name,
         progress,
@@ -59,6 +62,7 @@ pub fn run_coupled(
             label: "no_drops",
             world: shared.world.clone(),
             maps: Vec::new(),
+        fields: Vec::new(),
         };
         base.world.disable_drops();
         // Maps before the branch are the same picture for both twins.
@@ -67,12 +71,22 @@ pub fn run_coupled(
             let _ = std::fs::copy(out.join(m), out.join(&to));
             base.maps.push(to);
         }
+        for (f, t, bytes) in &shared.fields {
+            let to = f.replacen("_drops_", "_no_drops_", 1);
+            let data = std::fs::read(out.join(f)).map_err(|source| airattack_io::IoError::Read {
+                path: out.join(f),
+                source,
+            })?;
+            airattack_io::write_atomic(&out.join(&to), &data)?;
+            base.fields.push((to, *t, *bytes));
+        }
         let f_twin = (r.duration_s - t_branch) / total;
         run_until(
             &mut shared,
             r.duration_s,
             r.series_dt_s,
             &maps,
+            fields_every,
             out,
             &s.name,
             progress,
@@ -84,6 +98,7 @@ pub fn run_coupled(
             r.duration_s,
             r.series_dt_s,
             &maps,
+            fields_every,
             out,
             &s.name,
             progress,
@@ -98,6 +113,7 @@ pub fn run_coupled(
             r.duration_s,
             r.series_dt_s,
             &maps,
+            fields_every,
             out,
             &s.name,
             progress,

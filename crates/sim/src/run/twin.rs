@@ -4,6 +4,7 @@
 use crate::coupler::Twin;
 
 use crate::error::SimError;
+use crate::output::air_fields;
 use crate::output::coupled::draw_map;
 use crate::scenario::Scenario;
 use std::path::Path;
@@ -20,14 +21,34 @@ pub(crate) fn first_drop_s(s: &Scenario) -> Option<f64> {
         .reduce(f64::min)
 }
 
-/// Run `twin` until `t_end`, sampling every `series_dt`, drawing maps at `map_times` and
-/// reporting progress as `done + share * fraction` (shared by both coupled drivers).
+/// Write the air's fields of `w` now (`air_fields_LABEL_tNNNNNNs.nc`), if it has an air model,
+/// and add the file to `files`.
+fn write_fields(
+    files: &mut Vec<(String, f64, u64)>,
+    w: &crate::coupler::World,
+    label: &str,
+    out: &Path,
+    name: &str,
+) -> Result<(), SimError> {
+    let Some(a) = &w.air else { return Ok(()) };
+    let file = air_fields::file_name(label, a.state.time_s);
+    let geo = air_fields::AirGeo::of_world(a, &w.fire, name);
+    let bytes = air_fields::write_air_fields(&out.join(&file), &a.state, &a.params, &geo)?;
+    if !files.iter().any(|f| f.0 == file) {
+        files.push((file, a.state.time_s, bytes));
+    }
+    Ok(())
+}
+
+/// Run `twin` until `t_end`, sampling every `series_dt`, drawing maps (and writing the air's
+/// fields) at `map_times`, the fields also every `fields_every` air steps, and reporting progress as `done + share * fraction` (shared by both coupled drivers).
 #[allow(clippy::too_many_arguments)] // reason: the run loop's outputs and progress share, passed as they are
 pub(crate) fn run_until(
     twin: &mut Twin,
     t_end: f64,
     series_dt: f64,
     map_times: &[f64],
+    fields_every: Option<usize>,
     out: &Path,
     name: &str,
     progress: &mut dyn FnMut(f64),
@@ -52,11 +73,19 @@ pub(crate) fn run_until(
             );
             draw_map(out, &file, &title, w)?;
             twin.maps.push(file);
+            write_fields(&mut twin.fields, w, twin.label, out, name)?;
         }
         if w.tick % per_sample == 0 {
             w.sample();
         }
         w.tick()?;
+        let air_steps = w.tick / w.schedule.air_every;
+        if w.air.is_some()
+            && w.schedule.air_due(w.tick)
+            && fields_every.is_some_and(|k| air_steps % k as u64 == 0)
+        {
+            write_fields(&mut twin.fields, w, twin.label, out, name)?;
+        }
         if w.tick % per_progress == 0 {
             progress(done + share * ((w.t_s() - t0) / (t_end - t0).max(1e-9)).min(1.0));
         }

@@ -130,10 +130,12 @@ pub fn run_wind_comparison(
         .run
         .clone()
         .ok_or_else(|| SimError::config(file, "run", "(missing)", "required"))?;
+    let fields_every = s.atmosphere.as_ref().and_then(|a| a.fields_every_steps);
     let mut coupled = Twin {
         label: "time_varying_wind",
         world: World::new(s, file)?,
         maps: Vec::new(),
+        fields: Vec::new(),
     };
     let t_branch = first_drop_s(s)
         .map_or(0.0, |t| t - BRANCH_LEAD_S)
@@ -146,6 +148,7 @@ pub fn run_wind_comparison(
         t_branch,
         dt,
         &[],
+        fields_every,
         out,
         &s.name,
         progress,
@@ -156,6 +159,7 @@ pub fn run_wind_comparison(
         label: "constant_wind",
         world: coupled.world.clone(),
         maps: Vec::new(),
+        fields: Vec::new(),
     };
     constant.world.aircraft_wind = AircraftWind::Boundary;
     let f_twin = (1.0 - f_shared) / 2.0;
@@ -165,6 +169,7 @@ pub fn run_wind_comparison(
         end,
         dt,
         &[],
+        fields_every,
         out,
         &s.name,
         progress,
@@ -177,6 +182,7 @@ pub fn run_wind_comparison(
         end,
         dt,
         &[],
+        fields_every,
         out,
         name,
         progress,

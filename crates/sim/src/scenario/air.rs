@@ -57,6 +57,10 @@ pub struct AirScenario {
     /// Interval of the time-series rows, s (default: every 10 steps).
     #[serde(default)]
     pub timeseries_every_s: Option<f64>,
+    /// Also write `air_fields_*.nc` every this many air steps (default: only at the output
+    /// times and the end).
+    #[serde(default)]
+    pub fields_every_steps: Option<usize>,
     /// y of the pictured x-z slice, m from the south edge (default the middle).
     #[serde(default)]
     pub slice_y_m: Option<f64>,
@@ -242,6 +246,9 @@ impl AirScenario {
                 self.duration_s,
             )?;
         }
+        if let Some(n) = self.fields_every_steps {
+            check_fields_every(file, "air.fields_every_steps", n)?;
+        }
         if let Some(e) = self.timeseries_every_s {
             check_range(
                 file,
@@ -352,5 +359,22 @@ impl AirModelOptions {
             projection_max_iterations: self.projection_max_iterations,
             ..c
         }
+    }
+}
+
+/// Most air steps between two `air_fields_*.nc` files (`fields_every_steps`).
+pub const MAX_FIELDS_EVERY_STEPS: usize = 1_000_000;
+
+/// Check a `fields_every_steps` value: a whole number of air steps in [1, 1000000].
+pub fn check_fields_every(file: &str, field: &str, n: usize) -> Result<(), SimError> {
+    if (1..=MAX_FIELDS_EVERY_STEPS).contains(&n) {
+        Ok(())
+    } else {
+        Err(SimError::config(
+            file,
+            field,
+            n,
+            format!("a whole number of air steps in [1, {MAX_FIELDS_EVERY_STEPS}] (leave it out for no extra files)"),
+        ))
     }
 }

@@ -13,6 +13,9 @@ pub struct AtmosphereSpec {
     /// Air step, s (a multiple of the aircraft step).
     #[serde(default = "default_air_dt")]
     pub air_dt_s: f64,
+    /// Also write `air_fields_*.nc` every this many air steps (default: only at the map times).
+    #[serde(default)]
+    pub fields_every_steps: Option<usize>,
     /// Ambient atmosphere (`[atmosphere.ambient]`, default ISA). The grid is the fire's (its
     /// cells, `nz` layers from the lowest terrain up) and the inflow's speed and direction are
     /// the scenario's `[wind]` or `[weather]`: neither can be set here.

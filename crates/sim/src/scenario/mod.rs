@@ -718,6 +718,9 @@ pub(crate) fn check_coupled(s: &Scenario, file: &str) -> Result<(), SimError> {
             ));
         }
         check_range(file, "atmosphere.air_dt_s", a.air_dt_s, 0.1, 30.0)?;
+        if let Some(n) = a.fields_every_steps {
+            air::check_fields_every(file, "atmosphere.fields_every_steps", n)?;
+        }
     }
     for (n, ac) in s.aircraft.iter().enumerate() {
         let f = |x: &str| format!("aircraft[{n}].{x}");
