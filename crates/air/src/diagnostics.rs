@@ -206,8 +206,7 @@ pub fn centreline(
                             ex_num += e as f64 * h;
                             ex_den += e as f64;
                         }
-                        if let Some(m) = smoke.map(|s| s[c]).filter(|m| m.is_finite() && *m > 0.0)
-                        {
+                        if let Some(m) = smoke.map(|s| s[c]).filter(|m| m.is_finite() && *m > 0.0) {
                             sm_num += m as f64 * h;
                             sm_den += m as f64;
                         }
@@ -328,7 +327,11 @@ mod tests {
             assert_eq!(f.temperature_excess_k[c], 0.0);
             assert!((f.u_mps[c] - p.ambient.u_mps[k + 1]).abs() < 1e-6);
             assert_eq!(f.w_mps[c], 0.0);
-            assert!((f.o2_fraction[c] - 0.21).abs() < 1e-5, "{}", f.o2_fraction[c]);
+            assert!(
+                (f.o2_fraction[c] - 0.21).abs() < 1e-5,
+                "{}",
+                f.o2_fraction[c]
+            );
             assert_eq!(f.co_fraction[c], 0.0);
             assert_eq!(f.visibility_m[c], crate::sampler::MAX_VISIBILITY_M as f32);
         }
@@ -343,8 +346,11 @@ mod tests {
             cell_m: 10.0,
             ..AirConfig::default()
         };
-        let heights: Vec<f32> = (0..24).map(|c| if c % 6 == 0 { 25.0 } else { 0.0 }).collect();
-        let t = airattack_core::Terrain::from_rows(airattack_core::Dims2::new(6, 4), 10.0, &heights);
+        let heights: Vec<f32> = (0..24)
+            .map(|c| if c % 6 == 0 { 25.0 } else { 0.0 })
+            .collect();
+        let t =
+            airattack_core::Terrain::from_rows(airattack_core::Dims2::new(6, 4), 10.0, &heights);
         let p = Params::new(cfg, Some(&t)).unwrap();
         let f = centre_fields(&State::ambient(&p), &p);
         assert!(f.temperature_k[cell_index(6, 4, 0, 1, 0)].is_nan());
@@ -359,7 +365,14 @@ mod tests {
         ex[cell_index(4, 1, 2, 0, 1)] = 2.0;
         ex[cell_index(4, 1, 3, 0, 0)] = 9.0; // another plane
         let ground = [0u16; 4];
-        let pts = centreline(grid(&ground), &ex, None, [5.0, 5.0], [1.0, 0.0], &[20.0, 60.0]);
+        let pts = centreline(
+            grid(&ground),
+            &ex,
+            None,
+            [5.0, 5.0],
+            [1.0, 0.0],
+            &[20.0, 60.0],
+        );
         assert_eq!(pts[0].max_excess_height_m, Some(35.0));
         let want = (4.0 * 35.0 + 2.0 * 15.0) / 6.0;
         assert!((pts[0].excess_centroid_height_m.unwrap() - want).abs() < 1e-9);

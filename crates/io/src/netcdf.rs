@@ -426,7 +426,10 @@ mod tests {
         let vals = [1.0f32; 5];
         let mut fields = Vec::new();
         let e = encode_fields_nc(&sample_file(&vals, &mut fields)).unwrap_err();
-        assert!(e.contains("air_temperature") && e.contains("5 values"), "{e}");
+        assert!(
+            e.contains("air_temperature") && e.contains("5 values"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -25,6 +25,11 @@ pub fn validation_cases() -> Vec<Case> {
             run: case_hamada,
         },
         Case {
+            name: "sim/briggs-netcdf",
+            reference: "Briggs (1975) bent-over plume rise dh = 1.6 F^(1/3) x^(2/3) / U, F = g Q_c / (pi rho c_p T) (VALIDATION.md, Air), read from the written air_fields NetCDF",
+            run: case_briggs_netcdf,
+        },
+        Case {
             name: "sim/van-wagner-1977",
             reference: "Van Wagner (1977) eq 4 worked example: CBH 6 m, FMC 100 % -> (0.010 x 6 x 3050)^1.5 = 2475.6 kW/m",
             run: case_van_wagner,
@@ -267,4 +272,160 @@ fn case_hamada() -> CaseOutcome {
         ));
     }
     CaseOutcome { checks, note }
+}
+
+/// The heat releases (MW) and inflow speeds (m/s) of `sim/briggs-netcdf`, each with its bands
+/// of model / Briggs at 100, 200 and 500 m: +-0.05 around what the model achieves on 10-m cells
+/// (0.370, 0.424, 0.597 at 10 MW in 6 m/s; 0.378, 0.443, 0.550 at 5 MW in 6 m/s; 0.500, 0.521,
+/// 0.751 at 10 MW in 8 m/s), as `air/briggs` bands its 5-m cells' 0.47, 0.60, 0.91.
+const BRIGGS_CASES: [(f64, f64, [(f64, f64); 3]); 3] = [
+    (10.0, 6.0, [(0.32, 0.42), (0.37, 0.47), (0.55, 0.65)]),
+    (5.0, 6.0, [(0.33, 0.43), (0.39, 0.49), (0.50, 0.60)]),
+    (10.0, 8.0, [(0.45, 0.55), (0.47, 0.57), (0.70, 0.80)]),
+];
+
+/// Distances downwind of the source at which `sim/briggs-netcdf` reads the rise, m.
+const BRIGGS_X_M: [f64; 3] = [100.0, 200.0, 500.0];
+
+/// Run the `air/briggs` set-up (half a plume beside a free-slip symmetry wall, a ground heat
+/// source in neutral air) on 10-m cells for `q_mw` in `u_mps`, writing `air_fields_*.nc`
+/// through the run outputs' writer every 10 steps from 160 to 240 s into `dir`; then read
+/// the files back, average their temperature excess and return the rise (the excess
+/// centroid's height, [`airattack_air::diagnostics::centreline`]) at [`BRIGGS_X_M`], with the
+/// files' total size.
+fn briggs_rise_from_netcdf(
+    q_mw: f64,
+    u_mps: f64,
+    dir: &std::path::Path,
+) -> Result<([Option<f64>; 3], u64), String> {
+    use crate::output::air_fields::{file_name, write_air_fields, AirGeo};
+    use airattack_air::{self as air, diagnostics};
+    let cell = 10.0;
+    let (nx, ny, nz) = (60usize, 10usize, 30usize);
+    let cfg = air::AirConfig {
+        nx,
+        ny,
+        nz,
+        cell_m: cell,
+        inflow_speed_mps: u_mps,
+        atmosphere: air::Atmosphere::neutral(293.15),
+        lateral: air::Lateral::Slip,
+        ..air::AirConfig::default()
+    };
+    let p = air::Params::new(cfg, None).map_err(|e| e.to_string())?;
+    let mut st = air::State::ambient(&p);
+    let mut scratch = air::Scratch::new(&p);
+    let mut inp = air::Inputs::calm(p.dims.horizontal());
+    // Half the power on the cell beside the wall, 40-50 m from the inflow: the half domain
+    // of a source centred on the wall.
+    let (src_i, x_src) = (4usize, 45.0);
+    inp.heat_flux_w_m2[inp.dims.idx(src_i, 0)] = (0.5 * q_mw * 1e6 / (cell * cell)) as f32;
+    let geo = AirGeo {
+        x0_m: 0.0,
+        y0_m: 0.0,
+        plane: airattack_io::netcdf::NcPlane::Local,
+        attrs: vec![(
+            "title",
+            format!("sim/briggs-netcdf: {q_mw} MW in {u_mps} m/s"),
+        )],
+        numbers: Vec::new(),
+    };
+    let dt = 1.0;
+    let mut files = Vec::new();
+    let mut bytes = 0;
+    for n in 1..=240usize {
+        air::step(&mut st, &p, &inp, &mut scratch, dt).map_err(|e| e.to_string())?;
+        if n >= 160 && n % 10 == 0 {
+            let path = dir.join(file_name("", st.time_s));
+            bytes += write_air_fields(&path, &st, &p, &geo).map_err(|e| e.to_string())?;
+            files.push(path);
+        }
+    }
+    let mut mean = vec![0.0f64; nx * ny * nz];
+    for f in &files {
+        let r = airattack_io::netcdf::read_fields_nc(f).map_err(|e| e.to_string())?;
+        let ex = r
+            .fields
+            .get("temperature_excess")
+            .ok_or_else(|| format!("{}: no temperature_excess", f.display()))?;
+        if ex.len() != mean.len() || r.x_m.len() != nx || r.z_m.len() != nz {
+            return Err(format!("{}: grid is not {nx} x {ny} x {nz}", f.display()));
+        }
+        for (m, e) in mean.iter_mut().zip(ex) {
+            *m += *e as f64 / files.len() as f64;
+        }
+    }
+    let mean: Vec<f32> = mean.into_iter().map(|m| m as f32).collect();
+    let ground = vec![0u16; nx * ny];
+    let g = diagnostics::PlumeGrid {
+        nx,
+        ny,
+        nz,
+        cell_m: cell,
+        ground_k: &ground,
+    };
+    let line = diagnostics::centreline(g, &mean, None, [x_src, 0.0], [1.0, 0.0], &BRIGGS_X_M);
+    Ok((
+        std::array::from_fn(|k| line[k].excess_centroid_height_m),
+        bytes,
+    ))
+}
+
+fn case_briggs_netcdf() -> CaseOutcome {
+    let dir = std::env::temp_dir().join(format!("airattack-briggs-netcdf-{}", std::process::id()));
+    let mut checks = Vec::new();
+    let mut ratios = Vec::new();
+    let mut bytes = 0;
+    let atm = airattack_air::Atmosphere::neutral(293.15);
+    let (t_amb, rho) = (atm.temperature_k(0.0), atm.density_kg_m3(0.0));
+    for (q_mw, u, bands) in BRIGGS_CASES {
+        let sub = dir.join(format!("q{q_mw}_u{u}"));
+        let res = briggs_rise_from_netcdf(q_mw, u, &sub);
+        let _ = std::fs::remove_dir_all(&sub);
+        let (rise, b) = match res {
+            Ok(r) => r,
+            Err(e) => {
+                checks.push(Check::abs(
+                    format!("{q_mw} MW at {u} m/s ran (1 = yes): {e}"),
+                    1.0,
+                    0.0,
+                    0.0,
+                ));
+                continue;
+            }
+        };
+        bytes += b;
+        let f = airattack_core::consts::G0 * q_mw * 1e6
+            / (std::f64::consts::PI * rho * airattack_core::consts::CP_AIR * t_amb);
+        for ((x, got), (lo, hi)) in BRIGGS_X_M.iter().zip(rise).zip(bands) {
+            let want = 1.6 * f.cbrt() * x.powf(2.0 / 3.0) / u;
+            let ratio = got.unwrap_or(0.0) / want;
+            ratios.push(format!("{q_mw}/{u}/{x}: {ratio:.3}"));
+            checks.push(Check::within(
+                format!("{q_mw} MW, {u} m/s: rise at x = {x} m / Briggs ({want:.1} m), band around the model's"),
+                1.0,
+                ratio,
+                lo,
+                hi,
+            ));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    CaseOutcome {
+        checks,
+        note: format!(
+            "The air/briggs set-up (a ground source in neutral 293.15 K air, half the plume beside a \
+             free-slip wall) on 10-m cells (600 x 100 x 300 m), dt = 1 s; the run writes air_fields_*.nc \
+             through the run outputs' writer every 10 s over t = 160-240 s ({:.1} MB per case on average), \
+             and the rise is read from those files: the centroid height of their mean temperature_excess \
+             over the cross-section at x (airattack_air::diagnostics::centreline). Bands sit around the \
+             model's ratios (Q MW / U m/s / x m: ratio): {}. Briggs's coefficient 1.6 spans about +-20 % \
+             in field data; the 10-m cells resolve a 100-m rise of 20-26 m by 2-3 cells, so the ratios \
+             sit below air/briggs's on 5-m cells (0.47, 0.60, 0.91 at 10 MW in 6 m/s): the grid's as \
+             much as the model's. The bands (+-0.05 around these ratios) guard the writer, the reader \
+             and the model against change; the ratios say where the model stands against Briggs.",
+            bytes as f64 / BRIGGS_CASES.len() as f64 / 1e6,
+            ratios.join(", ")
+        ),
+    }
 }

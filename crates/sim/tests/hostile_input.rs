@@ -126,3 +126,24 @@ fn spotting_settings_out_of_range_or_of_the_wrong_type_are_refused_by_name() {
     let p = s.fire.expect("[fire] given");
     assert_eq!((p.seed, p.spotting), (42, false));
 }
+
+#[test]
+fn fields_every_steps_out_of_range_is_refused_by_name() {
+    let e = refusal(&format!(
+        "{BASE}[atmosphere]\nnz = 8\nfields_every_steps = 0\n"
+    ));
+    assert!(
+        e.contains("hostile.toml")
+            && e.contains("atmosphere.fields_every_steps")
+            && e.contains('0'),
+        "{e}"
+    );
+    let e = refusal(&format!(
+        "{BASE}[atmosphere]\nnz = 8\nfields_every_steps = 2000000\n"
+    ));
+    assert!(e.contains("[1, 1000000]"), "{e}");
+    assert!(checked(&format!(
+        "{BASE}[atmosphere]\nnz = 8\nfields_every_steps = 25\n"
+    ))
+    .is_ok());
+}

@@ -46,7 +46,11 @@ pub struct AirGeo {
 impl AirGeo {
     /// Where the air world `a` over the fire world `f` lies: its window in the GeoTIFFs'
     /// plane (the transverse Mercator about the domain centre), the origin in the attributes.
-    pub fn of_world(a: &crate::world::air_world::AirWorld, f: &crate::world::fire_world::FireWorld, scenario: &str) -> Self {
+    pub fn of_world(
+        a: &crate::world::air_world::AirWorld,
+        f: &crate::world::fire_world::FireWorld,
+        scenario: &str,
+    ) -> Self {
         let g = f.grid_geo();
         let c = a.params.cell_m();
         Self {
@@ -98,12 +102,8 @@ pub fn write_air_fields(
     let f = centre_fields(st, p);
     let a = p.cell_m();
     let d = p.dims;
-    let x: Vec<f64> = (0..d.nx)
-        .map(|i| geo.x0_m + (i as f64 + 0.5) * a)
-        .collect();
-    let y: Vec<f64> = (0..d.ny)
-        .map(|j| geo.y0_m + (j as f64 + 0.5) * a)
-        .collect();
+    let x: Vec<f64> = (0..d.nx).map(|i| geo.x0_m + (i as f64 + 0.5) * a).collect();
+    let y: Vec<f64> = (0..d.ny).map(|j| geo.y0_m + (j as f64 + 0.5) * a).collect();
     let z: Vec<f64> = (1..=d.nz).map(|pk| p.ambient.z_m[pk]).collect();
     let fields = nc_fields(&f);
     let attrs: Vec<(&str, NcAttr)> = geo
@@ -195,13 +195,7 @@ fn nc_fields(f: &CentreFields) -> Vec<NcField<'_>> {
             "m",
             &f.visibility_m,
         ),
-        v(
-            "o2",
-            "O2 mole fraction",
-            None,
-            "1",
-            &f.o2_fraction,
-        ),
+        v("o2", "O2 mole fraction", None, "1", &f.o2_fraction),
         v(
             "co",
             "CO mole fraction",

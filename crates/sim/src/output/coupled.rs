@@ -116,7 +116,13 @@ pub(crate) fn write_coupled_outputs(
     files.extend(write_tracks(s, out, drop_w)?);
     for t in twins {
         for (f, _, _) in &t.fields {
-            files.push((f.clone(), format!("the air's fields (CF NetCDF), {}", t.label.replace('_', " "))));
+            files.push((
+                f.clone(),
+                format!(
+                    "the air's fields (CF NetCDF), {}",
+                    t.label.replace('_', " ")
+                ),
+            ));
         }
     }
     let air_figs = match &drop_w.air {

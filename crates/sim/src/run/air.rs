@@ -183,7 +183,10 @@ pub const PLUME_HEIGHTS_AGL_M: [f64; 3] = [30.0, 60.0, 90.0];
 /// Centre of the burning band, m from the south-west corner (None without a fire).
 fn band_centre(s: &AirScenario) -> Option<[f64; 2]> {
     let f = s.fire.as_ref()?;
-    let (y0, y1) = (f.y0_m.unwrap_or(0.0), f.y1_m.unwrap_or(s.ny as f64 * s.cell_m));
+    let (y0, y1) = (
+        f.y0_m.unwrap_or(0.0),
+        f.y1_m.unwrap_or(s.ny as f64 * s.cell_m),
+    );
     Some([0.5 * (f.x0_m + f.x1_m), 0.5 * (y0 + y1)])
 }
 
@@ -494,6 +497,13 @@ mod tests {
         s.model.smoke_advection_factor = 3.0;
         let e = s.check("x.toml").unwrap_err().to_string();
         assert!(e.contains("smoke_advection_factor"), "{e}");
+        let mut s = small();
+        s.fields_every_steps = Some(0);
+        let e = s.check("x.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("air.fields_every_steps") && e.contains("x.toml"),
+            "{e}"
+        );
         assert!(toml::from_str::<AirScenario>(
             "nx = 3\nny = 1\nnz = 3\ncell_m = 1.0\nduration_s = 1.0\nbogus = 1"
         )

@@ -62,7 +62,7 @@ pub fn run_coupled(
             label: "no_drops",
             world: shared.world.clone(),
             maps: Vec::new(),
-        fields: Vec::new(),
+            fields: Vec::new(),
         };
         base.world.disable_drops();
         // Maps before the branch are the same picture for both twins.
@@ -73,10 +73,11 @@ pub fn run_coupled(
         }
         for (f, t, bytes) in &shared.fields {
             let to = f.replacen("_drops_", "_no_drops_", 1);
-            let data = std::fs::read(out.join(f)).map_err(|source| airattack_io::IoError::Read {
-                path: out.join(f),
-                source,
-            })?;
+            let data =
+                std::fs::read(out.join(f)).map_err(|source| airattack_io::IoError::Read {
+                    path: out.join(f),
+                    source,
+                })?;
             airattack_io::write_atomic(&out.join(&to), &data)?;
             base.fields.push((to, *t, *bytes));
         }
