@@ -274,11 +274,14 @@ fn case_hamada() -> CaseOutcome {
     CaseOutcome { checks, note }
 }
 
+/// Heat release (MW), inflow speed (m/s) and the bands of model / Briggs at [`BRIGGS_X_M`].
+type BriggsCase = (f64, f64, [(f64, f64); 3]);
+
 /// The heat releases (MW) and inflow speeds (m/s) of `sim/briggs-netcdf`, each with its bands
 /// of model / Briggs at 100, 200 and 500 m: +-0.05 around what the model achieves on 10-m cells
 /// (0.370, 0.424, 0.597 at 10 MW in 6 m/s; 0.378, 0.443, 0.550 at 5 MW in 6 m/s; 0.500, 0.521,
 /// 0.751 at 10 MW in 8 m/s), as `air/briggs` bands its 5-m cells' 0.47, 0.60, 0.91.
-const BRIGGS_CASES: [(f64, f64, [(f64, f64); 3]); 3] = [
+const BRIGGS_CASES: [BriggsCase; 3] = [
     (10.0, 6.0, [(0.32, 0.42), (0.37, 0.47), (0.55, 0.65)]),
     (5.0, 6.0, [(0.33, 0.43), (0.39, 0.49), (0.50, 0.60)]),
     (10.0, 8.0, [(0.45, 0.55), (0.47, 0.57), (0.70, 0.80)]),
