@@ -183,3 +183,24 @@ fn a_prescribed_twin_needs_the_air_model() {
     ));
     assert!(e.contains("run.twin") && e.contains("prescribed"), "{e}");
 }
+
+#[test]
+fn fields_every_steps_out_of_range_is_refused_by_name() {
+    let e = refusal(&format!(
+        "{BASE}[atmosphere]\nnz = 8\nfields_every_steps = 0\n"
+    ));
+    assert!(
+        e.contains("hostile.toml")
+            && e.contains("atmosphere.fields_every_steps")
+            && e.contains('0'),
+        "{e}"
+    );
+    let e = refusal(&format!(
+        "{BASE}[atmosphere]\nnz = 8\nfields_every_steps = 2000000\n"
+    ));
+    assert!(e.contains("[1, 1000000]"), "{e}");
+    assert!(checked(&format!(
+        "{BASE}[atmosphere]\nnz = 8\nfields_every_steps = 25\n"
+    ))
+    .is_ok());
+}

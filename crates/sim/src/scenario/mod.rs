@@ -806,6 +806,9 @@ pub(crate) fn check_coupled(s: &Scenario, file: &str) -> Result<(), SimError> {
             0.0,
             2000.0,
         )?;
+        if let Some(n) = a.fields_every_steps {
+            air::check_fields_every(file, "atmosphere.fields_every_steps", n)?;
+        }
     }
     for (n, ac) in s.aircraft.iter().enumerate() {
         let f = |x: &str| format!("aircraft[{n}].{x}");
