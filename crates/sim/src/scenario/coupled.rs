@@ -44,22 +44,28 @@ pub struct AtmosphereSpec {
 /// The spread laws (Cruz et al. 2005 for crown fire, Rothermel 1972 with Albini & Baughman's
 /// wind adjustment for surface fuels) give the rate of spread from the *open* wind 10 m above
 /// the ground measured away from the fire: the wind of the weather station or the anemometer
-/// upwind of the experimental plot. The fires they were fitted on drew their own indraft, so
-/// the law already carries the effect of a fire's own near-field flow on its spread. The air
-/// model resolves that flow: at a burning cell of a 20-m grid, under the column of the
-/// updraft, the resolved 10-m wind is the ambient wind plus the convergence into the plume, and
-/// feeding it to the law counts the fire's own indraft a second time (it cut paper-5.4's burnt
-/// area by about 3x against the same fire in the prescribed wind).
+/// upwind of the experimental plot, averaged over the run. The fires they were fitted on drew
+/// their own indraft and carried their own plume, so the law already holds the effect of a
+/// fire's own flow on its spread. The air model resolves that flow, and feeding it to the law
+/// counts it a second time.
 ///
-/// What the law does not carry, and the coupled air adds, is the flow at scales beyond the
-/// fire's own near field: the terrain's steering of the wind, the indraft of a large fire on
-/// its distant flanks, a neighbouring fire's plume, a weather change arriving through the
-/// air. [`FireWindMode::Averaged`] (the default) separates the two by the shape of the near
-/// field: the fire's own inflow converges on its plume, so its induced horizontal velocity is
-/// odd about the front (toward the fire from ahead, toward it from behind) and cancels in an
-/// average over a box centred on the front that is wider than the flaming zone and the plume's
-/// base; flows of larger scale survive the average. The box's half-width is
-/// [`FireWindSpec::average_half_width_m`].
+/// Measured here (`sim/coupled-crown-cruz`'s set-up: a 500-m crown line fire on flat ground,
+/// 16 layers of 20-m air; Cruz at the calibration stand 29.2 m/min at 20 km/h, 42.1 m/min at
+/// 30 km/h): the prescribed-wind fire runs at 24.9 and 39.7 m/min; fed the resolved 10-m wind
+/// it runs at 41.7 and 67.6 m/min and still accelerates (+43 % and +60 % over Cruz): the plume
+/// speeds the 10-m wind up to 1.6-2 times the ambient just ahead of the head and 1.2-1.4 times
+/// behind it, so the fire's heat feeds its own wind law. Averaging the resolved wind over a
+/// box around each cell does not take that out: with a half-width of 100 m the fire runs at
+/// 28.2 m/min at 20 km/h but 60.6 m/min at 30 km/h (+44 %), and at 20 km/h the rate drifts
+/// with the box (25.9, 28.2, 30.5 m/min at 40, 100, 200 m): the self-induced flow is not odd
+/// about the front, and what survives the average is still the fire's own. (Rates from 100 to
+/// 1400 s.)
+///
+/// So the default, [`FireWindMode::Ambient`], gives the law the variable it was fitted on: the
+/// open 10-m wind without this fire, the scenario's `[wind]` or `[weather]` stream (which may
+/// carry terrain-adjusted grids, as from WindNinja). The coupling still runs both ways where no
+/// law stands in for it: the fire heats the air and fills it with smoke, the aircraft fly in
+/// that air (its plume, its gusts), push on it, and drop where that flight takes them.
 ///
 /// How others do it: WRF-SFIRE (Mandel et al. 2011, GMD 4:591) interpolates the resolved wind
 /// of the lowest levels to a fire wind height (6.1 m by default) with a log profile and feeds
@@ -67,44 +73,44 @@ pub struct AtmosphereSpec {
 /// 2011) feeds the first level's resolved wind to Balbi's physical rate of spread, which was
 /// derived for the local wind at the flame; QUIC-Fire (Linn et al. 2020) has no empirical law:
 /// its energy packets move with the resolved 3-D wind, fire-induced flow included, on ~2-m
-/// cells. The first two are [`FireWindMode::Resolved`]; their authors note that an empirical
-/// law fitted to ambient winds then sees a wind it was not fitted on (Mandel et al. 2011,
-/// section 2; Coen 2018, Fire 1:6), which is the double count `Averaged` avoids.
+/// cells. The first two are [`FireWindMode::Resolved`] (kept, as is the paper's coupling);
+/// Coen (2018, Fire 1:6) discusses the inconsistency of feeding a law fitted on ambient winds
+/// the wind its own fire induces.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FireWindSpec {
     /// Which wind.
     pub mode: FireWindMode,
-    /// Half-width of the averaging box of [`FireWindMode::Averaged`], m. Default 100 m: the
-    /// flaming zone of a crown fire is 30-80 m deep (1 m/s over a 30-80 s residence) and its
-    /// indraft converges within about a plume-base width of it; at 20-m cells the box spans 11
-    /// x 11 cells. The choice is the plateau of the coupled head rate at the Cruz calibration
-    /// point against this width (`sim/coupled-crown-cruz` reports it).
+    /// Half-width of the averaging box of [`FireWindMode::Averaged`], m (default 100 m: 11 x
+    /// 11 cells of 20 m, wider than a crown fire's 30-80-m flaming zone).
     pub average_half_width_m: f64,
 }
 
 impl Default for FireWindSpec {
     fn default() -> Self {
         Self {
-            mode: FireWindMode::Averaged,
+            mode: FireWindMode::Ambient,
             average_half_width_m: 100.0,
         }
     }
 }
 
-/// The wind the fire's spread law takes from the coupled air (see [`FireWindSpec`]).
+/// The wind the fire's spread law takes in a coupled run (see [`FireWindSpec`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FireWindMode {
-    /// The resolved 10-m wind over each cell, averaged over a box around it (the default).
+    /// The open 10-m wind without this fire: the prescribed or weather-stream wind (the
+    /// default). The fire heats the air and the aircraft fly in it, but the fire's own flow
+    /// does not enter its spread law a second time.
     #[default]
-    Averaged,
-    /// The resolved 10-m wind over each cell as it is (WRF-SFIRE's and ForeFire's practice):
-    /// the fire's own indraft included.
-    Resolved,
-    /// The prescribed or weather-stream wind, as in an uncoupled run: the fire heats the air
-    /// and the aircraft fly in it, but the air does not steer the fire.
     Ambient,
+    /// The resolved 10-m wind over each cell as it is (the paper's coupling, and WRF-SFIRE's
+    /// and ForeFire's practice): the fire's own indraft and plume included.
+    Resolved,
+    /// The resolved 10-m wind averaged over a box of half-width `average_half_width_m` around
+    /// each cell: a research option (it keeps most of the self-induced flow, see
+    /// [`FireWindSpec`]).
+    Averaged,
 }
 
 fn default_air_dt() -> f64 {

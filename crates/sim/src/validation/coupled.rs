@@ -101,14 +101,14 @@ pub fn line_fire_head_ros_m_min(text: &str) -> Result<f64, SimError> {
 }
 
 /// `sim/coupled-crown-cruz`: the crown line fire in the coupled air with the default fire wind
-/// (`[atmosphere.fire_wind]`, averaged) against Cruz et al. (2005) at the calibration stand,
-/// and against the same fire in the prescribed wind.
+/// (`[atmosphere.fire_wind]`) against Cruz et al. (2005) at the calibration stand, and the
+/// same fire fed the resolved wind (the paper's coupling) reported beside it.
 pub fn case_coupled_crown_cruz() -> CaseOutcome {
     let u = CRUZ_COUPLED_U10_KMH;
     let want = cruz_2005_cros(u, CALIBRATION_CBD_KG_M3, CALIBRATION_EFFM_PCT);
     let run = |m| line_fire_head_ros_m_min(&cruz_line_fire_scenario(u, m)).unwrap_or(f64::NAN);
     let coupled = run(Some(FireWindMode::default()));
-    let prescribed = run(None);
+    let resolved = run(Some(FireWindMode::Resolved));
     CaseOutcome {
         checks: vec![
             Check::rel(
@@ -117,16 +117,18 @@ pub fn case_coupled_crown_cruz() -> CaseOutcome {
                 coupled,
                 CRUZ_COUPLED_BAND,
             ),
-            Check::rel(
-                format!("coupled head ROS / the prescribed-wind run's at U10 = {u} km/h"),
-                1.0,
-                coupled / prescribed,
-                CRUZ_COUPLED_BAND,
+            Check::report(
+                format!("coupled head ROS at U10 = {u} km/h, fire_wind = resolved (m/min)"),
+                want,
+                resolved,
             ),
         ],
         note: format!(
-            "A 500-m crown line fire (validation::crown_fuel; Cruz at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %: {want:.1} m/min) on flat ground in 16 layers of 20-m air, head rate over {:.0}-{:.0} s: coupled {coupled:.1} m/min, prescribed wind {prescribed:.1} m/min. With `fire_wind.mode = \"resolved\"` (the fire's own indraft fed to the law) the same fire ran at 11.4 m/min when this case was written.",
-            ROS_WINDOW_S.0, ROS_WINDOW_S.1
+            "A 500-m crown line fire (validation::crown_fuel; Cruz at CBD {CALIBRATION_CBD_KG_M3} kg/m^3, EFFM {CALIBRATION_EFFM_PCT} %: {want:.1} m/min) on flat ground in 16 layers of 20-m air, head rate over {:.0}-{:.0} s: default fire wind ({:?}) {coupled:.1} m/min; resolved 10-m wind {resolved:.1} m/min ({:+.0} % on Cruz: the fire's own plume-driven wind fed to a law that already holds it).",
+            ROS_WINDOW_S.0,
+            ROS_WINDOW_S.1,
+            FireWindMode::default(),
+            100.0 * (resolved / want - 1.0)
         ),
     }
 }
