@@ -15,6 +15,7 @@ use crate::exchange::air_to_fire;
 use crate::exchange::aircraft_to_air;
 use crate::exchange::aircraft_to_fire;
 use crate::exchange::fire_to_air;
+use crate::mission::response::AirAtAircraft;
 use crate::mission::Phase;
 use crate::mission::Sortie;
 use crate::scenario::Scenario;
@@ -297,6 +298,14 @@ impl World {
                     aircraft_to_fire(&self.fire, &step.deposit, &mut self.water_pending);
                 self.water_missed_kg += step.deposit.missed_kg;
             }
+            if so.on_sortie() {
+                let air = self.air.as_ref().map(|a| {
+                    air_at_aircraft(a, self.fire.fuel.dims, so.flight.state.dy.body.pos_enu_m)
+                });
+                if let Some(rec) = so.drops.last_mut() {
+                    rec.response.observe(&so.flight, air, sch.tick_s);
+                }
+            }
             let record = sch.records_track(self.tick);
             if record || self.air.is_some() {
                 let tel = so.flight.telemetry();
@@ -402,6 +411,24 @@ impl World {
     fn aircraft_in_prescribed_wind(&mut self) {
         for so in &mut self.sorties {
             so.flight.wind = Wind::Constant(self.prescribed_wind);
+        }
+    }
+}
+
+/// The air model's temperature and visibility at an aircraft's CG `pos` (ENU, m): the
+/// model's own inside its window, the undisturbed ambient (clear air) outside it.
+fn air_at_aircraft(a: &AirWorld, fire_dims: airattack_core::Dims2, pos: DVec3) -> AirAtAircraft {
+    let rel = a.local(pos);
+    if a.inside(rel, fire_dims) {
+        let s = air::sample(&a.state, &a.params, rel);
+        AirAtAircraft {
+            temperature_k: s.temperature_k,
+            visibility_m: s.visibility_m,
+        }
+    } else {
+        AirAtAircraft {
+            temperature_k: a.params.config().atmosphere.temperature_k(pos.z),
+            visibility_m: air::sampler::MAX_VISIBILITY_M,
         }
     }
 }

@@ -9,10 +9,12 @@
 //! each drop did.
 
 pub mod drop_plan;
+pub mod response;
 
 use crate::error::SimError;
 use crate::mission::drop_plan::plan_drop;
 use crate::mission::drop_plan::DropLine;
+use crate::mission::response::SortieResponse;
 use crate::scenario::coupled::AircraftSpec;
 use crate::scenario::coupled::AirframeKind;
 use crate::schedule::AIRCRAFT_DT_S;
@@ -74,6 +76,9 @@ pub struct DropRecord {
     pub missed_kg: f64,
     /// Burning cells put out by this drop's water (within 120 s of its release).
     pub cells_put_out: usize,
+    /// What the aircraft felt and how its controls answered over this sortie (from leaving
+    /// the source to being back there).
+    pub response: SortieResponse,
 }
 
 /// An aircraft with its mission.
@@ -198,6 +203,14 @@ impl Sortie {
         self.spec
             .water_kg
             .unwrap_or(self.flight.params.tank.capacity_kg)
+    }
+
+    /// True while out on a sortie (between leaving the source and being back there).
+    pub fn on_sortie(&self) -> bool {
+        matches!(
+            self.phase,
+            Phase::Approach(_) | Phase::Line(_) | Phase::Return
+        )
     }
 
     pub(crate) fn position(&self) -> DVec3 {
@@ -387,6 +400,7 @@ impl Sortie {
                     on_grid_kg: 0.0,
                     missed_kg: 0.0,
                     cells_put_out: 0,
+                    response: SortieResponse::start(&self.flight),
                 });
                 self.lines.push(line);
                 self.phase = Phase::Approach(next);
@@ -419,6 +433,9 @@ impl Sortie {
                 let (x, y) = self.source();
                 let v = self.flight.state.dy.body.vel_enu_mps().length();
                 if ((pos.x - x).powi(2) + (pos.y - y).powi(2)).sqrt() < 15.0 && v < 2.0 {
+                    if let Some(d) = self.drops.last_mut() {
+                        d.response.finish(t);
+                    }
                     self.phase = Phase::Refill(t + self.spec.refill_s);
                 }
             }

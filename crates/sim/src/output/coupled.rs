@@ -446,6 +446,45 @@ fn report_rows(
                 d.cells_put_out
             ),
         ));
+        let r = &d.response;
+        rows.push((
+            format!(
+                "{} sortie {}: vertical wind felt min / max (m/s), largest change in {:.0} s (m/s)",
+                d.aircraft,
+                d.index + 1,
+                r.vertical_wind_change_window_s
+            ),
+            format!(
+                "{} / {} / {:.2}",
+                fmt(r.observed().then_some(r.min_vertical_wind_mps), 2),
+                fmt(r.observed().then_some(r.max_vertical_wind_mps), 2),
+                r.max_vertical_wind_change_mps
+            ),
+        ));
+        rows.push((
+            format!(
+                "{} sortie {}: collective excursion / largest from hover trim (deg)",
+                d.aircraft,
+                d.index + 1
+            ),
+            format!(
+                "{} / {}",
+                fmt(r.collective_range_deg, 2),
+                fmt(r.collective_max_from_trim_deg, 2)
+            ),
+        ));
+        rows.push((
+            format!(
+                "{} sortie {}: hottest air met (K) / time in smoke under 1 km visibility (s)",
+                d.aircraft,
+                d.index + 1
+            ),
+            format!(
+                "{} / {}",
+                fmt(r.max_air_temperature_k, 1),
+                fmt(r.time_in_smoke_s, 1)
+            ),
+        ));
     }
     for t in twins {
         let w = &t.world.wall;
