@@ -302,8 +302,11 @@ impl World {
                 let air = self.air.as_ref().map(|a| {
                     air_at_aircraft(a, self.fire.fuel.dims, so.flight.state.dy.body.pos_enu_m)
                 });
+                let b = &so.flight.state.dy.body.pos_enu_m;
+                let airborne = b.z - so.flight.ground.height_at(b.x, b.y)
+                    >= so.flight.params.gear_height_m() + 1.0;
                 if let Some(rec) = so.drops.last_mut() {
-                    rec.response.observe(&so.flight, air, sch.tick_s);
+                    rec.response.observe(&so.flight, airborne, air, sch.tick_s);
                 }
             }
             let record = sch.records_track(self.tick);

@@ -560,3 +560,79 @@ fn coupled_air_runs_are_identical_with_one_and_two_threads() {
     );
     assert!(a == b, "1 and 2 threads differ");
 }
+
+/// Each sortie of a coupled run with the air model leaves one response record (the air it
+/// felt, the collective's answer), finite, bracketing what its track recorded, and the sortie
+/// over the fire felt the plume's updraft.
+#[test]
+fn each_sortie_records_the_plume_it_flew_through_once() {
+    let text = fire_with_air(40, 40, 2.0, "mode = \"full\"", 1500.0)
+        .replace("nz = 6", "nz = 8")
+        .replace(
+            "[run]\n",
+            "[[aircraft]]\nname = \"h\"\nairframe = \"helicopter\"\nwater_source_x_m = 200.0\n\
+             water_source_y_m = 100.0\ndrop_times_s = [700.0, 1250.0]\ndrop_agl_m = 30.0\n\
+             drop_speed_mps = 10.0\ncruise_agl_m = 60.0\n[run]\n",
+        );
+    let mut w = world(&text);
+    run(&mut w, 1500.0);
+    let so = &w.sorties[0];
+    assert_eq!(so.drops.len(), 2, "one record per sortie: {:?}", so.log);
+    for d in &so.drops {
+        let r = &d.response;
+        println!("drop {}: {r:?}", d.index);
+        assert!(r.observed(), "{r:?}");
+        let back = r.back_s.expect("back at the source");
+        assert_eq!(r.left_source_s, d.planned_s);
+        assert!(back > d.released_s.expect("released") && back > r.left_source_s);
+        let all = [
+            r.max_abs_vertical_wind_mps,
+            r.max_vertical_wind_mps,
+            r.min_vertical_wind_mps,
+            r.max_vertical_wind_change_mps,
+            r.collective_range_deg.unwrap(),
+            r.collective_trim_deg.unwrap(),
+            r.collective_max_from_trim_deg.unwrap(),
+            r.max_air_temperature_k.unwrap(),
+            r.min_visibility_m.unwrap(),
+            r.time_in_smoke_s.unwrap(),
+        ];
+        assert!(all.iter().all(|v| v.is_finite()), "{r:?}");
+        assert!(r.max_abs_vertical_wind_mps >= r.max_vertical_wind_mps.abs());
+        assert!(r.max_abs_vertical_wind_mps >= r.min_vertical_wind_mps.abs());
+        assert!(r.time_in_smoke_s.unwrap() <= back - r.left_source_s + 1e-9);
+        assert!(r.max_air_temperature_k.unwrap() > 280.0);
+        // The track (once a second) lies inside the record's extremes (the collective's
+        // while off the gear).
+        let (lo, hi) = (r.collective_min_deg.unwrap(), r.collective_max_deg.unwrap());
+        let gear_m = so.flight.params.gear_height_m() + 1.0;
+        for tel in so
+            .track
+            .iter()
+            .filter(|p| p.t_s > r.left_source_s + 0.5 && p.t_s < back - 0.5)
+        {
+            let wz = tel.wind_enu_mps.z;
+            assert!(
+                wz <= r.max_vertical_wind_mps + 1e-9 && wz >= r.min_vertical_wind_mps - 1e-9,
+                "t = {}: {wz} m/s outside the record's {r:?}",
+                tel.t_s
+            );
+            let Controls::Helicopter(c) = tel.controls else {
+                panic!("a helicopter")
+            };
+            let c = c.collective_rad.to_degrees();
+            if tel.agl_m >= gear_m + 0.05 {
+                assert!(
+                    c >= lo - 1e-9 && c <= hi + 1e-9,
+                    "collective {c} deg in {lo}-{hi}"
+                );
+            }
+        }
+        // Over the burning front at 30 m the plume lifts it.
+        assert!(
+            r.max_vertical_wind_mps > 0.3,
+            "an updraft over the fire: {r:?}"
+        );
+        assert!(r.collective_range_deg.unwrap() > 0.1);
+    }
+}

@@ -400,7 +400,7 @@ impl Sortie {
                     on_grid_kg: 0.0,
                     missed_kg: 0.0,
                     cells_put_out: 0,
-                    response: SortieResponse::start(&self.flight),
+                    response: SortieResponse::start(&self.flight, t),
                 });
                 self.lines.push(line);
                 self.phase = Phase::Approach(next);

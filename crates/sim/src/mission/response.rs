@@ -12,6 +12,8 @@
 use airattack_aircraft::flight::Flight;
 use airattack_aircraft::model::Controls;
 use airattack_aircraft::trim::{trim_helicopter, TrimTarget};
+use airattack_aircraft::wind::Wind;
+use glam::DVec3;
 use serde::Serialize;
 use std::collections::VecDeque;
 
@@ -46,7 +48,8 @@ pub struct SortieResponse {
     pub max_vertical_wind_change_mps: f64,
     /// The window of that change, s.
     pub vertical_wind_change_window_s: f64,
-    /// Collective pitch at 0.75 R, smallest over the sortie, deg (None: no collective, an
+    /// Collective pitch at 0.75 R, smallest over the sortie while airborne (off its gear: the
+    /// flat pitch it stands at before lift-off is not counted), deg (None: no collective, an
     /// airtanker).
     pub collective_min_deg: Option<f64>,
     /// Collective pitch, largest over the sortie, deg.
@@ -77,23 +80,23 @@ fn collective_rad(c: &Controls) -> Option<f64> {
     }
 }
 
-/// Hover-trim collective of `f`'s helicopter as it stands (mass, position, heading, the wind
-/// it feels there), rad; None for a fixed wing or if the trim does not converge.
+/// Hover-trim collective of `f`'s helicopter as it stands (mass, position and heading; still
+/// air, so that the reference is the same whatever wind it waits in), rad; None for a fixed
+/// wing or if the trim does not converge.
 fn hover_trim_collective_rad(f: &Flight) -> Option<f64> {
     collective_rad(&f.state.controls)?;
     let s = &f.state;
     let pos = s.dy.body.pos_enu_m;
-    let wind = f.wind.at(pos, s.t_s);
-    let target = TrimTarget::hover(pos, s.euler().heading_rad, wind, s.tank.water_kg);
-    let trimmed = trim_helicopter(&f.params, &target, &f.wind).ok()?;
+    let target = TrimTarget::hover(pos, s.euler().heading_rad, DVec3::ZERO, s.tank.water_kg);
+    let trimmed = trim_helicopter(&f.params, &target, &Wind::Calm).ok()?;
     collective_rad(&trimmed.controls)
 }
 
 impl SortieResponse {
-    /// A sortie leaving now, with `f` as it stands at the source.
-    pub fn start(f: &Flight) -> Self {
+    /// A sortie leaving at `t_s`, with `f` as it stands at the source.
+    pub fn start(f: &Flight, t_s: f64) -> Self {
         Self {
-            left_source_s: f.state.t_s,
+            left_source_s: t_s,
             back_s: None,
             max_abs_vertical_wind_mps: 0.0,
             max_vertical_wind_mps: f64::NEG_INFINITY,
@@ -112,9 +115,10 @@ impl SortieResponse {
         }
     }
 
-    /// Take in one aircraft tick of `dt_s`: the wind `f` flies in at its CG, its collective,
-    /// and the air model's temperature and visibility there (`air`, None without the model).
-    pub fn observe(&mut self, f: &Flight, air: Option<AirAtAircraft>, dt_s: f64) {
+    /// Take in one aircraft tick of `dt_s`: the wind `f` flies in at its CG, its collective
+    /// if `airborne`, and the air model's temperature and visibility there (`air`, None
+    /// without the model).
+    pub fn observe(&mut self, f: &Flight, airborne: bool, air: Option<AirAtAircraft>, dt_s: f64) {
         let s = &f.state;
         let t = s.t_s;
         let w = f.wind.at(s.dy.body.pos_enu_m, t).z;
@@ -139,7 +143,10 @@ impl SortieResponse {
         } else if let Some(b) = self.recent.back_mut() {
             b.0 = t;
         }
-        if let Some(c) = collective_rad(&s.controls).map(f64::to_degrees) {
+        if let Some(c) = collective_rad(&s.controls)
+            .filter(|_| airborne)
+            .map(f64::to_degrees)
+        {
             let lo = self.collective_min_deg.map_or(c, |v| v.min(c));
             let hi = self.collective_max_deg.map_or(c, |v| v.max(c));
             self.collective_min_deg = Some(lo);
@@ -189,8 +196,7 @@ mod tests {
     use airattack_aircraft::ground::Ground;
     use airattack_aircraft::model::Params as AcParams;
     use airattack_aircraft::plan::{Plan, Waypoint};
-    use airattack_aircraft::wind::{Wind, WindField};
-    use glam::DVec3;
+    use airattack_aircraft::wind::WindField;
     use std::sync::Arc;
 
     /// A prescribed updraft: `w_mps` up inside |x - 400 m| < 60 m, still air elsewhere.
@@ -230,7 +236,7 @@ mod tests {
         let dt = crate::schedule::AIRCRAFT_DT_S;
         let ground = Ground::Flat { height_m: 0.0 };
         let mut f = Flight::new(p, s, plan, wind, ground, dt).unwrap();
-        let mut r = SortieResponse::start(&f);
+        let mut r = SortieResponse::start(&f, 0.0);
         let mut inside_s = 0.0;
         for _ in 0..(110.0 / dt) as usize {
             f.step().unwrap();
@@ -240,7 +246,7 @@ mod tests {
                 temperature_k: if smoky { 400.0 } else { 288.0 },
                 visibility_m: if smoky { 500.0 } else { 1e5 },
             };
-            r.observe(&f, Some(air), dt);
+            r.observe(&f, true, Some(air), dt);
         }
         r.finish(f.state.t_s);
         assert!(f.state.dy.body.pos_enu_m.x > 600.0, "it flew through");
