@@ -87,10 +87,23 @@ pub enum Advection {
     /// the momentum one box loses its neighbour gains: a one-cell push keeps its impulse over
     /// a step (the back-trace keeps about 0.75 of it at the default 4-s air step). With
     /// `ScalarAdvection::SameAsVelocity` the scalars take MacCormack, and so does the velocity
-    /// with `Formulation::PaperNoProjection` (no solenoidal carrier). On a grown 128 x 128 x 32
-    /// plume at the default 4-s step the air step took 11-16 % longer than with MacCormack
-    /// (alternated, one sitting). Not the default: it lowers the `air/briggs` plume rise at
-    /// 500 m from 0.91 to 0.78 of Briggs's (more smearing of the rising momentum).
+    /// with `Formulation::PaperNoProjection` (no solenoidal carrier).
+    ///
+    /// Not the default, although it costs no more: on a grown 128 x 128 x 32 plume at the
+    /// default 4-s step (`step_profile 128 N SCHEME 4 25`, four pairs alternated in one
+    /// sitting on a shared 2-core machine at load 6-14) the air step took 0.60-0.93 of
+    /// MacCormack's time (the back-trace's faster plume needs 5 scalar substeps where this
+    /// needs 4). The reason is the `air/briggs` check: the bent-over plume's rise at 500 m
+    /// falls from 0.91 to 0.78 of Briggs's (1975), below the check's band (0.86-0.96) and below
+    /// Briggs's own spread (his coefficient 1.6 fits plumes spanning 1.4-2.0: 0.875-1.25 of
+    /// it), so no physical reason widens the band. It is not added smoothing: in the same flux
+    /// form first-order upwind side values give 0.99 and the back-traces 0.91 (MacCormack) and
+    /// 0.97 (semi-Lagrangian); the unlimited Lax-Wendroff side value gives 0.93, the MC
+    /// limiter 0.84 and van Leer's 0.78, and carrying by the forced instead of the projected
+    /// velocity 0.83: the limiter's clipping of the velocity's extrema where the plume is 2-5
+    /// cells wide lowers the lift-off. The heat carried past each plane stays within 0.2 % of
+    /// the source's. In `coupled-quick` it changes the burnt area from 15.3 / 14.9 ha (with /
+    /// without drops, MacCormack) to 8.7 / 8.7 ha.
     FiniteVolume,
 }
 
