@@ -80,16 +80,25 @@ fn collective_rad(c: &Controls) -> Option<f64> {
     }
 }
 
+/// Heights tried for the hover trim, m from the aircraft's: the trim's Newton solver misses at
+/// some heights (a loaded UH-60A at 1800 m, measured, where 1500 and 1900 m converge), and the
+/// hover collective changes by about 0.1 deg per 100 m (12.62 deg at 1500 m, 13.01 at 1900 m
+/// with a full tank), so the nearest height that converges within 50 m stands for it.
+const TRIM_HEIGHTS_M: [f64; 7] = [0.0, 10.0, -10.0, 25.0, -25.0, 50.0, -50.0];
+
 /// Hover-trim collective of `f`'s helicopter as it stands (mass, position and heading; still
 /// air, so that the reference is the same whatever wind it waits in), rad; None for a fixed
-/// wing or if the trim does not converge.
+/// wing or if the trim converges at none of [`TRIM_HEIGHTS_M`].
 fn hover_trim_collective_rad(f: &Flight) -> Option<f64> {
     collective_rad(&f.state.controls)?;
     let s = &f.state;
     let pos = s.dy.body.pos_enu_m;
-    let target = TrimTarget::hover(pos, s.euler().heading_rad, DVec3::ZERO, s.tank.water_kg);
-    let trimmed = trim_helicopter(&f.params, &target, &Wind::Calm).ok()?;
-    collective_rad(&trimmed.controls)
+    TRIM_HEIGHTS_M.iter().find_map(|&dz| {
+        let at = pos + DVec3::new(0.0, 0.0, dz);
+        let target = TrimTarget::hover(at, s.euler().heading_rad, DVec3::ZERO, s.tank.water_kg);
+        let trimmed = trim_helicopter(&f.params, &target, &Wind::Calm).ok()?;
+        collective_rad(&trimmed.controls)
+    })
 }
 
 impl SortieResponse {
