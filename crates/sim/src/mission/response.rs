@@ -83,8 +83,11 @@ fn collective_rad(c: &Controls) -> Option<f64> {
 /// Heights tried for the hover trim, m from the aircraft's: the trim's Newton solver misses at
 /// some heights (a loaded UH-60A at 1800 m, measured, where 1500 and 1900 m converge), and the
 /// hover collective changes by about 0.1 deg per 100 m (12.62 deg at 1500 m, 13.01 at 1900 m
-/// with a full tank), so the nearest height that converges within 50 m stands for it.
-const TRIM_HEIGHTS_M: [f64; 7] = [0.0, 10.0, -10.0, 25.0, -25.0, 50.0, -50.0];
+/// with a full tank), so the nearest height that converges within 200 m stands for it (at most
+/// about 0.2 deg off).
+const TRIM_HEIGHTS_M: [f64; 11] = [
+    0.0, 10.0, -10.0, 25.0, -25.0, 50.0, -50.0, 100.0, -100.0, 200.0, -200.0,
+];
 
 /// Hover-trim collective of `f`'s helicopter as it stands (mass, position and heading; still
 /// air, so that the reference is the same whatever wind it waits in), rad; None for a fixed
@@ -205,7 +208,7 @@ mod tests {
     use airattack_aircraft::ground::Ground;
     use airattack_aircraft::model::Params as AcParams;
     use airattack_aircraft::plan::{Plan, Waypoint};
-    use airattack_aircraft::wind::WindField;
+    use airattack_aircraft::wind::{Wind, WindField};
     use std::sync::Arc;
 
     /// A prescribed updraft: `w_mps` up inside |x - 400 m| < 60 m, still air elsewhere.
@@ -260,6 +263,32 @@ mod tests {
         r.finish(f.state.t_s);
         assert!(f.state.dy.body.pos_enu_m.x > 600.0, "it flew through");
         (r, inside_s)
+    }
+
+    #[test]
+    fn the_hover_trim_reference_exists_where_the_solver_alone_misses() {
+        let p = AcParams::helicopter();
+        let water = p.tank.capacity_kg;
+        let mut found = 0;
+        for z in [1750.0, 1800.0, 1850.0, 1900.0] {
+            let ground = Ground::Flat { height_m: z - 10.0 };
+            let s = airattack_aircraft::model::State::on_ground(&p, 0.0, 0.0, 0.0, water, &ground)
+                .unwrap();
+            let plan = Plan {
+                waypoints: vec![Waypoint {
+                    pos_enu_m: [0.0, 0.0, z],
+                    speed_mps: 0.0,
+                    drop: false,
+                }],
+            };
+            let f = Flight::new(p.clone(), s, plan, Wind::Calm, ground, 0.01).unwrap();
+            let c = hover_trim_collective_rad(&f).map(f64::to_degrees);
+            println!("{z} m: {c:?}");
+            // A loaded UH-60A's hover collective there: 12.6-13.0 deg between 1500 and 1900 m.
+            assert!(c.is_some_and(|c| (12.4..13.4).contains(&c)), "{z} m: {c:?}");
+            found += 1;
+        }
+        assert_eq!(found, 4);
     }
 
     #[test]
