@@ -6,7 +6,10 @@ use airattack_sim::validation::coupled::{cruz_line_fire_scenario, head_x_m};
 
 #[test]
 fn diag() {
-    let mode = match std::env::var("MODE").as_deref() { Ok("resolved") => FireWindMode::Resolved, _ => FireWindMode::Averaged };
+    let mode = match std::env::var("MODE").as_deref() {
+        Ok("resolved") => FireWindMode::Resolved,
+        _ => FireWindMode::Averaged,
+    };
     let text = cruz_line_fire_scenario(20.0, Some(mode));
     let s = Scenario::from_toml(&text, "x").unwrap();
     let mut w = World::new(&s, "x").unwrap();
@@ -33,7 +36,9 @@ fn diag() {
                     line += &format!(" {:5.1}", u);
                 }
             }
-            let burning = (0..d.nx).filter(|&i| w.fire.state.state(d.idx(i, j)) == airattack_fire::CellState::Burning).count();
+            let burning = (0..d.nx)
+                .filter(|&i| w.fire.state.state(d.idx(i, j)) == airattack_fire::CellState::Burning)
+                .count();
             line += &format!(" | burning in row {burning}");
             eprintln!("{line}");
             if w.t_s() > 600.0 && w.t_s() < 1000.0 {
@@ -42,8 +47,15 @@ fn diag() {
                     for di in -8..=4isize {
                         let i = (ih + di).max(0) as usize;
                         let k = d.idx(i, jj);
-                        let c = match w.fire.state.state(k) { airattack_fire::CellState::Burning => 'B', airattack_fire::CellState::BurntOut => '.', _ => 'o' };
-                        r += &format!(" {c}{:+4.1}/{:+4.1}", w.fire.wind_u10_mps[k], w.fire.wind_v10_mps[k]);
+                        let c = match w.fire.state.state(k) {
+                            airattack_fire::CellState::Burning => 'B',
+                            airattack_fire::CellState::BurntOut => '.',
+                            _ => 'o',
+                        };
+                        r += &format!(
+                            " {c}{:+4.1}/{:+4.1}",
+                            w.fire.wind_u10_mps[k], w.fire.wind_v10_mps[k]
+                        );
                     }
                     eprintln!("{r}");
                 }
