@@ -81,31 +81,46 @@ pub fn run_coupled(
             airattack_io::write_atomic(&out.join(&to), &data)?;
             base.fields.push((to, *t, *bytes));
         }
-        let f_twin = (r.duration_s - t_branch) / total;
-        run_until(
-            &mut shared,
-            r.duration_s,
-            r.series_dt_s,
-            &maps,
-            fields_every,
-            out,
-            &s.name,
-            progress,
-            f_shared,
-            f_twin,
-        )?;
-        run_until(
-            &mut base,
-            r.duration_s,
-            r.series_dt_s,
-            &maps,
-            fields_every,
-            out,
-            &s.name,
-            progress,
-            f_shared + f_twin,
-            f_twin,
-        )?;
+        // The twins are independent from here: the no-drop twin runs on a second thread beside
+        // the drop twin (both share the rayon pool; each twin's bits do not depend on it), and
+        // the progress follows the drop twin over both twins' share.
+        let name = s.name.as_str();
+        let (series_dt, end) = (r.series_dt_s, r.duration_s);
+        let (maps_ref, base_ref) = (&maps, &mut base);
+        let (a, b) = std::thread::scope(|scope| {
+            let other = scope.spawn(move || {
+                run_until(
+                    base_ref,
+                    end,
+                    series_dt,
+                    maps_ref,
+                    fields_every,
+                    out,
+                    name,
+                    &mut |_| {},
+                    0.0,
+                    0.0,
+                )
+            });
+            let a = run_until(
+                &mut shared,
+                end,
+                series_dt,
+                maps_ref,
+                fields_every,
+                out,
+                name,
+                progress,
+                f_shared,
+                1.0 - f_shared,
+            );
+            let b = other.join().unwrap_or_else(|_| {
+                Err(SimError::Model("the no-drop twin's thread panicked".into()))
+            });
+            (a, b)
+        });
+        a?;
+        b?;
         twins.push(shared);
         twins.push(base);
     } else {
