@@ -303,10 +303,11 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
         "updraft over the fire {up:.2} m/s, beside it {:.3} m/s",
         beside.wind_enu_mps(hold, 0.0).z
     );
-    // 3.40 m/s measured.
+    // 12.71 m/s measured with the fire in the open (calm) wind, the default fire wind; 3.40 when
+    // the fire took the air's resolved wind, whose indraft held a calm fire back.
     assert!(
-        (2.5..=4.5).contains(&up),
-        "the plume rises over the fire: {up} m/s, 3.40 measured"
+        (9.0..=16.0).contains(&up),
+        "the plume rises over the fire: {up} m/s, 12.71 measured"
     );
 
     // Height above the hold (peak, at the end) and collective at the end.
@@ -344,10 +345,11 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
         coll_calm.to_degrees(),
         coll.to_degrees()
     );
-    // Measured: a 0.136 m peak (under 1 mm in calm air), back to under 1 mm after 90 s.
+    // Measured: a 0.438 m peak in the 12.7-m/s updraft (0.136 m in the 3.4-m/s one of the fire
+    // in the resolved wind; under 1 mm in calm air).
     assert!(
-        (0.08..=0.25).contains(&peak) && peak > 20.0 * peak_calm.max(1e-4),
-        "the plume lifts it: {peak} m (0.136 measured) against {peak_calm} m in calm air"
+        (0.25..=0.7).contains(&peak) && peak > 20.0 * peak_calm.max(1e-4),
+        "the plume lifts it: {peak} m (0.438 measured) against {peak_calm} m in calm air"
     );
     assert!(
         last.abs() < 0.1 * peak,
@@ -355,11 +357,12 @@ fn helicopter_over_a_plume_is_pushed_up_until_its_autopilot_answers() {
     );
     // The updraft raises every blade's angle of attack: the autopilot answers with less
     // collective pitch.
-    // 8.86 against 9.27 deg measured: 0.41 deg less.
+    // 8.07 against 9.27 deg measured: 1.20 deg less in the 12.7-m/s updraft (0.41 in the
+    // 3.4-m/s one).
     let less = (coll_calm - coll).to_degrees();
     assert!(
-        (0.25..=0.6).contains(&less),
-        "collective lowered in the updraft by {less} deg (0.41 measured): {} against {} deg",
+        (0.8..=1.6).contains(&less),
+        "collective lowered in the updraft by {less} deg (1.20 measured): {} against {} deg",
         coll.to_degrees(),
         coll_calm.to_degrees()
     );
@@ -458,10 +461,11 @@ fn constant_wind_twin_flies_the_same_mission_in_the_boundary_wind() {
         up(constant).abs() < 1e-9,
         "the boundary wind has no vertical part"
     );
-    // 2.05 m/s measured.
+    // 3.42 m/s measured with the fire in the open wind (the default fire wind); 2.05 when the
+    // fire took the air's resolved wind.
     assert!(
-        (1.5..=2.8).contains(&up(coupled)),
-        "the coupled flight feels the plume's updraft: {} m/s, 2.05 measured",
+        (2.5..=4.5).contains(&up(coupled)),
+        "the coupled flight feels the plume's updraft: {} m/s, 3.42 measured",
         up(coupled)
     );
     let _ = std::fs::remove_dir_all(&out);

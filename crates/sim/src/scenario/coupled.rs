@@ -49,9 +49,9 @@ pub struct AtmosphereSpec {
 /// fire's own flow on its spread. The air model resolves that flow, and feeding it to the law
 /// counts it a second time.
 ///
-/// Measured here (`sim/coupled-crown-cruz`'s set-up: a 500-m crown line fire on flat ground,
-/// 16 layers of 20-m air; Cruz at the calibration stand 29.2 m/min at 20 km/h, 42.1 m/min at
-/// 30 km/h): the prescribed-wind fire runs at 24.9 and 39.7 m/min; fed the resolved 10-m wind
+/// Measured here (a 600-m crown line fire on flat ground, 160 x 60 cells and 16 layers of 20 m,
+/// rates from 100 to 1400 s; Cruz at the calibration stand 29.2 m/min at 20 km/h, 42.1 m/min at
+/// 30 km/h; `sim/coupled-crown-cruz` runs a smaller copy): the prescribed-wind fire runs at 24.9 and 39.7 m/min; fed the resolved 10-m wind
 /// it runs at 41.7 and 67.6 m/min and still accelerates (+43 % and +60 % over Cruz): the plume
 /// speeds the 10-m wind up to 1.6-2 times the ambient just ahead of the head and 1.2-1.4 times
 /// behind it, so the fire's heat feeds its own wind law. Averaging the resolved wind over a
