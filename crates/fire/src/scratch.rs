@@ -57,6 +57,10 @@ pub struct Scratch {
 /// A row span holding no column.
 pub(crate) const EMPTY_SPAN: (u32, u32) = (u32::MAX, 0);
 
+/// Cell edge at which the view factors are evaluated, m: the paper's 20-m cells, on which the
+/// crown bed is calibrated (`validation::crown_fuel`, Cruz et al. 2005).
+pub const REFERENCE_CELL_M: f64 = 20.0;
+
 /// Fuel-thickness quantum of the view-factor table, m.
 const LEVEL_M: f32 = 0.5;
 
@@ -67,7 +71,12 @@ impl Scratch {
     /// 10-m wind changes).
     pub fn new(fuel: &FuelBed, p: &Params) -> Self {
         let d = fuel.dims;
-        let a = fuel.cell_m as f64;
+        // The view factors (eq 12) between a flame face and the next cell's fuel are taken at
+        // the reference cell the model is calibrated on, not at the grid's: R0 = a / t_a
+        // (eqs 2, 10-14) is Phi_ft(a) sigma T_c^4 h_f / q_ig, so with the grid's own a the
+        // rate of a fuel would change with the cell size (a crown fire's head ran 15.7, 22.4,
+        // 26.1, 27.6 m/min on 40, 20, 10, 5-m cells). On 20-m cells nothing changes.
+        let a_phi = REFERENCE_CELL_M;
         let mut levels: Vec<u32> = (0..d.len())
             .filter(|&k| fuel.burnable(k))
             .map(|k| (fuel.thickness_m[k] / LEVEL_M).round().max(1.0) as u32)
@@ -80,7 +89,7 @@ impl Scratch {
         for (li, &l) in levels.iter().enumerate() {
             for (mi, &m) in levels.iter().enumerate() {
                 let hf = h_of(l) * p.flame_height_ratio as f64;
-                phi[li * n + mi] = phi_ft(a, hf, h_of(m), a / 2.0) as f32;
+                phi[li * n + mi] = phi_ft(a_phi, hf, h_of(m), a_phi / 2.0) as f32;
             }
         }
         let mut level = vec![0u16; d.len()];

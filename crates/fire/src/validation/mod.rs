@@ -323,6 +323,38 @@ pub fn wind_fire_on(params: &Params, law: BedWind, u10_kmh: f32, toward_deg: f32
     (ros as f64 * 60.0, lb as f64)
 }
 
+/// [`wind_fire`] (the crown fuel bed, flat ground, the wind toward the east) on cells of
+/// `cell_m`: the same 4-km domain and ignition point, the head rate (m/min) and
+/// length-to-breadth.
+pub fn wind_fire_cells(params: &Params, u10_kmh: f32, cell_m: f64) -> (f64, f64) {
+    let v = BedWind::Crown.bed_speed_mps(u10_kmh / 3.6, params.k_w_s_m, params.wind_adjustment);
+    let head_est = 10.5 / 60.0 * (params.k_w_s_m * v).exp();
+    let duration = (1500.0 / head_est).clamp(600.0, 6000.0) as f64;
+    let t_meas = (0.6 * duration) as f32;
+    let n = (4000.0 / cell_m).round() as usize;
+    let a = cell_m as f32;
+    let c = n as f32 * a / 2.0;
+    let snap = |x: f32| (x / a).floor() * a + a / 2.0;
+    let ignition = (snap(c - 700.0), snap(c));
+    let e = Experiment {
+        params: Params {
+            spotting: false,
+            ..params.clone()
+        },
+        u10_kmh,
+        wind_toward_deg: 0.0,
+        ignition,
+        cell_m,
+        ..Experiment::flat(n, n, duration)
+    };
+    let fuel = e.fuel();
+    let s = e.run_on(&fuel, None);
+    let reach = radius_at(&fuel, &s.arrival_s, e.ignition, 0.0, t_meas).unwrap_or(f32::NAN);
+    let ros = ros_between(&fuel, &s.arrival_s, e.ignition, 0.0, 100.0, reach).unwrap_or(f32::NAN);
+    let lb = length_to_breadth(&fuel, &s.arrival_s, e.ignition, 0.0, t_meas).unwrap_or(f32::NAN);
+    (ros as f64 * 60.0, lb as f64)
+}
+
 /// The head of a point fire on a planar slope in wind: its rate of spread and direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeadFire {
@@ -642,6 +674,11 @@ pub fn validation_cases() -> Vec<Case> {
             run: case_isotropy,
         },
         Case {
+            name: "fire/grid-independence",
+            reference: "The crown bed's point fire at U10 = 20 km/h on 40, 20 and 10-m cells: head rate and length-to-breadth as on the 20-m cells the bed is calibrated on (+-3 %)",
+            run: case_grid_independence,
+        },
+        Case {
             name: "fire/cruz-2005",
             reference: "Cruz, Alexander & Wakimoto (2005) active crown fire ROS",
             run: case_cruz,
@@ -839,6 +876,33 @@ fn case_schroeder() -> CaseOutcome {
         )],
         note: "Q_ig of fine fuel at moisture and temperature; the ember's landing cell uses fire.spot_fine_moisture plus its moisture gain at T_a.".into(),
     }
+}
+
+fn case_grid_independence() -> CaseOutcome {
+    let p = Params::default();
+    let (ros20, lb20) = wind_fire_cells(&p, 20.0, 20.0);
+    let mut checks = Vec::new();
+    let mut note = format!("20-m cells: head {ros20:.2} m/min, LB {lb20:.3};");
+    for cell in [40.0, 10.0] {
+        let (ros, lb) = wind_fire_cells(&p, 20.0, cell);
+        note.push_str(&format!(
+            " {cell:.0}-m cells: head {ros:.2} m/min, LB {lb:.3};"
+        ));
+        checks.push(Check::rel(
+            format!("head ROS on {cell:.0}-m cells / on 20-m cells"),
+            1.0,
+            ros / ros20,
+            0.03,
+        ));
+        checks.push(Check::rel(
+            format!("LB on {cell:.0}-m cells / on 20-m cells"),
+            1.0,
+            lb / lb20,
+            0.03,
+        ));
+    }
+    note.push_str(" The view factors of eq 12 are taken at the 20-m reference cell (Scratch::new): with the grid's own cell the paper 5.4 crown fire's head ran 15.7, 22.4, 26.1 and 27.6 m/min on 40, 20, 10 and 5-m cells; now 22.46, 22.43, 22.42 on 40, 20, 10.");
+    CaseOutcome { checks, note }
 }
 
 fn case_cruz() -> CaseOutcome {
