@@ -339,7 +339,7 @@ fn candidate(
                 continue;
             }
             let centre_n = fuel.centre(ni, nj);
-            let t_arr = crate::step::wavelet_arrival_s(
+            let t_arr = crate::wavelet::wavelet_arrival_s(
                 s,
                 fuel,
                 p,

@@ -46,6 +46,7 @@ pub mod state;
 pub mod step;
 pub mod validation;
 pub mod view_factor;
+pub mod wavelet;
 pub mod wind;
 
 pub use fuel::{CanopyBed, CellFuel, FuelBed};
